@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.18)
+project(FBDepth VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FBD_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(FBD_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+# Dependencies: Debian packages found the usual way. A CUDA build of LibTorch
+# can be used instead of Debian's by passing -DCMAKE_PREFIX_PATH=/path/to/libtorch.
+find_package(Threads REQUIRED)
+find_package(Torch REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs video videoio tracking optflow ximgproc)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale libswresample)
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+
+include(cmake/FbdModule.cmake)
+
+# The module ladder (docs/architecture.md): each module may use only those before it.
+set(FBD_MODULES core io sim lidar audio vision models dataset train eval tool)
+foreach(module ${FBD_MODULES})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/lib/fbd/${module}/CMakeLists.txt)
+    add_subdirectory(lib/fbd/${module})
+  endif()
+endforeach()
+
+add_subdirectory(apps)
+
+if(FBD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

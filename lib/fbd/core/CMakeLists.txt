@@ -1,0 +1,7 @@
+fbd_add_module(core
+  SOURCES error.cc log.cc terminal.cc progress.cc time_base.cc threads.cc parallel.cc
+          atomic_file.cc stats.cc
+  PUBLIC_LINKS Threads::Threads
+  PRIVATE_LINKS ${TORCH_LIBRARIES} opencv_core)
+# threads.cc needs LibTorch's and OpenCV's headers only; users of core do not.
+target_include_directories(fbd_core PRIVATE ${TORCH_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})

@@ -1,0 +1,398 @@
+#include "fbd/io/h5_store.h"
+
+#include <H5Cpp.h>
+
+#include <algorithm>
+#include <mutex>
+
+#include "fbd/core/atomic_file.h"
+#include "fbd/core/error.h"
+
+namespace fbd::io {
+namespace fs = std::filesystem;
+
+namespace {
+
+// The HDF5 library is not built thread-safe on Debian: serialize every call.
+std::recursive_mutex& h5_mutex() {
+  static std::recursive_mutex m;
+  return m;
+}
+
+const H5::PredType& mem_type(H5Type t) {
+  switch (t) {
+    case H5Type::kUInt8: return H5::PredType::NATIVE_UINT8;
+    case H5Type::kInt32: return H5::PredType::NATIVE_INT32;
+    case H5Type::kInt64: return H5::PredType::NATIVE_INT64;
+    case H5Type::kFloat32: return H5::PredType::NATIVE_FLOAT;
+    case H5Type::kFloat64: return H5::PredType::NATIVE_DOUBLE;
+  }
+  return H5::PredType::NATIVE_UINT8;
+}
+
+size_t type_size(H5Type t) {
+  switch (t) {
+    case H5Type::kUInt8: return 1;
+    case H5Type::kInt32:
+    case H5Type::kFloat32: return 4;
+    default: return 8;
+  }
+}
+
+std::vector<hsize_t> to_h(const Dims& d) { return std::vector<hsize_t>(d.begin(), d.end()); }
+
+std::string parent_of(const std::string& p) {
+  const auto slash = p.find_last_of('/');
+  return slash == std::string::npos || slash == 0 ? "/" : p.substr(0, slash);
+}
+
+}  // namespace
+
+struct H5Store::State {
+  fs::path final_path;
+  std::unique_ptr<AtomicFile> temp;  // null in read mode
+  std::unique_ptr<H5::H5File> file_ptr;
+  bool open = false;
+  H5::H5File& file_ref() { return *file_ptr; }
+
+  std::string where(const std::string& object) const { return final_path.string() + ":" + object; }
+
+  template <typename Fn>
+  void with(const std::string& p, Fn fn) {
+    if (p == "/" || p.empty()) return fn(*file_ptr);
+    if (file_ptr->childObjType(p) == H5O_TYPE_GROUP) {
+      H5::Group g = file_ptr->openGroup(p);
+      fn(g);
+    } else {
+      H5::DataSet d = file_ptr->openDataSet(p);
+      fn(d);
+    }
+  }
+};
+
+template <typename Fn>
+auto guarded(const std::string& where, const std::string& what, Fn fn) {
+  std::lock_guard<std::recursive_mutex> lock(h5_mutex());
+  try {
+    return fn();
+  } catch (const H5::Exception& e) {
+    throw_input_error(where, what + ": " + e.getDetailMsg());
+  }
+}
+
+H5Store::H5Store(std::unique_ptr<State> state) : state_(std::move(state)) {}
+H5Store::H5Store(H5Store&&) noexcept = default;
+H5Store& H5Store::operator=(H5Store&&) noexcept = default;
+
+H5Store::~H5Store() {
+  if (!state_) return;
+  std::lock_guard<std::recursive_mutex> lock(h5_mutex());
+  try {
+    if (state_->open) state_->file_ptr->close();
+  } catch (...) {
+  }
+  state_->open = false;
+}
+
+H5Store H5Store::create(const fs::path& path) {
+  auto s = std::make_unique<State>();
+  s->final_path = path;
+  s->temp = std::make_unique<AtomicFile>(path);
+  H5::Exception::dontPrint();
+  guarded(path.string(), "cannot create store", [&] {
+    s->file_ptr = std::make_unique<H5::H5File>(s->temp->temp_path().string(), H5F_ACC_TRUNC);
+    return 0;
+  });
+  s->open = true;
+  return H5Store(std::move(s));
+}
+
+H5Store H5Store::update(const fs::path& path) {
+  if (!fs::exists(path)) throw_input_error(path.string(), "no such store");
+  auto s = std::make_unique<State>();
+  s->final_path = path;
+  s->temp = std::make_unique<AtomicFile>(path);
+  std::error_code ec;
+  fs::copy_file(path, s->temp->temp_path(), fs::copy_options::overwrite_existing, ec);
+  if (ec) throw_input_error(path.string(), "cannot copy store for update: " + ec.message());
+  H5::Exception::dontPrint();
+  guarded(path.string(), "not a readable HDF5 store", [&] {
+    s->file_ptr = std::make_unique<H5::H5File>(s->temp->temp_path().string(), H5F_ACC_RDWR);
+    return 0;
+  });
+  s->open = true;
+  return H5Store(std::move(s));
+}
+
+H5Store H5Store::open_read(const fs::path& path) {
+  if (!fs::exists(path)) throw_input_error(path.string(), "no such store");
+  auto s = std::make_unique<State>();
+  s->final_path = path;
+  H5::Exception::dontPrint();
+  guarded(path.string(), "not a readable HDF5 store", [&] {
+    s->file_ptr = std::make_unique<H5::H5File>(path.string(), H5F_ACC_RDONLY);
+    return 0;
+  });
+  s->open = true;
+  return H5Store(std::move(s));
+}
+
+const fs::path& H5Store::path() const { return state_->final_path; }
+
+void H5Store::commit() {
+  if (!state_->temp) throw_internal_error(state_->final_path.string(), "store opened read-only");
+  guarded(state_->final_path.string(), "cannot finish store", [&] {
+    state_->file_ptr->flush(H5F_SCOPE_GLOBAL);
+    state_->file_ptr->close();
+    return 0;
+  });
+  state_->open = false;
+  state_->temp->commit();
+}
+
+bool H5Store::exists(const std::string& p) const {
+  if (p == "/" || p.empty()) return true;
+  return guarded(state_->where(p), "lookup failed", [&] {
+    // Walk the path so a missing parent is not an error.
+    std::string partial;
+    size_t pos = 1;
+    while (true) {
+      const auto next = p.find('/', pos);
+      partial = p.substr(0, next);
+      if (!state_->file_ptr->nameExists(partial)) return false;
+      if (next == std::string::npos) return true;
+      pos = next + 1;
+    }
+  });
+}
+
+void H5Store::create_group(const std::string& g) {
+  guarded(state_->where(g), "cannot create group", [&] {
+    size_t pos = 1;
+    while (pos <= g.size()) {
+      const auto next = g.find('/', pos);
+      const std::string partial = g.substr(0, next);
+      if (!state_->file_ptr->nameExists(partial)) state_->file_ptr->createGroup(partial);
+      if (next == std::string::npos) break;
+      pos = next + 1;
+    }
+    return 0;
+  });
+}
+
+std::vector<std::string> H5Store::children(const std::string& g) const {
+  return guarded(state_->where(g), "cannot list group", [&] {
+    H5::Group group = state_->file_ptr->openGroup(g);
+    std::vector<std::string> out;
+    for (hsize_t i = 0; i < group.getNumObjs(); ++i) out.push_back(group.getObjnameByIdx(i));
+    std::sort(out.begin(), out.end());
+    return out;
+  });
+}
+
+void H5Store::remove(const std::string& p) {
+  guarded(state_->where(p), "cannot remove", [&] {
+    state_->file_ptr->unlink(p);
+    return 0;
+  });
+}
+
+Dims H5Store::dims(const std::string& p) const {
+  return guarded(state_->where(p), "cannot open dataset", [&] {
+    H5::DataSpace space = state_->file_ptr->openDataSet(p).getSpace();
+    std::vector<hsize_t> d(static_cast<size_t>(space.getSimpleExtentNdims()));
+    space.getSimpleExtentDims(d.data());
+    return Dims(d.begin(), d.end());
+  });
+}
+
+void H5Store::write_raw(const std::string& p, H5Type type, const void* data, size_t count,
+                        const Dims& dims, const DatasetOptions& options, bool append) {
+  uint64_t n = 1;
+  for (auto d : dims) n *= d;
+  if (n != count || dims.empty())
+    throw_internal_error(state_->where(p), "data size does not match its dimensions");
+  create_group(parent_of(p));
+  guarded(state_->where(p), append ? "cannot append" : "cannot write dataset", [&] {
+    const auto h = to_h(dims);
+    if (append && state_->file_ptr->nameExists(p)) {
+      H5::DataSet ds = state_->file_ptr->openDataSet(p);
+      H5::DataSpace space = ds.getSpace();
+      std::vector<hsize_t> cur(static_cast<size_t>(space.getSimpleExtentNdims()));
+      space.getSimpleExtentDims(cur.data());
+      if (cur.size() != h.size() || !std::equal(cur.begin() + 1, cur.end(), h.begin() + 1))
+        throw_internal_error(state_->where(p), "appended rows have a different shape");
+      std::vector<hsize_t> grown = cur;
+      grown[0] += h[0];
+      ds.extend(grown.data());
+      H5::DataSpace file_space = ds.getSpace();
+      std::vector<hsize_t> offset(h.size(), 0);
+      offset[0] = cur[0];
+      file_space.selectHyperslab(H5S_SELECT_SET, h.data(), offset.data());
+      H5::DataSpace mem(static_cast<int>(h.size()), h.data());
+      ds.write(data, mem_type(type), mem, file_space);
+      return 0;
+    }
+    if (state_->file_ptr->nameExists(p)) state_->file_ptr->unlink(p);
+    std::vector<hsize_t> max = h;
+    if (append) max[0] = H5S_UNLIMITED;
+    H5::DataSpace space(static_cast<int>(h.size()), h.data(), max.data());
+    H5::DSetCreatPropList props;
+    // Chunk along the first dimension to roughly target_chunk_bytes.
+    std::vector<hsize_t> chunk = h;
+    uint64_t row_bytes = type_size(type);
+    for (size_t i = 1; i < h.size(); ++i) row_bytes *= std::max<hsize_t>(h[i], 1);
+    chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(std::max<hsize_t>(h[0], 1),
+                                                      options.target_chunk_bytes / row_bytes));
+    for (auto& c : chunk) c = std::max<hsize_t>(c, 1);
+    props.setChunk(static_cast<int>(chunk.size()), chunk.data());
+    if (options.compression_level > 0) {
+      if (options.shuffle) props.setShuffle();
+      props.setDeflate(options.compression_level);
+    }
+    H5::DataSet ds = state_->file_ptr->createDataSet(p, mem_type(type), space, props);
+    if (n > 0) ds.write(data, mem_type(type));
+    return 0;
+  });
+}
+
+void H5Store::read_raw(const std::string& p, H5Type type, void* data, size_t count) const {
+  guarded(state_->where(p), "cannot read dataset", [&] {
+    if (count > 0) state_->file_ptr->openDataSet(p).read(data, mem_type(type));
+    return 0;
+  });
+}
+
+void H5Store::write_strings(const std::string& p, const std::vector<std::string>& values) {
+  create_group(parent_of(p));
+  guarded(state_->where(p), "cannot write strings", [&] {
+    if (state_->file_ptr->nameExists(p)) state_->file_ptr->unlink(p);
+    H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+    type.setCset(H5T_CSET_UTF8);
+    hsize_t n = values.size();
+    H5::DataSpace space(1, &n);
+    H5::DataSet ds = state_->file_ptr->createDataSet(p, type, space);
+    std::vector<const char*> ptrs;
+    for (const auto& v : values) ptrs.push_back(v.c_str());
+    if (!ptrs.empty()) ds.write(ptrs.data(), type);
+    return 0;
+  });
+}
+
+std::vector<std::string> H5Store::read_strings(const std::string& p) const {
+  return guarded(state_->where(p), "cannot read strings", [&] {
+    H5::DataSet ds = state_->file_ptr->openDataSet(p);
+    hsize_t n = 0;
+    ds.getSpace().getSimpleExtentDims(&n);
+    std::vector<std::string> out;
+    if (n == 0) return out;
+    H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+    std::vector<char*> ptrs(n, nullptr);
+    ds.read(ptrs.data(), type);
+    for (char* s : ptrs) out.emplace_back(s ? s : "");
+    H5::DataSet::vlenReclaim(ptrs.data(), type, ds.getSpace());
+    return out;
+  });
+}
+
+void H5Store::set_attr(const std::string& p, const std::string& name, const std::string& value) {
+  guarded(state_->where(p), "cannot set attribute " + name, [&] {
+    state_->with(p, [&](H5::H5Object& o) {
+      if (o.attrExists(name)) o.removeAttr(name);
+      H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+      type.setCset(H5T_CSET_UTF8);
+      H5::Attribute a = o.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
+      a.write(type, value);
+    });
+    return 0;
+  });
+}
+
+void H5Store::set_attr(const std::string& p, const std::string& name, double value) {
+  guarded(state_->where(p), "cannot set attribute " + name, [&] {
+    state_->with(p, [&](H5::H5Object& o) {
+      if (o.attrExists(name)) o.removeAttr(name);
+      o.createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR))
+          .write(H5::PredType::NATIVE_DOUBLE, &value);
+    });
+    return 0;
+  });
+}
+
+void H5Store::set_attr(const std::string& p, const std::string& name, int64_t value) {
+  guarded(state_->where(p), "cannot set attribute " + name, [&] {
+    state_->with(p, [&](H5::H5Object& o) {
+      if (o.attrExists(name)) o.removeAttr(name);
+      o.createAttribute(name, H5::PredType::NATIVE_INT64, H5::DataSpace(H5S_SCALAR))
+          .write(H5::PredType::NATIVE_INT64, &value);
+    });
+    return 0;
+  });
+}
+
+void H5Store::set_enum_attr(const std::string& p, const std::string& name, const std::string& value,
+                            const std::vector<std::string>& labels) {
+  const auto it = std::find(labels.begin(), labels.end(), value);
+  if (it == labels.end()) throw_internal_error(state_->where(p), "'" + value + "' is not a label of " + name);
+  guarded(state_->where(p), "cannot set attribute " + name, [&] {
+    H5::EnumType type(H5::PredType::NATIVE_INT32);
+    for (int32_t i = 0; i < static_cast<int32_t>(labels.size()); ++i) type.insert(labels[i], &i);
+    const int32_t code = static_cast<int32_t>(it - labels.begin());
+    state_->with(p, [&](H5::H5Object& o) {
+      if (o.attrExists(name)) o.removeAttr(name);
+      o.createAttribute(name, type, H5::DataSpace(H5S_SCALAR)).write(type, &code);
+    });
+    return 0;
+  });
+}
+
+bool H5Store::has_attr(const std::string& p, const std::string& name) const {
+  return guarded(state_->where(p), "cannot read attribute " + name, [&] {
+    bool has = false;
+    state_->with(p, [&](H5::H5Object& o) { has = o.attrExists(name); });
+    return has;
+  });
+}
+
+std::string H5Store::attr_string(const std::string& p, const std::string& name) const {
+  return guarded(state_->where(p), "cannot read attribute " + name, [&] {
+    std::string out;
+    state_->with(p, [&](H5::H5Object& o) {
+      H5::Attribute a = o.openAttribute(name);
+      a.read(a.getStrType(), out);
+    });
+    return out;
+  });
+}
+
+double H5Store::attr_double(const std::string& p, const std::string& name) const {
+  return guarded(state_->where(p), "cannot read attribute " + name, [&] {
+    double v = 0;
+    state_->with(p, [&](H5::H5Object& o) { o.openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v); });
+    return v;
+  });
+}
+
+int64_t H5Store::attr_int(const std::string& p, const std::string& name) const {
+  return guarded(state_->where(p), "cannot read attribute " + name, [&] {
+    int64_t v = 0;
+    state_->with(p, [&](H5::H5Object& o) { o.openAttribute(name).read(H5::PredType::NATIVE_INT64, &v); });
+    return v;
+  });
+}
+
+std::string H5Store::attr_enum(const std::string& p, const std::string& name) const {
+  return guarded(state_->where(p), "cannot read attribute " + name, [&] {
+    std::string label;
+    state_->with(p, [&](H5::H5Object& o) {
+      H5::Attribute a = o.openAttribute(name);
+      H5::EnumType type = a.getEnumType();
+      int32_t code = 0;
+      a.read(type, &code);
+      label = type.nameOf(&code, 256);
+    });
+    return label;
+  });
+}
+
+}  // namespace fbd::io

@@ -1,0 +1,106 @@
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+
+#include "fbd/core/atomic_file.h"
+#include "fbd/core/error.h"
+#include "fbd/core/log.h"
+#include "fbd/core/parallel.h"
+#include "fbd/core/progress.h"
+#include "fbd/core/stats.h"
+#include "fbd/core/threads.h"
+
+namespace fbd {
+namespace fs = std::filesystem;
+
+TEST(Error, CarriesSubjectFieldReasonAndExitCode) {
+  try {
+    throw_input_error("clips/a.mov", "no audio stream", "video");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "clips/a.mov (video): no audio stream");
+    EXPECT_EQ(e.subject(), "clips/a.mov");
+    EXPECT_EQ(e.reason(), "no audio stream");
+    EXPECT_EQ(e.exit_code(), 2);
+  }
+  try {
+    throw_internal_error("encoder", "crashed");
+  } catch (const Error& e) {
+    EXPECT_EQ(e.exit_code(), 1);
+    EXPECT_EQ(std::string(e.what()), "encoder: crashed");
+  }
+}
+
+TEST(Progress, ReportsCountRateAndEta) {
+  log::set_level(log::Level::kQuiet);
+  Progress p("clips", 4, "clips");
+  EXPECT_NE(p.status().find("0/4 clips"), std::string::npos);
+  p.advance();
+  p.advance(2);
+  EXPECT_EQ(p.count(), 3);
+  EXPECT_NE(p.status().find("3/4 clips"), std::string::npos);
+  p.advance();
+  EXPECT_NE(p.status().find("took"), std::string::npos);
+  EXPECT_EQ(Progress::format_duration(27), "0:27");
+  EXPECT_EQ(Progress::format_duration(3723), "1:02:03");
+  log::set_level(log::Level::kInfo);
+}
+
+TEST(Parallel, RunsEveryItemAndCapturesFailuresPerItem) {
+  std::vector<std::atomic<int>> hits(50);
+  auto errors = parallel_for(
+      50,
+      [&](int64_t i) {
+        hits[static_cast<size_t>(i)]++;
+        if (i % 10 == 3) throw_input_error("item " + std::to_string(i), "bad");
+      },
+      3);
+  int failed = 0;
+  for (size_t i = 0; i < 50; ++i) {
+    EXPECT_EQ(hits[i].load(), 1);
+    if (errors[i]) ++failed;
+  }
+  EXPECT_EQ(failed, 5);
+}
+
+TEST(Threads, SetsAllCoresByDefault) {
+  EXPECT_EQ(set_num_threads(0), hardware_threads());
+  EXPECT_EQ(set_num_threads(1), 1);
+  EXPECT_EQ(num_threads(), 1);
+  EXPECT_FALSE(torch_version().empty());
+  set_num_threads(0);
+}
+
+TEST(AtomicFile, LeavesOldContentWhenNotCommitted) {
+  const fs::path dir = fs::temp_directory_path() / ("fbd_atomic_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path target = dir / "report.csv";
+  write_text_file_atomic(target, "old\n");
+  {
+    AtomicFile f(target);
+    std::ofstream(f.temp_path()) << "half-written";
+    // No commit: simulates an interrupted run.
+  }
+  EXPECT_EQ(read_text_file(target), "old\n");
+  size_t files = 0;
+  for (auto& e : fs::directory_iterator(dir)) files += e.is_regular_file();
+  EXPECT_EQ(files, 1u) << "temporary file left behind";
+  write_text_file_atomic(target, "new\n");
+  EXPECT_EQ(read_text_file(target), "new\n");
+  EXPECT_THROW(read_text_file(dir / "missing.txt"), Error);
+  fs::remove_all(dir);
+}
+
+TEST(Stats, RobustSummaries) {
+  EXPECT_DOUBLE_EQ(median({3, 1, 2}), 2.0);
+  EXPECT_DOUBLE_EQ(median({4, 1, 2, 3}), 2.5);
+  EXPECT_DOUBLE_EQ(percentile({0, 10}, 25), 2.5);
+  EXPECT_NEAR(stddev({1, 2, 3, 4}), 1.2909944, 1e-6);
+  // One wild outlier barely moves the robust spread.
+  EXPECT_LT(robust_sigma({1, 1.1, 0.9, 1.05, 0.95, 100}), 0.2);
+  EXPECT_THROW(median({}), Error);
+}
+
+}  // namespace fbd

@@ -1,0 +1,2 @@
+file(GLOB FBD_TEST_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+fbd_add_test(test_io SOURCES ${FBD_TEST_IO_SOURCES} LINKS fbd::io opencv_imgcodecs)

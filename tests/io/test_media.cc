@@ -1,0 +1,283 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <numeric>
+
+#include "../support/temp_dir.h"
+#include "fbd/core/error.h"
+#include "fbd/io/media_reader.h"
+#include "fbd/io/media_writer.h"
+#include <opencv2/imgcodecs.hpp>
+
+namespace fbd::io {
+namespace {
+
+using fbd::testing::TempDir;
+constexpr int kRate = 48000;
+
+// A dark clip with one bright flash frame and a click in the audio at the
+// flash frame's time: the recording of a perfectly synchronized event.
+struct FlashClip {
+  int64_t flash_frame = 100;
+  int frames = 240;
+  std::vector<float> audio;
+  int64_t click_sample = 0;
+};
+
+FlashClip write_flash_clip(const std::filesystem::path& path, AudioCodec codec) {
+  FlashClip clip;
+  MediaWriterConfig cfg;
+  cfg.width = 160;
+  cfg.height = 96;
+  cfg.frame_rate = {240, 1};
+  cfg.audio_codec = codec;
+  cfg.preset = "ultrafast";
+  MediaWriter w(path, cfg);
+  clip.click_sample = clip.flash_frame * kRate / 240;
+  clip.audio.assign(static_cast<size_t>(clip.frames * kRate / 240), 0.0f);
+  // A short windowed tone burst centred on the flash: band-limited, so AAC keeps its shape.
+  for (int i = -96; i <= 96; ++i) {
+    const double w_ = 0.5 + 0.5 * std::cos(M_PI * i / 96.0);
+    clip.audio[static_cast<size_t>(clip.click_sample + i)] =
+        static_cast<float>(0.8 * w_ * std::cos(2 * M_PI * 3000.0 * i / kRate));
+  }
+  const size_t per_frame = kRate / 240;
+  for (int f = 0; f < clip.frames; ++f) {
+    cv::Mat img(cfg.height, cfg.width, CV_8UC3, cv::Scalar::all(f == clip.flash_frame ? 240 : 20));
+    w.write_frame(img);
+    w.write_audio(clip.audio.data() + f * per_frame, per_frame);
+  }
+  w.finish();
+  return clip;
+}
+
+// Lag (in samples) that best aligns `decoded` (starting at t_start_s) with `original` (starting at 0).
+int64_t best_lag(const AudioTrack& decoded, const std::vector<float>& original, int64_t centre,
+                 int search) {
+  const int64_t offset = std::llround(decoded.t_start_s * kRate);
+  double best = -1e30;
+  int64_t best_lag = 0;
+  for (int lag = -search; lag <= search; ++lag) {
+    double acc = 0;
+    for (int64_t i = centre - 400; i <= centre + 400; ++i) {
+      const int64_t j = i - offset + lag;  // decoded index that should hold original[i]
+      if (j < 0 || j >= static_cast<int64_t>(decoded.samples.size())) continue;
+      acc += original[static_cast<size_t>(i)] * decoded.samples[static_cast<size_t>(j)];
+    }
+    if (acc > best) best = acc, best_lag = lag;
+  }
+  return best_lag;
+}
+
+void expect_av_aligned(const std::filesystem::path& path, const FlashClip& clip) {
+  MediaReader reader(path);
+  ASSERT_TRUE(reader.has_audio());
+  const auto frames = reader.read_video();
+  ASSERT_EQ(static_cast<int>(frames.size()), clip.frames);
+  size_t flash = 0;
+  for (size_t i = 0; i < frames.size(); ++i)
+    if (cv::mean(frames[i].bgr)[0] > cv::mean(frames[flash].bgr)[0]) flash = i;
+  EXPECT_EQ(static_cast<int64_t>(flash), clip.flash_frame);
+  EXPECT_NEAR(frames[flash].t_s, clip.flash_frame / 240.0, 1e-6);
+  const AudioTrack audio = reader.read_audio(kRate);
+  EXPECT_EQ(audio.sample_rate_hz, kRate);
+  EXPECT_LE(std::abs(best_lag(audio, clip.audio, clip.click_sample, 3000)), 1)
+      << "audio shifted against video (encoder priming not honoured?)";
+}
+
+TEST(Media, MovAacKeepsAudioVideoAlignmentWithinOneSample) {
+  TempDir dir;
+  const auto path = dir / "flash.mov";
+  const FlashClip clip = write_flash_clip(path, AudioCodec::kAac);
+  expect_av_aligned(path, clip);
+  const auto info = probe_media(path);
+  EXPECT_EQ(info.audio->codec, "aac");
+  EXPECT_EQ(info.video->codec, "h264");
+}
+
+TEST(Media, Mp4LosslessAudioKeepsAlignmentWithinOneSample) {
+  // FFmpeg 5.1 cannot mux raw PCM into MP4; ALAC is its lossless equivalent there.
+  TempDir dir;
+  const auto path = dir / "flash.mp4";
+  const FlashClip clip = write_flash_clip(path, AudioCodec::kAlac);
+  expect_av_aligned(path, clip);
+  EXPECT_THROW(MediaWriter(dir / "x.mp4", [] {
+                 MediaWriterConfig c;
+                 c.audio_codec = AudioCodec::kPcm;
+                 return c;
+               }()),
+               Error);
+}
+
+TEST(Media, MovPcmKeepsAlignmentAndSamplesExactly) {
+  TempDir dir;
+  const auto path = dir / "flash_pcm.mov";
+  const FlashClip clip = write_flash_clip(path, AudioCodec::kPcm);
+  expect_av_aligned(path, clip);
+  const AudioTrack audio = MediaReader(path).read_audio(kRate);
+  const int64_t i = clip.click_sample - audio.sample_at(0.0);
+  EXPECT_NEAR(audio.samples[static_cast<size_t>(clip.click_sample - std::llround(audio.t_start_s * kRate))],
+              clip.audio[static_cast<size_t>(clip.click_sample)], 1.0 / 16000);
+  (void)i;
+}
+
+TEST(Media, VariableFrameRateKeepsRealTimestamps) {
+  TempDir dir;
+  const auto path = dir / "vfr.mov";
+  MediaWriterConfig cfg;
+  cfg.width = 64;
+  cfg.height = 48;
+  cfg.audio_codec = AudioCodec::kNone;
+  cfg.preset = "ultrafast";
+  std::vector<double> times;
+  double t = 0;
+  for (int i = 0; i < 60; ++i) {
+    times.push_back(t);
+    t += (i % 3 == 0) ? 1.0 / 240 : (i % 3 == 1 ? 1.0 / 120 : 1.0 / 60);
+  }
+  {
+    MediaWriter w(path, cfg);
+    for (size_t i = 0; i < times.size(); ++i)
+      w.write_frame(cv::Mat(48, 64, CV_8UC3, cv::Scalar::all(static_cast<double>(i * 4))), times[i]);
+    w.finish();
+  }
+  MediaReader reader(path);
+  const auto frames = reader.read_video();
+  ASSERT_EQ(frames.size(), times.size());
+  for (size_t i = 0; i < times.size(); ++i) EXPECT_NEAR(frames[i].t_s, times[i], 2e-5) << i;
+  const auto packet_times = reader.frame_times_s();
+  ASSERT_EQ(packet_times.size(), times.size());
+  for (size_t i = 0; i < times.size(); ++i) EXPECT_NEAR(packet_times[i], times[i], 2e-5);
+  EXPECT_THROW(reader.read_audio(), Error);  // no audio stream: a clear error
+}
+
+TEST(Media, WindowDecodeReturnsOnlyTheFramesNeeded) {
+  TempDir dir;
+  const auto path = dir / "window.mov";
+  write_flash_clip(path, AudioCodec::kAac);
+  MediaReader reader(path);
+  const auto all = reader.read_video();
+  const auto window = reader.read_video(0.5, 0.6);
+  ASSERT_FALSE(window.empty());
+  EXPECT_GE(window.front().t_s, 0.5 - 1e-9);
+  EXPECT_LE(window.back().t_s, 0.6 + 1e-9);
+  EXPECT_EQ(window.size(), 25u);  // frames 120..144 at 240 fps
+  for (const auto& f : window) {
+    const auto idx = static_cast<size_t>(std::llround(f.t_s * 240));
+    EXPECT_NEAR(all[idx].t_s, f.t_s, 1e-9);
+    EXPECT_LT(cv::norm(all[idx].bgr, f.bgr, cv::NORM_INF), 3.0);
+  }
+  const AudioTrack a = reader.read_audio(kRate, 0.4, 0.45);
+  EXPECT_NEAR(a.t_start_s, 0.4, 1.0 / kRate);
+  EXPECT_NEAR(a.duration_s(), 0.05, 2.0 / kRate);
+}
+
+TEST(Media, AndroidCaptureRateTagMapsPlaybackTimeToCaptureTime) {
+  TempDir dir;
+  const auto path = dir / "android.mp4";
+  MediaWriterConfig cfg;
+  cfg.width = 64;
+  cfg.height = 48;
+  cfg.frame_rate = {30, 1};  // playback timeline
+  cfg.preset = "ultrafast";
+  cfg.metadata["com.android.capture.fps"] = "240.000000";
+  {
+    MediaWriter w(path, cfg);
+    std::vector<float> audio(kRate / 30, 0.0f);
+    for (int i = 0; i < 48; ++i) {
+      w.write_frame(cv::Mat(48, 64, CV_8UC3, cv::Scalar::all(i * 5)));
+      w.write_audio(audio.data(), audio.size());
+    }
+    w.finish();
+  }
+  MediaReader reader(path);
+  EXPECT_DOUBLE_EQ(reader.info().time_mapping.capture_fps, 240.0);
+  EXPECT_DOUBLE_EQ(reader.info().time_mapping.video_scale, 30.0 / 240.0);
+  EXPECT_NE(reader.info().time_mapping.description.find("slow motion"), std::string::npos);
+  const auto frames = reader.read_video();
+  ASSERT_EQ(frames.size(), 48u);
+  for (size_t i = 0; i < frames.size(); ++i) EXPECT_NEAR(frames[i].t_s, i / 240.0, 1e-5);
+  // The audio was stretched with the video, so it is mapped the same way.
+  EXPECT_DOUBLE_EQ(reader.info().time_mapping.audio_scale, 30.0 / 240.0);
+  EXPECT_NEAR(reader.read_audio(kRate).duration_s(), 48 / 240.0, 0.01);
+
+  MediaReaderOptions raw;
+  raw.map_capture_rate = false;
+  EXPECT_NEAR(MediaReader(path, raw).read_video().back().t_s, 47 / 30.0, 1e-5);
+}
+
+TEST(Media, ReadsClipsMadeByTheFfmpegCommandLine) {
+  if (!fbd::testing::have_program("ffmpeg")) GTEST_SKIP() << "ffmpeg CLI not installed";
+  TempDir dir;
+  // 44.1 kHz PCM with a one-sample click at exactly 0.5 s, rotated 90° by metadata,
+  // tagged as an Android slow-motion file whose timeline is already real time.
+  const auto encoded = dir / "cli_encoded.mov";
+  const auto path = dir / "cli.mov";
+  const std::string encode =
+      "ffmpeg -nostdin -y -f lavfi -i testsrc=size=96x64:rate=240:duration=1 -f lavfi -i "
+      "\"aevalsrc='if(eq(n\\,22050)\\,0.9\\,0)':s=44100:d=1\" -c:v libx264 -preset ultrafast "
+      "-c:a pcm_s16le " + encoded.string();
+  ASSERT_EQ(fbd::testing::run_quiet(encode), 0);
+  // FFmpeg 5.1 writes a rotation only when stream-copying.
+  const std::string tag = "ffmpeg -nostdin -y -i " + encoded.string() +
+                          " -c copy -metadata:s:v:0 rotate=90 -metadata com.android.capture.fps=240"
+                          " -movflags use_metadata_tags " + path.string();
+  ASSERT_EQ(fbd::testing::run_quiet(tag), 0);
+  MediaReader reader(path);
+  ASSERT_TRUE(reader.info().video);
+  EXPECT_TRUE(reader.info().video->rotation_deg == 90 || reader.info().video->rotation_deg == 270);
+  EXPECT_EQ(reader.info().video->width, 64);
+  EXPECT_EQ(reader.info().video->height, 96);
+  EXPECT_DOUBLE_EQ(reader.info().time_mapping.video_scale, 1.0);
+  EXPECT_DOUBLE_EQ(reader.info().time_mapping.capture_fps, 240.0);
+  const auto frames = reader.read_video(0.0, 0.05);
+  ASSERT_FALSE(frames.empty());
+  ASSERT_EQ(frames[0].bgr.cols, 64);
+  ASSERT_EQ(frames[0].bgr.rows, 96);
+  // Our upright frame must match FFmpeg's own auto-rotated decode of the same frame.
+  const auto png = dir / "first.png";
+  ASSERT_EQ(fbd::testing::run_quiet("ffmpeg -nostdin -y -i " + path.string() +
+                                    " -frames:v 1 " + png.string()), 0);
+  const cv::Mat reference = cv::imread(png.string());
+  ASSERT_EQ(reference.size(), frames[0].bgr.size());
+  EXPECT_LT(cv::mean(cv::abs(reference - frames[0].bgr))[0] +
+                cv::mean(cv::abs(frames[0].bgr - reference))[0], 8.0);
+  const AudioTrack audio = reader.read_audio(kRate);
+  const auto peak = std::max_element(audio.samples.begin(), audio.samples.end(),
+                                     [](float a, float b) { return std::abs(a) < std::abs(b); });
+  const double t_peak = audio.time_of_sample_s(peak - audio.samples.begin());
+  EXPECT_NEAR(t_peak, 0.5, 1.0 / kRate) << "resampling 44.1→48 kHz shifted the click";
+}
+
+TEST(Media, BadFilesGiveClearErrorsNamingTheFile) {
+  TempDir dir;
+  auto expect_error = [](const std::filesystem::path& p, const std::string& reason_part) {
+    try {
+      MediaReader r(p);
+      r.read_video();
+      FAIL() << "no error for " << p;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::kInput);
+      EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(reason_part), std::string::npos) << e.what();
+    }
+  };
+  expect_error(dir / "missing.mov", "no such file");
+  std::ofstream(dir / "empty.mov").close();
+  expect_error(dir / "empty.mov", "empty");
+  {
+    std::ofstream junk(dir / "junk.mov", std::ios::binary);
+    for (int i = 0; i < 5000; ++i) junk.put(static_cast<char>((i * 7919) & 0xff));
+  }
+  expect_error(dir / "junk.mov", "not a readable media file");
+  const auto good = dir / "good.mov";
+  write_flash_clip(good, AudioCodec::kAac);
+  const auto size = std::filesystem::file_size(good);
+  std::filesystem::copy_file(good, dir / "truncated.mov");
+  std::filesystem::resize_file(dir / "truncated.mov", size / 2);
+  expect_error(dir / "truncated.mov", "truncated or corrupt");
+}
+
+}  // namespace
+}  // namespace fbd::io
