@@ -287,6 +287,7 @@ std::vector<std::string> H5Store::read_strings(const std::string& p) const {
     std::vector<std::string> out;
     if (n == 0) return out;
     H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+    type.setCset(ds.getStrType().getCset());
     std::vector<char*> ptrs(n, nullptr);
     ds.read(ptrs.data(), type);
     for (char* s : ptrs) out.emplace_back(s ? s : "");

@@ -1,0 +1,143 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "../support/temp_dir.h"
+#include "fbd/core/error.h"
+#include "fbd/io/h5_store.h"
+
+namespace fbd::io {
+namespace {
+
+using fbd::testing::TempDir;
+
+TEST(H5Store, RoundTripsTypedDatasetsAttributesAndEnums) {
+  TempDir dir;
+  const auto path = dir / "store.h5";
+  {
+    H5Store s = H5Store::create(path);
+    std::vector<float> audio(4800);
+    for (size_t i = 0; i < audio.size(); ++i) audio[i] = std::sin(0.01f * i);
+    s.write("/sequences/clip0/audio", audio, {4800});
+    std::vector<uint8_t> frames(3 * 8 * 8 * 3);
+    for (size_t i = 0; i < frames.size(); ++i) frames[i] = static_cast<uint8_t>(i);
+    s.write("/sequences/clip0/frames", frames, {3, 8, 8, 3});
+    s.write<double>("/sequences/clip0/t_video_s", {0.0, 1 / 240.0, 2 / 240.0}, {3});
+    s.write_strings("/sequences/clip0/labels", {"wood", "métal", ""});
+    s.set_attr("/", "schema_version", int64_t{3});
+    s.set_attr("/sequences/clip0", "distance_m", 12.5);
+    s.set_attr("/sequences/clip0", "object", std::string("basketball"));
+    s.set_enum_attr("/sequences/clip0", "split", "test", {"train", "test"});
+    EXPECT_THROW(s.set_enum_attr("/sequences/clip0", "split", "val", {"train", "test"}), Error);
+    s.commit();
+  }
+  H5Store r = H5Store::open_read(path);
+  Dims dims;
+  const auto audio = r.read<float>("/sequences/clip0/audio", &dims);
+  ASSERT_EQ(dims, (Dims{4800}));
+  EXPECT_FLOAT_EQ(audio[1234], std::sin(0.01f * 1234));
+  const auto frames = r.read<uint8_t>("/sequences/clip0/frames", &dims);
+  EXPECT_EQ(dims, (Dims{3, 8, 8, 3}));
+  EXPECT_EQ(frames[500], static_cast<uint8_t>(500));
+  EXPECT_DOUBLE_EQ(r.read<double>("/sequences/clip0/t_video_s")[2], 2 / 240.0);
+  EXPECT_EQ(r.read_strings("/sequences/clip0/labels"), (std::vector<std::string>{"wood", "métal", ""}));
+  EXPECT_EQ(r.attr_int("/", "schema_version"), 3);
+  EXPECT_DOUBLE_EQ(r.attr_double("/sequences/clip0", "distance_m"), 12.5);
+  EXPECT_EQ(r.attr_string("/sequences/clip0", "object"), "basketball");
+  EXPECT_EQ(r.attr_enum("/sequences/clip0", "split"), "test");
+  EXPECT_EQ(r.children("/sequences/clip0"),
+            (std::vector<std::string>{"audio", "frames", "labels", "t_video_s"}));
+  EXPECT_TRUE(r.exists("/sequences/clip0/audio"));
+  EXPECT_FALSE(r.exists("/sequences/clip1/audio"));
+  EXPECT_FALSE(r.has_attr("/sequences/clip0", "missing"));
+  EXPECT_THROW(r.read<float>("/nope"), Error);
+}
+
+TEST(H5Store, AppendGrowsTheFirstDimension) {
+  TempDir dir;
+  const auto path = dir / "pairs.h5";
+  H5Store s = H5Store::create(path);
+  for (int batch = 0; batch < 3; ++batch) {
+    std::vector<int32_t> rows(2 * 4, batch);
+    s.append("/pairs/train/label", rows, {2, 4});
+  }
+  Dims d;
+  const auto all = s.read<int32_t>("/pairs/train/label", &d);
+  EXPECT_EQ(d, (Dims{6, 4}));
+  EXPECT_EQ(all[5 * 4], 2);
+  EXPECT_THROW(s.append("/pairs/train/label", std::vector<int32_t>(3, 0), {1, 3}), Error);
+  s.commit();
+  EXPECT_EQ(H5Store::open_read(path).dims("/pairs/train/label"), (Dims{6, 4}));
+}
+
+TEST(H5Store, InterruptedWriteNeverReplacesTheExistingStore) {
+  TempDir dir;
+  const auto path = dir / "store.h5";
+  {
+    H5Store s = H5Store::create(path);
+    s.set_attr("/", "generation", int64_t{1});
+    s.commit();
+  }
+  {
+    H5Store s = H5Store::create(path);
+    s.set_attr("/", "generation", int64_t{2});
+    // Dropped without commit(), as when a run is interrupted.
+  }
+  EXPECT_EQ(H5Store::open_read(path).attr_int("/", "generation"), 1);
+  {
+    H5Store s = H5Store::update(path);
+    s.write<int64_t>("/extra", {7}, {1});
+  }
+  EXPECT_FALSE(H5Store::open_read(path).exists("/extra"));
+  {
+    H5Store s = H5Store::update(path);
+    s.write<int64_t>("/extra", {7}, {1});
+    s.commit();
+  }
+  H5Store r = H5Store::open_read(path);
+  EXPECT_EQ(r.attr_int("/", "generation"), 1);
+  EXPECT_EQ(r.read<int64_t>("/extra")[0], 7);
+  size_t files = 0;
+  for (auto& e : std::filesystem::directory_iterator(dir.path())) files += e.is_regular_file();
+  EXPECT_EQ(files, 1u) << "temporary store left behind";
+}
+
+TEST(H5Store, NonHdf5FileIsAClearError) {
+  TempDir dir;
+  std::ofstream(dir / "fake.h5") << "not hdf5";
+  try {
+    H5Store::open_read(dir / "fake.h5");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("fake.h5"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("not a readable HDF5 store"), std::string::npos);
+  }
+  EXPECT_THROW(H5Store::open_read(dir / "missing.h5"), Error);
+}
+
+TEST(H5Store, ReadableByH5py) {
+  if (fbd::testing::run_quiet("/usr/bin/python3 -c 'import h5py'") != 0) GTEST_SKIP() << "no h5py";
+  TempDir dir;
+  const auto path = dir / "store.h5";
+  {
+    H5Store s = H5Store::create(path);
+    s.write<float>("/depth/train/distance_m", {2.5f, 10.0f}, {2});
+    s.set_attr("/", "units", std::string("seconds, metres"));
+    s.set_enum_attr("/depth", "kind", "oracle", {"detected", "oracle"});
+    s.commit();
+  }
+  const std::string script = dir.path().string() + "/check.py";
+  std::ofstream(script) << "import h5py, sys\n"
+                           "f = h5py.File(sys.argv[1], 'r')\n"
+                           "d = f['depth/train/distance_m'][:]\n"
+                           "assert abs(d[1] - 10.0) < 1e-6, d\n"
+                           "u = f.attrs['units']\n"
+                           "u = u.decode() if isinstance(u, bytes) else u\n"
+                           "assert u == 'seconds, metres', u\n"
+                           "assert int(f['depth'].attrs['kind']) == 1\n";
+  EXPECT_EQ(fbd::testing::run_quiet("/usr/bin/python3 " + script + " " + path.string()), 0);
+}
+
+}  // namespace
+}  // namespace fbd::io
