@@ -1,0 +1,102 @@
+#include "fbd/tool/command.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "../support/temp_dir.h"
+#include "fbd/core/error.h"
+#include "fbd/core/threads.h"
+
+namespace fbd::tool {
+namespace {
+
+using fbd::testing::TempDir;
+
+struct Fixture {
+  Command cmd{"fbd-test", "test command"};
+  int seed = 1;
+  std::string profile = "quick";
+  Fixture() {
+    cmd.app().add_option("--seed", seed, "Seed");
+    cmd.app().add_option("--profile", profile, "Profile");
+  }
+  int parse(std::vector<const char*> args) {
+    args.insert(args.begin(), "fbd-test");
+    return cmd.parse(static_cast<int>(args.size()), args.data());
+  }
+};
+
+TEST(Command, FlagsOverrideConfigValues) {
+  TempDir dir;
+  const auto cfg = (dir / "c.toml").string();
+  std::ofstream(cfg) << "# defaults for a run\nseed = 5\nprofile = \"tiny\"\nthreads = 1\n";
+  {
+    Fixture f;
+    EXPECT_EQ(f.parse({"--config", cfg.c_str()}), -1);
+    EXPECT_EQ(f.seed, 5);
+    EXPECT_EQ(f.profile, "tiny");
+    EXPECT_EQ(f.cmd.common().threads, 1);
+  }
+  {
+    Fixture f;
+    EXPECT_EQ(f.parse({"--config", cfg.c_str(), "--seed", "9"}), -1);
+    EXPECT_EQ(f.seed, 9);
+    EXPECT_EQ(f.profile, "tiny");
+  }
+  {
+    Fixture f;
+    EXPECT_EQ(f.parse({}), -1);
+    EXPECT_EQ(f.seed, 1);
+  }
+}
+
+TEST(Command, UnknownConfigKeysAndBadValuesAreUsageErrors) {
+  TempDir dir;
+  const auto cfg = (dir / "c.toml").string();
+  std::ofstream(cfg) << "sede = 5\n";
+  Fixture f;
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(f.parse({"--config", cfg.c_str()}), 2);
+  Fixture g;
+  EXPECT_EQ(g.parse({"--seed", "many"}), 2);
+  Fixture h;
+  EXPECT_EQ(h.parse({"--config", (dir / "missing.toml").string().c_str()}), 2);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("error: "), std::string::npos);
+  EXPECT_NE(err.find("sede"), std::string::npos) << err;
+}
+
+TEST(Command, HelpListsEveryOptionWithDefaults) {
+  Fixture f;
+  const std::string help = f.cmd.app().help();
+  for (const char* opt : {"--seed", "--profile", "--threads", "--config", "--verbose", "--quiet", "--version"})
+    EXPECT_NE(help.find(opt), std::string::npos) << opt;
+  EXPECT_NE(help.find("quick"), std::string::npos) << "default value not shown:\n" << help;
+  ::testing::internal::CaptureStdout();
+  EXPECT_EQ(f.parse({"--version"}), 0);
+  const std::string version = ::testing::internal::GetCapturedStdout();
+  EXPECT_NE(version.find("LibTorch"), std::string::npos);
+  EXPECT_NE(version.find("OpenCV"), std::string::npos);
+  EXPECT_NE(version.find("FFmpeg"), std::string::npos);
+}
+
+TEST(Command, MapsErrorsToExitCodesWithoutStackTraces) {
+  auto run = [](const std::function<void()>& body) {
+    Fixture f;
+    const char* argv[] = {"fbd-test", "--threads", "1"};
+    return f.cmd.run(3, argv, body);
+  };
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(run([] { throw_input_error("clips/a.mov", "no audio stream"); }), 2);
+  EXPECT_EQ(run([] { throw_internal_error("encoder", "failed"); }), 1);
+  EXPECT_EQ(run([] { throw std::runtime_error("boom"); }), 1);
+  EXPECT_EQ(run([] { EXPECT_EQ(num_threads(), 1); }), 0);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("error: clips/a.mov: no audio stream\n"), std::string::npos) << err;
+  EXPECT_NE(err.find("error: encoder: failed\n"), std::string::npos) << err;
+  set_num_threads(0);
+}
+
+}  // namespace
+}  // namespace fbd::tool
