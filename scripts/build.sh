@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Configures and builds the workbench in Release into build/ (ignored by git).
+# Extra arguments go to CMake's configure step, e.g. -DCMAKE_PREFIX_PATH=/opt/libtorch.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${FBD_BUILD_DIR:-$root/build}"
+jobs="${FBD_JOBS:-$(nproc)}"
+mkdir -p "$build"
+log="$build/configure.log"
+if ! cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release "$@" >"$log" 2>&1; then
+  cat "$log" >&2
+  echo "error: CMake configure failed (log: $log)" >&2
+  exit 1
+fi
+cmake --build "$build" -j "$jobs"
+echo "build: commands in $build/bin, test programs in $build/tests"
