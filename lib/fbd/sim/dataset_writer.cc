@@ -1,0 +1,152 @@
+#include "fbd/sim/dataset_writer.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <sstream>
+
+#include "fbd/core/atomic_file.h"
+#include "fbd/core/error.h"
+#include "fbd/core/log.h"
+#include "fbd/core/parallel.h"
+#include "fbd/core/progress.h"
+#include "fbd/io/manifest.h"
+#include "fbd/io/rig.h"
+#include "fbd/sim/camera_model.h"
+#include "fbd/sim/clip_generator.h"
+#include "fbd/sim/scenario.h"
+#include "fbd/sim/truth.h"
+
+namespace fbd::sim {
+namespace fs = std::filesystem;
+
+namespace {
+
+// Settings that change what a clip looks like; a rerun into the same folder
+// must use the same ones (only the clip count may grow).
+std::string settings_fingerprint(const SimulationConfig& c) {
+  std::istringstream in(to_config_text(c));
+  std::string line, out;
+  while (std::getline(in, line))
+    if (line.rfind("clips =", 0) != 0) out += line + "\n";
+  return out;
+}
+
+void check_resume_settings(const SimulationConfig& c) {
+  const fs::path settings = c.out / "simulate.toml";
+  if (!fs::exists(settings)) return;
+  const std::string before = read_text_file(settings);
+  std::istringstream in(before);
+  std::string line, old;
+  while (std::getline(in, line))
+    if (line.rfind("clips =", 0) != 0) old += line + "\n";
+  if (old != settings_fingerprint(c))
+    throw_input_error(c.out.string(), "holds a dataset simulated with other settings (see its "
+                                      "simulate.toml); use another --out or the same settings");
+}
+
+io::Rig make_rig(const SimulationConfig& c, const std::vector<ClipPlan>& plans) {
+  io::Rig rig;
+  rig.temperature_c = c.temperature_c;
+  rig.hfov_deg = c.hfov_deg;
+  std::map<double, std::string> names;
+  for (const ClipPlan& p : plans) {
+    if (names.count(p.zoom)) continue;
+    CameraOptions o;
+    o.width_px = c.width;
+    o.height_px = c.height;
+    o.hfov_deg = c.hfov_deg;
+    o.zoom = p.zoom;
+    const CameraModel cam(o);
+    io::CameraIntrinsics k = io::default_intrinsics(c.width, c.height, c.hfov_deg, p.zoom);
+    k.fx_px = k.fy_px = cam.focal_px();
+    k.cx_px = cam.cx_px();
+    k.cy_px = cam.cy_px();
+    k.rolling_shutter_readout_s = c.readout_ms * 1e-3;
+    names[p.zoom] = k.name;
+    rig.cameras.push_back(k);
+  }
+  // The most used zoom is the default; the others are listed per clip.
+  std::map<std::string, int> uses;
+  for (const ClipPlan& p : plans) uses[names[p.zoom]]++;
+  rig.default_camera = std::max_element(uses.begin(), uses.end(), [](auto& a, auto& b) {
+                         return a.second < b.second;
+                       })->first;
+  for (const ClipPlan& p : plans)
+    if (names[p.zoom] != rig.default_camera) rig.clip_camera[p.clip_id] = names[p.zoom];
+  rig.lidar_to_camera_translation_m = {c.lidar_offset_m[0], c.lidar_offset_m[1], c.lidar_offset_m[2]};
+  return rig;
+}
+
+bool clip_complete(const SimulationConfig& c, const ClipPaths& p) {
+  for (const fs::path& f : {p.truth, p.video, p.lidar, p.mask, p.pcd})
+    if (!f.empty() && !fs::exists(c.out / f)) return false;
+  return true;
+}
+
+}  // namespace
+
+SimulationSummary simulate_dataset(const SimulationConfig& config) {
+  validate(config);
+  check_resume_settings(config);
+  std::shared_ptr<const SampleLibrary> samples;
+  if (!config.sample_folder.empty())
+    samples = std::make_shared<SampleLibrary>(SampleLibrary::load(config.sample_folder));
+  for (const char* sub : {"clips", "lidar", "truth"}) fs::create_directories(config.out / sub);
+  write_text_file_atomic(config.out / "simulate.toml", to_config_text(config));
+
+  std::vector<ClipPlan> plans;
+  for (int i = 0; i < config.clips; ++i) plans.push_back(plan_clip(config, i));
+  io::write_rig(config.out / "rig.toml", make_rig(config, plans));
+
+  const ClipGenerator generator(config, samples);
+  std::vector<std::optional<io::ManifestEntry>> rows(plans.size());
+  SimulationSummary summary;
+  std::mutex mutex;
+  log::info("simulating ", plans.size(), " clips into ", config.out.string(), " (profile ",
+            config.profile, ", seed ", config.seed, ")");
+  Progress progress("simulate", static_cast<int64_t>(plans.size()), "clips");
+  const auto errors = parallel_for(static_cast<int64_t>(plans.size()), [&](int64_t i) {
+    const ClipPlan& plan = plans[static_cast<size_t>(i)];
+    const ClipPaths paths = clip_paths(config, plan.clip_id);
+    if (clip_complete(config, paths)) {
+      rows[static_cast<size_t>(i)] = read_truth(config.out / paths.truth).entry;
+      std::lock_guard<std::mutex> lock(mutex);
+      ++summary.skipped;
+    } else {
+      rows[static_cast<size_t>(i)] = generator.generate(plan);
+      std::lock_guard<std::mutex> lock(mutex);
+      ++summary.generated;
+    }
+    progress.advance();
+  });
+  progress.finish();
+
+  std::vector<io::ManifestEntry> entries;
+  for (size_t i = 0; i < plans.size(); ++i) {
+    if (errors[i]) {
+      std::string reason;
+      try {
+        std::rethrow_exception(errors[i]);
+      } catch (const std::exception& e) {
+        reason = e.what();
+      }
+      log::error(plans[i].clip_id, ": ", reason);
+      summary.failed.push_back(plans[i].clip_id + ": " + reason);
+      continue;
+    }
+    io::ManifestEntry e = *rows[i];
+    if (!config.manifest_distances) e.distance_m.reset();
+    entries.push_back(e);
+  }
+  io::write_manifest(config.out / "manifest.csv", entries);
+  log::info("wrote ", entries.size(), " clips (", summary.generated, " new, ", summary.skipped,
+            " already complete, ", summary.failed.size(), " failed): ",
+            (config.out / "manifest.csv").string());
+  return summary;
+}
+
+}  // namespace fbd::sim

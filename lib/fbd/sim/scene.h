@@ -1,0 +1,106 @@
+#pragma once
+// Procedural environments of the study (apartment, basketball court, office
+// building, campus pavement, residential area): a textured floor seen in
+// perspective, a backdrop (walls, facades, sky), trees, lighting and moving
+// distractors. The static part is rendered once per clip.
+#include <opencv2/core.hpp>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "fbd/sim/camera_model.h"
+#include "fbd/sim/catalog.h"
+#include "fbd/sim/rng.h"
+
+namespace fbd::sim {
+
+enum class Environment {
+  kApartment,
+  kBasketballCourt,
+  kOfficeBuilding,
+  kCampusPavement,
+  kResidentialArea
+};
+inline constexpr std::array<Environment, 5> kAllEnvironments = {
+    Environment::kApartment, Environment::kBasketballCourt, Environment::kOfficeBuilding,
+    Environment::kCampusPavement, Environment::kResidentialArea};
+std::string to_string(Environment env);  // "apartment", "basketball_court", ...
+// Throws fbd::Error (input) naming the unknown environment and the valid names.
+Environment parse_environment(const std::string& name);
+bool is_indoor(Environment env);
+
+// Illumination applied as a per-pixel, per-channel gain on everything drawn.
+struct Lighting {
+  double gain = 1.0;                      // global exposure/brightness factor
+  double colour_temperature_k = 5500;     // < 5500 warmer (redder), > 5500 cooler
+  double gradient_strength = 0.0;         // ± fraction across the image
+  double gradient_angle_rad = 0.0;        // direction of increasing brightness
+  double shadow_strength = 0.0;           // darkening at the shadow centre (0..1)
+  double shadow_u = 0.5, shadow_v = 0.8;  // shadow centre, fractions of width/height
+  double shadow_radius = 0.3;             // fraction of the width
+};
+
+// BGR multipliers for a colour temperature (a smooth approximation).
+cv::Vec3f colour_temperature_gain(double kelvin);
+
+enum class DistractorKind { kWalker, kCar, kBranch };
+std::string to_string(DistractorKind kind);
+
+// Something that moves in the background and is not a sound source.
+struct Distractor {
+  DistractorKind kind = DistractorKind::kWalker;
+  double depth_m = 10.0;
+  double x0_m = 0.0;       // position at t = 0 (walker, car); base (branch)
+  double speed_mps = 1.3;  // signed, along x; branch: sway frequency in Hz
+  double phase_rad = 0.0;
+  Bgr colour{60, 60, 60};
+};
+
+struct SceneParams {
+  Environment environment = Environment::kApartment;
+  double ground_y_m = 1.4;         // camera height above the floor
+  double backdrop_depth_m = 12.0;  // z of the back wall / facades
+  double ceiling_height_m = 2.6;   // indoor only
+  Lighting lighting;
+  std::vector<Distractor> distractors;
+  uint64_t texture_seed = 1;  // varies planks, facades, trees
+};
+
+// Environment-appropriate random parameters for a target at `target_depth_m`:
+// the backdrop lies behind the target and distractors behind it too (so the
+// target is never occluded). Distractors appear in about half of the clips when
+// allowed.
+SceneParams random_scene_params(Environment env, double target_depth_m, double ground_y_m, Rng& rng,
+                                bool allow_distractors = true);
+
+class Scene {
+ public:
+  // Renders the static background for this camera (once).
+  Scene(SceneParams params, const CameraModel& camera);
+
+  const SceneParams& params() const { return params_; }
+  // Lit static background, CV_8UC3.
+  const cv::Mat& background_bgr() const { return background_bgr_; }
+  // Per-pixel BGR illumination gain, CV_32FC3, used for the moving parts.
+  const cv::Mat& light_gain() const { return light_gain_; }
+  // Extra gain for pixels (e.g. telescope vignetting), applied to both maps.
+  void apply_gain(const cv::Mat& gain_32f);
+
+  bool has_distractors() const { return !params_.distractors.empty(); }
+  // Draws the distractors at time t onto `frame` (lit). Returns the touched region.
+  cv::Rect draw_distractors(cv::Mat& frame, double t_s) const;
+
+ private:
+  void render_static();
+  void draw_trees(cv::Mat& albedo) const;
+
+  SceneParams params_;
+  CameraModel camera_;
+  cv::Mat background_bgr_;
+  cv::Mat light_gain_;
+  cv::Vec3f mean_gain_{1, 1, 1};
+};
+
+}  // namespace fbd::sim
