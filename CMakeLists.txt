@@ -12,6 +12,10 @@ endif()
 option(FBD_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FBD_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
+# Link only the shared libraries a binary really uses: PCL and OpenCV bring
+# hundreds, and loading them dominates the start-up time of every test.
+add_link_options(-Wl,--as-needed)
+
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
