@@ -1,1 +1,21 @@
+# ---- video events (issue 5) ----------------------------------------------
+find_package(benchmark REQUIRED)
+add_executable(bench_video_events bench_video_events.cc)
+target_compile_options(bench_video_events PRIVATE -Wall -Wextra)
+target_link_libraries(bench_video_events PRIVATE fbd::vision benchmark::benchmark)
+add_executable(video_events_accuracy video_events_accuracy.cc)
+target_compile_options(video_events_accuracy PRIVATE -Wall -Wextra)
+target_link_libraries(video_events_accuracy PRIVATE fbd::vision fbd::sim)
+# ---- end video events -----------------------------------------------------
 
+# ---- simulator (issue 3) ----------------------------------------------------
+add_executable(bench_simulate bench_simulate.cc)
+target_compile_options(bench_simulate PRIVATE -Wall -Wextra)
+target_link_libraries(bench_simulate PRIVATE fbd::sim benchmark::benchmark)
+
+# Benchmarks are run by hand (numbers in docs come from scripts); CI only
+# checks that they start and finish.
+add_test(NAME bench_simulate_smoke COMMAND bench_simulate --benchmark_filter=tiny --benchmark_min_time=0.01)
+add_test(NAME bench_video_events_smoke COMMAND bench_video_events --benchmark_min_time=0.01)
+set_tests_properties(bench_simulate_smoke bench_video_events_smoke PROPERTIES TIMEOUT 300)
+# ---- end simulator ----------------------------------------------------------

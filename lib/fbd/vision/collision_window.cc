@@ -1,0 +1,208 @@
+#include "fbd/vision/collision_window.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "fbd/core/error.h"
+
+namespace fbd::vision {
+
+namespace {
+
+// Lagrange extrapolation to t of the curve through up to three samples.
+cv::Point2d extrapolate(const std::vector<double>& ts, const std::vector<cv::Point2d>& ps,
+                        double t) {
+  cv::Point2d out(0, 0);
+  const size_t n = ts.size();
+  for (size_t a = 0; a < n; ++a) {
+    double w = 1.0;
+    for (size_t b = 0; b < n; ++b)
+      if (b != a) w *= (t - ts[b]) / (ts[a] - ts[b]);
+    out += w * ps[a];
+  }
+  return out;
+}
+
+// Sum of squared residuals of a least-squares line through frames [a, b].
+double line_residual(const std::vector<cv::Point2d>& p, const std::vector<double>& t, int a,
+                     int b) {
+  const int m = b - a + 1;
+  double st = 0, stt = 0;
+  cv::Point2d sp(0, 0), stp(0, 0);
+  for (int i = a; i <= b; ++i) {
+    st += t[i], stt += t[i] * t[i], sp += p[i], stp += t[i] * p[i];
+  }
+  const double det = m * stt - st * st;
+  if (det <= 0) return 0.0;
+  const cv::Point2d slope = (m * stp - st * sp) / det;
+  const cv::Point2d icpt = (sp - slope * st) / m;
+  double r = 0;
+  for (int i = a; i <= b; ++i) {
+    const cv::Point2d d = p[i] - (icpt + slope * t[i]);
+    r += d.dot(d);
+  }
+  return r;
+}
+
+}  // namespace
+
+CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
+                                    const std::vector<double>& t_s,
+                                    const std::vector<bool>& valid,
+                                    const CoarseOptions& options) {
+  const int n = static_cast<int>(positions.size());
+  if (t_s.size() != positions.size() || valid.size() != positions.size())
+    throw_input_error("find_collision_windows", "positions, times and flags differ in length");
+  for (int i = 1; i < n; ++i)
+    if (!(t_s[i] > t_s[i - 1]))
+      throw_input_error("find_collision_windows", "frame times are not increasing");
+
+  CoarseResult result;
+  result.delta_a_px.assign(n, 0.0);
+  auto all_valid = [&](int a, int b) {
+    if (a < 0 || b >= n) return false;
+    for (int i = a; i <= b; ++i)
+      if (!valid[i]) return false;
+    return true;
+  };
+  // δa_i: how far frame i lands from the constant-acceleration motion of the
+  // three frames before it. Equals p_i − 3p_{i−1} + 3p_{i−2} − p_{i−3} at a
+  // constant rate, and stays exact for variable frame rates.
+  std::vector<double> defined;
+  for (int i = 3; i < n; ++i) {
+    if (!all_valid(i - 3, i)) continue;
+    const cv::Point2d pred = extrapolate({t_s[i - 3], t_s[i - 2], t_s[i - 1]},
+                                         {positions[i - 3], positions[i - 2], positions[i - 1]},
+                                         t_s[i]);
+    result.delta_a_px[i] = cv::norm(positions[i] - pred);
+    defined.push_back(result.delta_a_px[i]);
+  }
+  int valid_count = static_cast<int>(std::count(valid.begin(), valid.end(), true));
+  if (valid_count < options.min_frames_before + options.min_frames_after + 1) {
+    result.reason = "the object is seen in too few frames (" + std::to_string(valid_count) + ")";
+    return result;
+  }
+
+  double max_speed = 0.0;
+  for (int i = 1; i < n; ++i)
+    if (valid[i] && valid[i - 1])
+      max_speed = std::max(max_speed, cv::norm(positions[i] - positions[i - 1]));
+  if (max_speed < options.min_speed_px_per_frame) {
+    result.reason = "the object does not move";
+    return result;
+  }
+
+  // The split score: how much the velocity of a line through the three frames
+  // before a split differs from that of the frames after it, in px per frame.
+  // It is δa summed over the split and far less sensitive to box jitter.
+  auto slope = [&](int a, int b) {
+    const int m = b - a + 1;
+    double st = 0, stt = 0;
+    cv::Point2d sp(0, 0), stp(0, 0);
+    for (int j = a; j <= b; ++j) st += t_s[j], stt += t_s[j] * t_s[j], sp += positions[j],
+                                  stp += t_s[j] * positions[j];
+    return (m * stp - st * sp) / (m * stt - st * st);
+  };
+  const int side = 3;
+  std::vector<double> change(n, 0.0);
+  std::vector<double> changes;
+  for (int j = side; j + 1 < n; ++j) {
+    if (!all_valid(j - side, j + 1)) continue;
+    const int last = std::min(n - 1, j + side - 1);
+    int b = j + 1;
+    while (b < last && valid[b + 1]) ++b;
+    const double period = t_s[j] - t_s[j - 1];
+    change[j] = cv::norm(slope(j, b) - slope(j - side, j - 1)) * period;
+    changes.push_back(change[j]);
+  }
+  // Splits near a contact score high, so the noise level is a low quantile.
+  double noise = 0.0;
+  if (!changes.empty()) {
+    const size_t q = changes.size() / 4;
+    std::nth_element(changes.begin(), changes.begin() + q, changes.end());
+    noise = changes[q];
+  }
+  const double change_threshold = std::max(options.min_delta_a_px, options.noise_factor * noise);
+
+  std::string last_reason = "no change of motion found (largest change below " +
+                            std::to_string(change_threshold) + " px per frame)";
+  int i = side;
+  while (i < n) {
+    if (!all_valid(i - side, i)) {
+      ++i;
+      continue;
+    }
+    const cv::Point2d v_in = slope(i - side, i - 1);
+    const double step_in = cv::norm(v_in) * (t_s[i] - t_s[i - 1]);
+    if (i + 1 >= n || !valid[i + 1]) {
+      // One frame after: a contact here cannot be timed, but say so.
+      const cv::Point2d pred = positions[i - 1] + v_in * (t_s[i] - t_s[i - 1]);
+      if (cv::norm(positions[i] - pred) > change_threshold &&
+          step_in >= options.min_speed_px_per_frame)
+        last_reason = "too few frames after the contact between frames " + std::to_string(i - 1) +
+                      " and " + std::to_string(i) + " (the object leaves the view or the clip ends)";
+      ++i;
+      continue;
+    }
+    const double c = change[i];
+    const bool peak = c >= change_threshold && c >= change[i - 1] && (i + 1 >= n || c >= change[i + 1]);
+    if (!peak || step_in < options.min_speed_px_per_frame || c < options.min_change_ratio * step_in) {
+      ++i;  // smooth motion, a lift-off or the jitter of a slow object
+      continue;
+    }
+    // Of the neighbouring splits keep the one whose sides are straightest.
+    auto split_residual = [&](int j) {
+      if (!all_valid(j - side, j + 1)) return std::numeric_limits<double>::infinity();
+      int b = j + 1;
+      while (b < std::min(n - 1, j + side - 1) && valid[b + 1]) ++b;
+      return line_residual(positions, t_s, j - side, j - 1) + line_residual(positions, t_s, j, b);
+    };
+    int best = i;
+    for (int j : {i - 1, i + 1})
+      if (j >= side && j + 1 < n && split_residual(j) < split_residual(best)) best = j;
+    if (best == i && (i + 2 >= n || !valid[i + 2])) {
+      // Only two frames follow: if I_s still lies on the motion before, the
+      // contact may come after it, with a single frame left to time it.
+      const cv::Point2d pred = positions[i - 1] + v_in * (t_s[i] - t_s[i - 1]);
+      if (cv::norm(positions[i] - pred) < 0.5 * change[i]) {
+        last_reason = "too few frames after the contact near frame " + std::to_string(i) +
+                      " (the object leaves the view or the clip ends)";
+        i += 1;
+        continue;
+      }
+    }
+    i = best;
+    CollisionWindow w;
+    w.frame_before = i - 1;
+    w.frame_after = i;
+    w.delta_a_px = change[i];
+    w.speed_in_px_s = cv::norm(slope(i - side, i - 1));
+    // Rest frames: the object barely moves from one to the next.
+    const double rest_step = options.rest_ratio * w.speed_in_px_s;
+    int last_rest = i - 1;
+    for (int j = i; j + 1 < n && valid[j + 1]; ++j) {
+      if (cv::norm(positions[j + 1] - positions[j]) / (t_s[j + 1] - t_s[j]) >= rest_step) break;
+      last_rest = j + 1;
+    }
+    if (last_rest >= i) {
+      w.rests_after = true;
+    } else if (all_valid(i + 1, i + 3)) {
+      // A soft contact seen in I_s only: I_s lies off the motion that follows.
+      const cv::Point2d back = extrapolate({t_s[i + 1], t_s[i + 2], t_s[i + 3]},
+                                           {positions[i + 1], positions[i + 2], positions[i + 3]},
+                                           t_s[i]);
+      if (cv::norm(positions[i] - back) > std::max(change_threshold, 0.5 * change[i])) {
+        w.rests_after = true;
+        last_rest = i;
+      }
+    }
+    result.windows.push_back(w);
+    // The next contact needs clean frames after this one's end.
+    i = std::max(i, last_rest + 1) + side;
+  }
+  if (result.windows.empty()) result.reason = last_reason;
+  return result;
+}
+
+}  // namespace fbd::vision

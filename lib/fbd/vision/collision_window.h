@@ -1,0 +1,45 @@
+#pragma once
+// Coarse stage: from the object's tracked positions, find each collision as
+// the pair of frames (I_e, I_s) it happened between. The velocity v_t,
+// acceleration a_t = v_t − v_{t−1} and its change δa_t = a_t − a_{t−1} are
+// computed on the real timestamps; a contact shows as a large δa at the first
+// frame after it, while free fall (constant a) gives δa ≈ 0.
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+namespace fbd::vision {
+
+struct CollisionWindow {
+  int frame_before = -1;  // I_e: last frame before the contact
+  int frame_after = -1;   // I_s: first frame after it
+  double delta_a_px = 0;  // |δa| at I_s, as the miss (px) of a quadratic through the three frames before
+  double speed_in_px_s = 0;  // object speed entering the contact
+  // The object rests at I_s (it stopped on contact, or I_s lies within a soft
+  // contact): the event is where the motion before reaches I_s's position.
+  bool rests_after = false;
+};
+
+struct CoarseOptions {
+  double min_delta_a_px = 1.0;      // below this a change of motion is tracking noise
+  double noise_factor = 4.0;        // threshold also ≥ this × the median |δa| (noise)
+  double min_speed_px_per_frame = 0.3;  // slower objects are "not moving"
+  double min_change_ratio = 0.25;   // |δa| must be this share of the incoming step
+  double rest_ratio = 0.25;         // a step below this share of the incoming one is rest
+  int min_frames_before = 3;        // consistent frames needed before a contact
+  int min_frames_after = 2;         // frames needed after it
+};
+
+struct CoarseResult {
+  std::vector<CollisionWindow> windows;
+  std::string reason;  // why there is none, when windows is empty
+  std::vector<double> delta_a_px;  // per frame (0 where undefined), for plots and checks
+};
+
+// positions[i] at t_s[i]; valid[i] false where the object is not (fully) seen.
+CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
+                                    const std::vector<double>& t_s,
+                                    const std::vector<bool>& valid,
+                                    const CoarseOptions& options = {});
+
+}  // namespace fbd::vision

@@ -1,0 +1,68 @@
+#include "fbd/vision/object_track.h"
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/tracking.hpp>
+
+#include "fbd/core/error.h"
+
+namespace fbd::vision {
+
+cv::Mat object_mask(const ObjectFrame& f) {
+  if (!f.mask.empty()) return f.mask;
+  if (f.bbox.empty() || f.bgr.empty()) return {};
+  cv::Mat mask = cv::Mat::zeros(f.bgr.size(), CV_8UC1);
+  const cv::Point center(f.bbox.x + f.bbox.width / 2, f.bbox.y + f.bbox.height / 2);
+  cv::ellipse(mask, center, cv::Size(f.bbox.width / 2, f.bbox.height / 2), 0, 0, 360, 255,
+              cv::FILLED);
+  return mask;
+}
+
+cv::Rect object_bbox(const ObjectFrame& f) {
+  if (!f.mask.empty()) return cv::boundingRect(f.mask);
+  return f.bbox;
+}
+
+bool object_in_view(const ObjectFrame& f, int min_pixels) {
+  const cv::Size size = f.mask.empty() ? f.bgr.size() : f.mask.size();
+  const cv::Rect box = object_bbox(f);
+  if (box.empty() || size.empty()) return false;
+  if (box.x <= 0 || box.y <= 0 || box.br().x >= size.width || box.br().y >= size.height)
+    return false;
+  if (!f.mask.empty()) return cv::countNonZero(f.mask) >= min_pixels;
+  return box.area() >= min_pixels;
+}
+
+cv::Point2d object_centroid(const ObjectFrame& f) {
+  if (!f.mask.empty()) {
+    const cv::Moments m = cv::moments(f.mask, true);
+    if (m.m00 > 0) return {m.m10 / m.m00, m.m01 / m.m00};
+    return {0, 0};
+  }
+  return {f.bbox.x + 0.5 * f.bbox.width, f.bbox.y + 0.5 * f.bbox.height};
+}
+
+std::vector<cv::Rect> track_object(const std::vector<cv::Mat>& frames_bgr, size_t start,
+                                   cv::Rect initial_bbox) {
+  if (start >= frames_bgr.size()) throw_input_error("track_object", "start frame out of range");
+  const cv::Rect frame_rect(0, 0, frames_bgr[start].cols, frames_bgr[start].rows);
+  if (initial_bbox.empty() || (initial_bbox & frame_rect) != initial_bbox)
+    throw_input_error("track_object", "initial box is empty or outside the frame");
+  std::vector<cv::Rect> boxes(frames_bgr.size());
+  boxes[start] = initial_bbox;
+  // One pass each way from the start frame; a lost object stays lost.
+  for (int dir : {+1, -1}) {
+    auto tracker = cv::TrackerCSRT::create();
+    tracker->init(frames_bgr[start], initial_bbox);
+    for (int i = static_cast<int>(start) + dir; i >= 0 && i < static_cast<int>(frames_bgr.size());
+         i += dir) {
+      cv::Rect box;
+      if (!tracker->update(frames_bgr[i], box)) break;
+      box &= frame_rect;
+      if (box.empty()) break;
+      boxes[i] = box;
+    }
+  }
+  return boxes;
+}
+
+}  // namespace fbd::vision

@@ -1,0 +1,37 @@
+#pragma once
+// Where the sounding object is in each frame: a mask (from the dataset's masks
+// or a segmenter) or a bounding box (from a tracker), with its centroid.
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace fbd::vision {
+
+struct ObjectFrame {
+  cv::Mat bgr;      // CV_8UC3
+  double t_s = 0;   // real presentation time (row 0 starts exposing)
+  cv::Mat mask;     // CV_8UC1, non-zero on the object; may be empty when bbox is set
+  cv::Rect bbox;    // used when mask is empty; empty when the object is not seen
+};
+
+// The object's pixels in frame `f`: its mask, else a filled ellipse inscribed
+// in its bbox; empty when neither is set.
+cv::Mat object_mask(const ObjectFrame& f);
+
+// Bounding box of the mask (or the bbox when there is no mask).
+cv::Rect object_bbox(const ObjectFrame& f);
+
+// Whether the object is fully in view: some pixels, and not touching the frame
+// border (a cut-off object has a biased centroid).
+bool object_in_view(const ObjectFrame& f, int min_pixels = 12);
+
+// Centroid of the object's pixels, in pixels.
+cv::Point2d object_centroid(const ObjectFrame& f);
+
+// Follows the object boxed by `initial_bbox` in frames[start] through all
+// frames (forwards and backwards) with OpenCV's CSRT tracker. Frames where it
+// loses the object get an empty rect. Throws fbd::Error (input) for an empty
+// box or one outside the frame.
+std::vector<cv::Rect> track_object(const std::vector<cv::Mat>& frames_bgr, size_t start,
+                                   cv::Rect initial_bbox);
+
+}  // namespace fbd::vision

@@ -1,0 +1,73 @@
+#include "fbd/vision/video_events.h"
+
+#include <algorithm>
+
+#include "fbd/core/error.h"
+#include "fbd/core/log.h"
+
+namespace fbd::vision {
+
+namespace {
+
+void check_frames(const std::vector<ObjectFrame>& frames) {
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const ObjectFrame& f = frames[i];
+    if (f.bgr.empty() || f.bgr.type() != CV_8UC3)
+      throw_input_error("video events", "frame " + std::to_string(i) + " is not a BGR image");
+    if (f.bgr.size() != frames[0].bgr.size())
+      throw_input_error("video events", "frame " + std::to_string(i) + " differs in size");
+    if (!f.mask.empty() && (f.mask.size() != f.bgr.size() || f.mask.type() != CV_8UC1))
+      throw_input_error("video events",
+                        "mask of frame " + std::to_string(i) + " is not 8-bit of the frame size");
+    if (i > 0 && !(f.t_s > frames[i - 1].t_s))
+      throw_input_error("video events", "frame times are not increasing at frame " +
+                                            std::to_string(i));
+  }
+}
+
+}  // namespace
+
+VideoEventResult detect_video_events(const std::vector<ObjectFrame>& frames,
+                                     const VideoEventOptions& options) {
+  auto flow = make_optical_flow(options.flow);
+  return detect_video_events(frames, *flow, options);
+}
+
+VideoEventResult detect_video_events(const std::vector<ObjectFrame>& frames, OpticalFlow& flow,
+                                     const VideoEventOptions& options) {
+  check_frames(frames);
+  VideoEventResult result;
+  std::vector<cv::Point2d> positions(frames.size());
+  std::vector<bool> valid(frames.size());
+  std::vector<double> t_s(frames.size());
+  for (size_t i = 0; i < frames.size(); ++i) {
+    valid[i] = object_in_view(frames[i]);
+    if (valid[i]) positions[i] = object_centroid(frames[i]);
+    t_s[i] = frames[i].t_s;
+  }
+  if (frames.size() < 4) {
+    result.reason = "too few frames (" + std::to_string(frames.size()) + ")";
+    return result;
+  }
+  const CoarseResult coarse = find_collision_windows(positions, t_s, valid, options.coarse);
+  if (coarse.windows.empty()) {
+    result.reason = coarse.reason;
+    return result;
+  }
+  for (const CollisionWindow& w : coarse.windows) {
+    FineResult fine = intersect_motion(frames, w, flow, options.fine);
+    if (fine.found) {
+      result.events.push_back(fine.event);
+    } else {
+      const std::string note = "frames " + std::to_string(w.frame_before) + "-" +
+                               std::to_string(w.frame_after) + ": " + fine.reason;
+      log::debug("video events: ", note);
+      result.skipped.push_back(note);
+    }
+  }
+  if (result.events.empty())
+    result.reason = result.skipped.empty() ? "no event" : result.skipped.front();
+  return result;
+}
+
+}  // namespace fbd::vision

@@ -1,0 +1,36 @@
+#pragma once
+// The video event stage: frames with real timestamps and the object's mask or
+// box in each → one contact time per collision, or a 'no event' result with
+// its reason (never a made-up time). Independent of the dataset store.
+#include <string>
+#include <vector>
+
+#include "fbd/vision/collision_window.h"
+#include "fbd/vision/motion_intersection.h"
+#include "fbd/vision/object_track.h"
+#include "fbd/vision/optical_flow.h"
+
+namespace fbd::vision {
+
+struct VideoEventOptions {
+  FlowOptions flow;
+  CoarseOptions coarse;
+  FineOptions fine;
+};
+
+struct VideoEventResult {
+  std::vector<VideoEvent> events;  // sorted by time
+  std::string reason;              // set when events is empty
+  std::vector<std::string> skipped;  // "frames e–s: reason" for windows the fine stage dropped
+  bool found() const { return !events.empty(); }
+};
+
+// Throws fbd::Error (input) when frames are not in time order or differ in size.
+VideoEventResult detect_video_events(const std::vector<ObjectFrame>& frames,
+                                     const VideoEventOptions& options = {});
+
+// Same with a flow backend made once by the caller (reuse across clips).
+VideoEventResult detect_video_events(const std::vector<ObjectFrame>& frames, OpticalFlow& flow,
+                                     const VideoEventOptions& options);
+
+}  // namespace fbd::vision

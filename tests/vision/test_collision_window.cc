@@ -1,0 +1,126 @@
+// Coarse stage on tracked positions alone (no images).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fbd/vision/collision_window.h"
+
+namespace fbd::vision {
+namespace {
+
+struct Track {
+  std::vector<cv::Point2d> p;
+  std::vector<double> t;
+  std::vector<bool> valid;
+};
+
+// A ball dropped under gravity (px/s²) bouncing on y = floor with restitution e.
+Track bouncing(double fps, int frames, double floor_y, double e, std::vector<double>* contacts) {
+  const double g = 4000.0;
+  double y = 20, vy = 0, x = 30, t = 0;
+  const double dt_sim = 1e-6;
+  Track tr;
+  double next_frame = 0;
+  int k = 0;
+  while (k < frames) {
+    if (t >= next_frame) {
+      tr.p.push_back({x, y});
+      tr.t.push_back(next_frame);
+      tr.valid.push_back(true);
+      ++k;
+      next_frame = k / fps;
+    }
+    vy += g * dt_sim;
+    y += vy * dt_sim;
+    x += 80 * dt_sim;
+    if (y >= floor_y && vy > 0) {
+      contacts->push_back(t);
+      vy = -e * vy;
+      y = floor_y;
+    }
+    t += dt_sim;
+  }
+  return tr;
+}
+
+TEST(CollisionWindowTest, FindsEachBounceBetweenTheRightFrames) {
+  std::vector<double> contacts;
+  const Track tr = bouncing(240, 240, 150, 0.6, &contacts);
+  ASSERT_GE(contacts.size(), 3u);
+  const CoarseResult r = find_collision_windows(tr.p, tr.t, tr.valid);
+  ASSERT_GE(r.windows.size(), 2u) << r.reason;
+  for (size_t i = 0; i < 2; ++i) {
+    const CollisionWindow& w = r.windows[i];
+    EXPECT_LE(tr.t[w.frame_before], contacts[i]);
+    EXPECT_GT(tr.t[w.frame_after], contacts[i]);
+    EXPECT_EQ(w.frame_after, w.frame_before + 1);
+    EXPECT_FALSE(w.rests_after);
+  }
+}
+
+TEST(CollisionWindowTest, VariableFrameRateKeepsFreeFallQuiet) {
+  // Pure free fall with jittered frame times: δa stays at rounding level.
+  Track tr;
+  for (int k = 0; k < 40; ++k) {
+    const double t = k / 120.0 + 0.001 * std::sin(1.7 * k);
+    tr.t.push_back(t);
+    tr.p.push_back({10 + 50 * t, 5 + 0.5 * 3000 * t * t});
+    tr.valid.push_back(true);
+  }
+  const CoarseResult r = find_collision_windows(tr.p, tr.t, tr.valid);
+  EXPECT_TRUE(r.windows.empty());
+  for (double da : r.delta_a_px) EXPECT_LT(da, 1e-6);
+}
+
+TEST(CollisionWindowTest, StopOnContactIsMarkedAsRest) {
+  Track tr;
+  for (int k = 0; k < 20; ++k) {
+    const double t = k / 60.0;
+    const double tc = 10.4 / 60.0;
+    const double y = t < tc ? 100 - 300 * (tc - t) : 100;
+    tr.t.push_back(t);
+    tr.p.push_back({50, y});
+    tr.valid.push_back(true);
+  }
+  const CoarseResult r = find_collision_windows(tr.p, tr.t, tr.valid);
+  ASSERT_EQ(r.windows.size(), 1u) << r.reason;
+  EXPECT_EQ(r.windows[0].frame_before, 10);
+  EXPECT_TRUE(r.windows[0].rests_after);
+}
+
+TEST(CollisionWindowTest, StillObjectHasNoEventWithAReason) {
+  Track tr;
+  for (int k = 0; k < 20; ++k) {
+    tr.t.push_back(k / 30.0);
+    tr.p.push_back({50 + 0.05 * std::sin(k), 60});
+    tr.valid.push_back(true);
+  }
+  const CoarseResult r = find_collision_windows(tr.p, tr.t, tr.valid);
+  EXPECT_TRUE(r.windows.empty());
+  EXPECT_NE(r.reason.find("does not move"), std::string::npos) << r.reason;
+}
+
+TEST(CollisionWindowTest, ContactInTheLastFrameIsNotAnEvent) {
+  Track tr;
+  for (int k = 0; k < 12; ++k) {
+    const double t = k / 240.0;
+    const double tc = 10.5 / 240.0;  // only frame 11 follows the contact
+    const double y = t < tc ? 100 - 900 * (tc - t) : 100 - 600 * (t - tc);
+    tr.t.push_back(t);
+    tr.p.push_back({50, y});
+    tr.valid.push_back(true);
+  }
+  const CoarseResult r = find_collision_windows(tr.p, tr.t, tr.valid);
+  EXPECT_TRUE(r.windows.empty());
+  EXPECT_NE(r.reason.find("too few frames after"), std::string::npos) << r.reason;
+}
+
+TEST(CollisionWindowTest, RejectsTimesThatDoNotIncrease) {
+  std::vector<cv::Point2d> p(5);
+  std::vector<double> t = {0, 1, 1, 2, 3};
+  std::vector<bool> v(5, true);
+  EXPECT_THROW(find_collision_windows(p, t, v), std::exception);
+}
+
+}  // namespace
+}  // namespace fbd::vision

@@ -1,0 +1,189 @@
+// The whole stage on drawn clips with exact contact times. Bounds are the
+// errors measured on these clips (see docs/video-events.md) with headroom.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fbd/core/error.h"
+#include "fbd/vision/video_events.h"
+#include "synthetic_clip.h"
+
+namespace fbd::vision {
+namespace {
+
+using testing::make_synthetic_clip;
+using testing::SyntheticMotion;
+
+double error_ms(const VideoEventResult& r, double t_true_s) {
+  EXPECT_TRUE(r.found()) << r.reason;
+  if (!r.found()) return 1e9;
+  return 1e3 * (r.events.front().t_video_s - t_true_s);
+}
+
+TEST(VideoEventsTest, LinearBounceAt240FpsIsSubMillisecond) {
+  SyntheticMotion m;
+  m.t_contact_s = 0.0513;
+  const auto frames = make_synthetic_clip(m);
+  const VideoEventResult r = detect_video_events(frames);
+  ASSERT_EQ(r.events.size(), 1u) << r.reason;
+  const VideoEvent& ev = r.events[0];
+  EXPECT_LE(frames[ev.frame_before].t_s, m.t_contact_s);
+  EXPECT_GT(frames[ev.frame_after].t_s, m.t_contact_s);
+  EXPECT_LT(std::abs(error_ms(r, m.t_contact_s)), 0.15);
+  EXPECT_EQ(ev.flow_backend, FlowBackend::kDis);
+  EXPECT_EQ(ev.quality, EventQuality::kGood);
+  EXPECT_GT(ev.uncertainty_s, 0.0);
+  EXPECT_LT(ev.uncertainty_s, 0.5e-3);
+}
+
+TEST(VideoEventsTest, ContactTimeIsFoundAnywhereBetweenFrames) {
+  // Different sub-frame phases of the contact: a detector that snaps to
+  // frames or to mid-interval would miss most of them by > 1 ms.
+  for (double phase : {0.15, 0.5, 0.85}) {
+    SyntheticMotion m;
+    m.t_contact_s = (12 + phase) / m.fps;
+    const auto frames = make_synthetic_clip(m);
+    EXPECT_LT(std::abs(error_ms(detect_video_events(frames), m.t_contact_s)), 0.2)
+        << "phase " << phase;
+  }
+}
+
+TEST(VideoEventsTest, ParabolicPathsWithBothFitModels) {
+  SyntheticMotion m;
+  m.g_px_s2 = 12000.0;  // strong curvature over the 3 frames on each side
+  m.t_contact_s = 0.0521;
+  const auto frames = make_synthetic_clip(m);
+  VideoEventOptions linear, quadratic;
+  quadratic.fine.fit = FitModel::kQuadratic;
+  const double err_lin = error_ms(detect_video_events(frames, linear), m.t_contact_s);
+  const double err_quad = error_ms(detect_video_events(frames, quadratic), m.t_contact_s);
+  EXPECT_LT(std::abs(err_lin), 0.3);
+  EXPECT_LT(std::abs(err_quad), 0.3);
+}
+
+TEST(VideoEventsTest, NoisyRotatingDiscAt30Fps) {
+  SyntheticMotion m;
+  m.fps = 30;
+  m.frames = 12;
+  m.t_contact_s = 5.37 / 30;
+  m.v_in_px_s = {30, 240};
+  m.v_out_px_s = {30, -170};
+  m.contact_px = {90, 100};
+  m.spin_rad_s = 3.0;
+  m.noise_dn = 3.0;
+  const auto frames = make_synthetic_clip(m);
+  EXPECT_LT(std::abs(error_ms(detect_video_events(frames), m.t_contact_s)), 1.0);
+}
+
+TEST(VideoEventsTest, StopOnContact) {
+  SyntheticMotion m;
+  m.rests = true;
+  m.t_contact_s = 0.0498;
+  const auto frames = make_synthetic_clip(m);
+  const VideoEventResult r = detect_video_events(frames);
+  ASSERT_EQ(r.events.size(), 1u) << r.reason;
+  EXPECT_TRUE(r.events[0].rests_after);
+  EXPECT_LT(std::abs(error_ms(r, m.t_contact_s)), 0.2);
+}
+
+TEST(VideoEventsTest, RollingShutterCorrectionRemovesTheRowDelay) {
+  SyntheticMotion m;
+  m.readout_s = 0.004;
+  m.t_contact_s = 0.0506;
+  m.contact_px = {80, 110};  // low in the frame: ~3 ms of row delay
+  const auto frames = make_synthetic_clip(m);
+  VideoEventOptions plain, corrected;
+  corrected.fine.readout_s = m.readout_s;
+  const double err_plain = error_ms(detect_video_events(frames, plain), m.t_contact_s);
+  const double err_corr = error_ms(detect_video_events(frames, corrected), m.t_contact_s);
+  EXPECT_GT(std::abs(err_plain), 2.0);  // uncorrected: the row delay shows
+  EXPECT_LT(std::abs(err_corr), 0.2);
+}
+
+TEST(VideoEventsTest, VariableFrameRateUsesRealTimestamps) {
+  SyntheticMotion m;
+  m.fps = 120;
+  m.jitter_s = 0.002;  // ±24 % of a period
+  m.t_contact_s = 0.1017;
+  const auto frames = make_synthetic_clip(m);
+  EXPECT_LT(std::abs(error_ms(detect_video_events(frames), m.t_contact_s)), 0.4);
+}
+
+TEST(VideoEventsTest, TwoBouncesGiveTwoEvents) {
+  // Under gravity the disc comes back to the floor 2·v/g after the first
+  // bounce; the frames after the apex come from the second bounce's motion.
+  SyntheticMotion a;
+  a.frames = 60;
+  a.g_px_s2 = 10000;
+  a.t_contact_s = 0.0413;
+  const double flight_s = 2 * 650.0 / a.g_px_s2;
+  SyntheticMotion b = a;
+  b.t_contact_s = a.t_contact_s + flight_s;
+  b.contact_px = a.contact_px + cv::Point2d(a.v_out_px_s.x * flight_s, 0);
+  b.v_in_px_s = {a.v_out_px_s.x, 650};
+  b.v_out_px_s = {a.v_out_px_s.x, -450};
+  auto frames = make_synthetic_clip(a);
+  const auto second = make_synthetic_clip(b);
+  for (size_t k = 0; k < frames.size(); ++k)
+    if (frames[k].t_s > a.t_contact_s + 0.5 * flight_s) frames[k] = second[k];
+  const VideoEventResult r = detect_video_events(frames);
+  ASSERT_EQ(r.events.size(), 2u) << r.reason;
+  EXPECT_LT(std::abs(1e3 * (r.events[0].t_video_s - a.t_contact_s)), 0.3);
+  EXPECT_LT(std::abs(1e3 * (r.events[1].t_video_s - b.t_contact_s)), 0.3);
+}
+
+TEST(VideoEventsTest, StillObjectIsNoEvent) {
+  SyntheticMotion m;
+  m.moves = false;
+  const VideoEventResult r = detect_video_events(make_synthetic_clip(m));
+  EXPECT_FALSE(r.found());
+  EXPECT_NE(r.reason.find("does not move"), std::string::npos) << r.reason;
+}
+
+TEST(VideoEventsTest, OnlyOneFrameAfterContactIsNoEvent) {
+  SyntheticMotion m;
+  m.frames = 14;
+  m.t_contact_s = 12.4 / m.fps;  // frame 13 is the only one after
+  const VideoEventResult r = detect_video_events(make_synthetic_clip(m));
+  EXPECT_FALSE(r.found());
+  EXPECT_FALSE(r.reason.empty());
+}
+
+TEST(VideoEventsTest, EmptyMasksAreNoEvent) {
+  SyntheticMotion m;
+  auto frames = make_synthetic_clip(m);
+  for (auto& f : frames) f.mask = cv::Mat::zeros(f.bgr.size(), CV_8UC1);
+  const VideoEventResult r = detect_video_events(frames);
+  EXPECT_FALSE(r.found());
+  EXPECT_NE(r.reason.find("too few frames"), std::string::npos) << r.reason;
+}
+
+TEST(VideoEventsTest, ObjectLeavingTheFrameIsNoEvent) {
+  SyntheticMotion m;
+  m.contact_px = {80, 136};  // the disc is cut by the bottom edge at contact
+  m.t_contact_s = 0.0513;
+  const VideoEventResult r = detect_video_events(make_synthetic_clip(m));
+  EXPECT_FALSE(r.found());
+  EXPECT_FALSE(r.reason.empty());
+}
+
+TEST(VideoEventsTest, BoxesInsteadOfMasks) {
+  SyntheticMotion m;
+  m.t_contact_s = 0.0513;
+  auto frames = make_synthetic_clip(m);
+  for (auto& f : frames) {
+    f.bbox = cv::boundingRect(f.mask);
+    f.mask.release();
+  }
+  EXPECT_LT(std::abs(error_ms(detect_video_events(frames), m.t_contact_s)), 0.3);
+}
+
+TEST(VideoEventsTest, RejectsFramesOutOfOrder) {
+  SyntheticMotion m;
+  auto frames = make_synthetic_clip(m);
+  std::swap(frames[3], frames[4]);
+  EXPECT_THROW(detect_video_events(frames), Error);
+}
+
+}  // namespace
+}  // namespace fbd::vision
