@@ -48,4 +48,10 @@ void ConfigText::add(const std::string& key, const std::vector<double>& values) 
   add_raw(key, v + "]");
 }
 
+void ConfigText::add(const std::string& key, const std::vector<int>& values) {
+  std::string v = "[";
+  for (size_t i = 0; i < values.size(); ++i) v += (i ? ", " : "") + std::to_string(values[i]);
+  add_raw(key, v + "]");
+}
+
 }  // namespace fbd

@@ -20,6 +20,7 @@ class ConfigText {
   void add(const std::string& key, double value);
   void add(const std::string& key, const std::vector<std::string>& values);
   void add(const std::string& key, const std::vector<double>& values);
+  void add(const std::string& key, const std::vector<int>& values);
   const std::string& str() const { return text_; }
 
   static std::string flag_name(const std::string& field);  // distance_min_m → distance-min-m

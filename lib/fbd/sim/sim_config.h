@@ -64,7 +64,7 @@ struct SimulationConfig {
 
   // LiDAR anchor scan.
   bool lidar = true;
-  double lidar_duration_s = 0.5;
+  double lidar_duration_s = 2.0;
   double lidar_range_noise_m = 0.02;
   bool pcd = false;  // also write the merged scan as PCD
   std::vector<double> lidar_offset_m = {0.0, -0.10, 0.05};  // sensor in camera frame (x right, y down, z fwd)

@@ -22,7 +22,8 @@ class FieldOptions {
       CLI::Option* opt = app.add_option("--" + ConfigText::flag_name(name), parsed_.*member, help);
       using Field = std::decay_t<decltype(parsed_.*member)>;
       if constexpr (std::is_same_v<Field, std::vector<std::string>> ||
-                    std::is_same_v<Field, std::vector<double>>)
+                    std::is_same_v<Field, std::vector<double>> ||
+                    std::is_same_v<Field, std::vector<int>>)
         opt->delimiter(',');
       copies_.push_back([this, opt, member](Config& dst) {
         if (opt->count() > 0) dst.*member = parsed_.*member;
