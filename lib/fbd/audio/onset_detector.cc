@@ -1,0 +1,253 @@
+#include "fbd/audio/onset_detector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "fbd/audio/highpass.h"
+#include "fbd/core/error.h"
+#include "fbd/core/time_base.h"
+
+namespace fbd::audio {
+namespace {
+
+constexpr double kTinyPower = 1e-14;  // -140 dB: keeps digital silence finite
+
+double to_db(double power) {
+  return 10.0 * std::log10(power + kTinyPower);
+}
+
+int64_t to_samples(double ms, int rate_hz) {
+  return std::max<int64_t>(1, std::llround(ms * 1e-3 * rate_hz));
+}
+
+void require(bool ok, const char* field, const std::string& reason) {
+  if (!ok) throw_input_error("onset options", reason, field);
+}
+
+// Mean power of y over [lo, hi) from a prefix sum of squares.
+struct PowerIndex {
+  std::vector<double> prefix;  // prefix[i] = sum of y[0..i)^2
+  explicit PowerIndex(const std::vector<float>& y) : prefix(y.size() + 1, 0.0) {
+    for (size_t i = 0; i < y.size(); ++i)
+      prefix[i + 1] = prefix[i] + static_cast<double>(y[i]) * y[i];
+  }
+  int64_t size() const { return static_cast<int64_t>(prefix.size()) - 1; }
+  double mean(int64_t lo, int64_t hi) const {
+    lo = std::clamp<int64_t>(lo, 0, size());
+    hi = std::clamp<int64_t>(hi, 0, size());
+    return hi > lo ? (prefix[hi] - prefix[lo]) / static_cast<double>(hi - lo) : 0.0;
+  }
+};
+
+// Value at percentile p (0..100) of v, reordering v.
+double percentile_of(std::vector<double>& v, double p) {
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(p / 100.0 * (v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(i), v.end());
+  return v[i];
+}
+
+// The background of each frame over a trailing window of `span` frames: the
+// floor is the `floor_pct` percentile of the level, so sounds filling up to
+// 1 − floor_pct of the window leave it alone; the spread is the robust
+// standard deviation (1.4826 · MAD) of the level about its running 11-frame
+// median, i.e. its fast fluctuation, which slow trends such as a decaying
+// reverberation tail do not inflate. Evaluated every `stride` frames and
+// held. Near the start, where less than a window of history exists, the
+// window reaches forward.
+struct Background {
+  std::vector<double> floor_db;
+  std::vector<double> spread_db;
+};
+
+Background quiet_background(const std::vector<double>& level_db, int64_t span, double floor_pct) {
+  const int64_t n = static_cast<int64_t>(level_db.size());
+  const int64_t stride = std::max<int64_t>(1, span / 50);
+  constexpr int64_t kHalf = 5;
+  std::vector<double> fluctuation(level_db.size());
+  std::vector<double> scratch;
+  for (int64_t k = 0; k < n; ++k) {
+    scratch.assign(level_db.begin() + std::max<int64_t>(0, k - kHalf),
+                   level_db.begin() + std::min(n, k + kHalf + 1));
+    fluctuation[k] = std::fabs(level_db[k] - percentile_of(scratch, 50.0));
+  }
+  Background b{std::vector<double>(level_db.size()), std::vector<double>(level_db.size())};
+  for (int64_t s = 0; s < n; s += stride) {
+    const int64_t lo = std::max<int64_t>(0, s - span);
+    const int64_t hi = std::min<int64_t>(n - 1, std::max(s, lo + span));
+    scratch.assign(level_db.begin() + lo, level_db.begin() + hi + 1);
+    const double floor_db = percentile_of(scratch, floor_pct);
+    scratch.assign(fluctuation.begin() + lo, fluctuation.begin() + hi + 1);
+    const double spread_db = 1.4826 * percentile_of(scratch, 50.0);
+    const int64_t end = std::min(n, s + stride);
+    std::fill(b.floor_db.begin() + s, b.floor_db.begin() + end, floor_db);
+    std::fill(b.spread_db.begin() + s, b.spread_db.begin() + end, spread_db);
+  }
+  return b;
+}
+
+double logistic(double x) {
+  return 1.0 / (1.0 + std::exp(-x));
+}
+
+}  // namespace
+
+void validate(const OnsetOptions& o, int sample_rate_hz) {
+  if (sample_rate_hz <= 0)
+    throw_input_error("audio track",
+                      "sample rate must be positive, got " + std::to_string(sample_rate_hz),
+                      "sample_rate_hz");
+  require(o.highpass_hz >= 0.0 && o.highpass_hz < 0.5 * sample_rate_hz, "highpass_hz",
+          "must be 0 (off) or below the Nyquist frequency");
+  require(o.window_ms > 0.0, "window_ms", "must be positive");
+  require(o.hop_ms > 0.0 && o.hop_ms <= o.window_ms, "hop_ms", "must be in (0, window_ms]");
+  require(o.floor_window_s > 0.0, "floor_window_s", "must be positive");
+  require(o.floor_percentile > 0.0 && o.floor_percentile <= 50.0, "floor_percentile",
+          "must be in (0, 50]");
+  require(o.onset_gap_ms > 0.0, "onset_gap_ms", "must be positive");
+  require(o.rise_window_ms >= o.hop_ms, "rise_window_ms", "must be at least hop_ms");
+  require(o.threshold_db > 0.0, "threshold_db", "must be positive");
+  require(o.spread_factor >= 0.0, "spread_factor", "must not be negative");
+  require(o.min_separation_s >= 0.0, "min_separation_s", "must not be negative");
+  require(o.envelope_ms > 0.0, "envelope_ms", "must be positive");
+  require(o.onset_fraction >= 0.0 && o.onset_fraction < 1.0, "onset_fraction", "must be in [0, 1)");
+  require(o.onset_margin_db >= 0.0, "onset_margin_db", "must not be negative");
+  require(o.clip_level > 0.0, "clip_level", "must be positive");
+  require(o.sharp_rise_ms > 0.0, "sharp_rise_ms", "must be positive");
+  require(std::isfinite(o.min_peak_dbfs), "min_peak_dbfs", "must be finite");
+}
+
+std::vector<ImpactOnset> detect_impact_onsets(const io::AudioTrack& track,
+                                              const OnsetOptions& options) {
+  return detect_impact_onsets(track.samples, track.sample_rate_hz, track.t_start_s, options);
+}
+
+std::vector<ImpactOnset> detect_impact_onsets(const std::vector<float>& samples, int sample_rate_hz,
+                                              double t_start_s, const OnsetOptions& o) {
+  validate(o, sample_rate_hz);
+  const int fs = sample_rate_hz;
+  const int64_t window = to_samples(o.window_ms, fs);
+  const int64_t hop = to_samples(o.hop_ms, fs);
+  const int64_t n = static_cast<int64_t>(samples.size());
+  if (n < window) return {};
+
+  const std::vector<float> y =
+      o.highpass_hz > 0.0 ? highpass_butterworth(samples, fs, o.highpass_hz, o.highpass_order)
+                          : samples;
+  const PowerIndex power(y);
+
+  // Frame k covers samples [k·hop, k·hop + window).
+  const int64_t frames = 1 + (n - window) / hop;
+  std::vector<double> level_db(frames);
+  for (int64_t k = 0; k < frames; ++k) level_db[k] = to_db(power.mean(k * hop, k * hop + window));
+  const int64_t floor_span = std::max<int64_t>(1, std::llround(o.floor_window_s * 1e3 / o.hop_ms));
+  const Background background = quiet_background(level_db, floor_span, o.floor_percentile);
+  const std::vector<double>& floor_db = background.floor_db;
+  // A fluctuating background (wind, babble) needs a larger rise than steady hiss.
+  auto threshold_at = [&](int64_t k) {
+    return std::max(o.threshold_db, o.spread_factor * background.spread_db[k]);
+  };
+
+  // Novelty: the rise over the background, the larger of the floor and the
+  // median level of the last rise_window_ms (frames that do not overlap this
+  // one). A slow swell raises that median with it; a sudden impact does not.
+  const int64_t rise = std::max<int64_t>(1, std::llround(o.rise_window_ms / o.hop_ms));
+  const int64_t overlap = (window + hop - 1) / hop;  // frames sharing samples with this one
+  std::vector<double> novelty_db(frames);
+  std::vector<double> recent;
+  for (int64_t k = 0; k < frames; ++k) {
+    double reference_db = floor_db[k];
+    const int64_t lo = std::max<int64_t>(0, k - overlap - rise + 1), hi = k - overlap + 1;
+    if (hi > lo) {
+      recent.assign(level_db.begin() + lo, level_db.begin() + hi);
+      reference_db = std::max(reference_db, percentile_of(recent, 50.0));
+    }
+    novelty_db[k] = level_db[k] - reference_db;
+  }
+
+  const int64_t envelope = to_samples(o.envelope_ms, fs);
+  auto envelope_power = [&](int64_t i) {
+    const int64_t lo = i - envelope / 2;
+    return power.mean(lo, lo + envelope);
+  };
+  const int64_t clip_tail = to_samples(5.0, fs);
+  const int64_t gap = to_samples(o.onset_gap_ms, fs);
+
+  std::vector<ImpactOnset> candidates;
+  for (int64_t k = 0; k < frames;) {
+    if (novelty_db[k] < threshold_at(k)) {
+      ++k;
+      continue;
+    }
+    const int64_t run_begin = k;
+    const double run_threshold_db = threshold_at(k);
+    while (k < frames && novelty_db[k] >= run_threshold_db) ++k;
+    const int64_t run_end = k;  // exclusive
+    int64_t peak_frame = run_begin;
+    for (int64_t j = run_begin; j < run_end; ++j)
+      if (level_db[j] > level_db[peak_frame]) peak_frame = j;
+    if (level_db[peak_frame] < o.min_peak_dbfs) continue;
+    const double floor_here_db = floor_db[run_begin];
+
+    // Peak of the fine envelope within the run, then back to the threshold crossing.
+    const int64_t search_end = std::min(n, (run_end - 1) * hop + window);
+    int64_t peak_sample = run_begin * hop;
+    double peak_power = -1.0;
+    for (int64_t i = run_begin * hop; i < search_end; ++i) {
+      const double p = envelope_power(i);
+      if (p > peak_power) {
+        peak_power = p;
+        peak_sample = i;
+      }
+    }
+    const double peak_db = to_db(peak_power);
+    const double threshold_db =
+        floor_here_db + std::max(o.onset_margin_db, o.onset_fraction * (peak_db - floor_here_db));
+    const double threshold_power = std::pow(10.0, threshold_db / 10.0);
+    const int64_t earliest = std::max<int64_t>(0, (run_begin - rise) * hop);
+    // Walk back over the rise; dips shorter than onset_gap_ms (the envelope of
+    // a low tone between its half cycles) do not end it.
+    int64_t onset = peak_sample;
+    for (int64_t i = peak_sample - 1, below = 0; i >= earliest && below < gap; --i) {
+      if (envelope_power(i) >= threshold_power) {
+        onset = i;
+        below = 0;
+      } else {
+        ++below;
+      }
+    }
+
+    ImpactOnset c;
+    c.onset_sample = onset;
+    c.t_onset_s = sample_time_s(onset, fs, t_start_s);
+    c.t_peak_s = sample_time_s(peak_sample, fs, t_start_s);
+    c.strength_db = level_db[peak_frame] - floor_here_db;
+    c.floor_dbfs = floor_here_db;
+    const double rise_ms = 1e3 * static_cast<double>(peak_sample - onset) / fs;
+    c.confidence = logistic((c.strength_db - run_threshold_db - 6.0) / 3.0) /
+                   (1.0 + (rise_ms / o.sharp_rise_ms) * (rise_ms / o.sharp_rise_ms));
+    for (int64_t i = onset; i < std::min(n, peak_sample + clip_tail) && !c.clipped; ++i)
+      c.clipped = std::fabs(samples[i]) >= o.clip_level;
+    candidates.push_back(c);
+  }
+
+  // Within min_separation_s only the strongest candidate stays.
+  std::vector<size_t> order(candidates.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return candidates[a].strength_db > candidates[b].strength_db;
+  });
+  std::vector<ImpactOnset> kept;
+  for (size_t i : order) {
+    const ImpactOnset& c = candidates[i];
+    const bool near_stronger = std::any_of(kept.begin(), kept.end(), [&](const ImpactOnset& k) {
+      return std::fabs(k.t_onset_s - c.t_onset_s) < o.min_separation_s;
+    });
+    if (!near_stronger) kept.push_back(c);
+  }
+  std::sort(kept.begin(), kept.end(),
+            [](const ImpactOnset& a, const ImpactOnset& b) { return a.t_onset_s < b.t_onset_s; });
+  return kept;
+}
+
+}  // namespace fbd::audio

@@ -1,0 +1,162 @@
+// Onset detection on synthetic signals whose onsets are known by construction.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "fbd/audio/onset_detector.h"
+#include "fbd/core/error.h"
+#include "signals.h"
+
+namespace fbd::audio {
+namespace {
+
+using namespace fbd::audio::testing;
+
+constexpr double kNoiseRms = 1e-3;  // -60 dBFS background
+
+class ClickInNoise : public ::testing::TestWithParam<double> {};
+
+TEST_P(ClickInNoise, OneOnsetWithinAMillisecondAtKnownSnr) {
+  const double snr_db = GetParam();
+  std::vector<float> x = white_noise(kRateHz, kNoiseRms, 11);
+  const size_t at = 30017;  // not on the 1 ms hop grid
+  add_click(x, at, kNoiseRms * kNoiseRms * db_to_power(snr_db), 0.004, 12);
+  const io::AudioTrack track = make_track(x, 3.25);
+  const auto onsets = detect_impact_onsets(track);
+  ASSERT_EQ(onsets.size(), 1u) << "snr " << snr_db;
+  const double truth_s = track.time_of_sample_s(at);
+  const double error_ms = 1e3 * (onsets[0].t_onset_s - truth_s);
+  EXPECT_GE(error_ms, -0.3);
+  EXPECT_LE(error_ms, 1.0);
+  EXPECT_GE(onsets[0].t_peak_s, onsets[0].t_onset_s);
+  EXPECT_EQ(onsets[0].onset_sample, track.sample_at(onsets[0].t_onset_s));
+  // Strength is the click's level over the floor, within the spread of 2 ms windows.
+  EXPECT_NEAR(onsets[0].strength_db, snr_db, 3.0);
+  EXPECT_NEAR(onsets[0].floor_dbfs, -60.0, 1.5);
+  EXPECT_FALSE(onsets[0].clipped);
+}
+
+INSTANTIATE_TEST_SUITE_P(Snr, ClickInNoise, ::testing::Values(15.0, 20.0, 30.0, 50.0));
+
+TEST(OnsetDetector, ConfidenceGrowsWithSnr) {
+  double last = 0;
+  for (double snr_db : {14.0, 20.0, 30.0}) {
+    std::vector<float> x = white_noise(kRateHz / 2, kNoiseRms, 5);
+    add_click(x, 12000, kNoiseRms * kNoiseRms * db_to_power(snr_db), 0.004, 6);
+    const auto onsets = detect_impact_onsets(make_track(x));
+    ASSERT_EQ(onsets.size(), 1u);
+    EXPECT_GT(onsets[0].confidence, last) << snr_db;
+    last = onsets[0].confidence;
+  }
+  EXPECT_GT(last, 0.8);
+}
+
+TEST(OnsetDetector, SoftRaisedCosineOnsetOnAToneFoundWithinTwoMs) {
+  for (double peak : {0.01, 0.1}) {  // ~27 and ~47 dB over the noise
+    SCOPED_TRACE(peak);
+    std::vector<float> x = white_noise(kRateHz, kNoiseRms, 21);
+    const size_t at = 24011;
+    const double ramp_s = 0.005;
+    for (size_t i = at; i < x.size(); ++i) {
+      const double t = static_cast<double>(i - at) / kRateHz;
+      const double gain = t < ramp_s ? 0.5 * (1.0 - std::cos(M_PI * t / ramp_s)) : 1.0;
+      x[i] += static_cast<float>(peak * gain * std::exp(-t / 0.05) * std::sin(2 * M_PI * 1500 * t));
+    }
+    const auto onsets = detect_impact_onsets(make_track(x));
+    ASSERT_EQ(onsets.size(), 1u);
+    const double error_ms = 1e3 * (onsets[0].t_onset_s - static_cast<double>(at) / kRateHz);
+    EXPECT_GE(error_ms, -0.3);
+    EXPECT_LE(error_ms, 2.0);
+    // A 5 ms build-up is less impact-like than a click of the same level.
+    std::vector<float> y = white_noise(kRateHz, kNoiseRms, 21);
+    add_click(y, at, peak * peak / 2, 0.05, 22);
+    const auto clicks = detect_impact_onsets(make_track(y));
+    ASSERT_EQ(clicks.size(), 1u);
+    EXPECT_LT(onsets[0].confidence, clicks[0].confidence);
+  }
+}
+
+TEST(OnsetDetector, TwoImpactsThirtyMsApartAreBothFound) {
+  std::vector<float> x = white_noise(kRateHz, kNoiseRms, 31);
+  const size_t first = 20000, second = first + static_cast<size_t>(0.030 * kRateHz);
+  add_click(x, first, 1e-6 * db_to_power(30), 0.004, 32);
+  add_click(x, second, 1e-6 * db_to_power(25), 0.004, 33);
+  const auto onsets = detect_impact_onsets(make_track(x));
+  ASSERT_EQ(onsets.size(), 2u);
+  EXPECT_NEAR(onsets[0].t_onset_s, static_cast<double>(first) / kRateHz, 1e-3);
+  EXPECT_NEAR(onsets[1].t_onset_s, static_cast<double>(second) / kRateHz, 1e-3);
+  EXPECT_GT(onsets[0].strength_db, onsets[1].strength_db);
+  // Closer than min_separation_s, only the stronger stays.
+  OnsetOptions merge;
+  merge.min_separation_s = 0.040;
+  const auto merged = detect_impact_onsets(make_track(x), merge);
+  ASSERT_EQ(merged.size(), 1u);
+  EXPECT_NEAR(merged[0].t_onset_s, static_cast<double>(first) / kRateHz, 1e-3);
+}
+
+TEST(OnsetDetector, PureNoiseHasNoOnsets) {
+  // White noise, and gusty low-frequency "wind" (integrated noise with a slow swell).
+  EXPECT_TRUE(detect_impact_onsets(make_track(white_noise(3 * kRateHz, kNoiseRms, 41))).empty());
+  std::vector<float> wind = white_noise(3 * kRateHz, 1.0, 42);
+  const std::vector<float> hiss = white_noise(wind.size(), 1e-4, 43);
+  double state = 0;
+  for (size_t i = 0; i < wind.size(); ++i) {
+    state = 0.995 * state + 0.005 * wind[i];
+    const double gust = 1.0 + 0.8 * std::sin(2 * M_PI * 0.7 * i / kRateHz);
+    wind[i] = static_cast<float>(2.0 * gust * state) + hiss[i];
+  }
+  EXPECT_TRUE(detect_impact_onsets(make_track(wind)).empty());
+  // Digital silence, and a track shorter than one analysis window.
+  EXPECT_TRUE(detect_impact_onsets(make_track(std::vector<float>(kRateHz, 0.0f))).empty());
+  EXPECT_TRUE(detect_impact_onsets(make_track(std::vector<float>(10, 0.5f))).empty());
+}
+
+TEST(OnsetDetector, ClippedImpactIsStillLocatedAndFlagged) {
+  std::vector<float> x = white_noise(kRateHz, 0.01, 51);
+  const size_t at = 18003;
+  add_click(x, at, 4.0, 0.01, 52);  // RMS 2: far past full scale
+  for (float& v : x) v = std::clamp(v, -1.0f, 1.0f);
+  const auto onsets = detect_impact_onsets(make_track(x));
+  ASSERT_EQ(onsets.size(), 1u);
+  EXPECT_NEAR(onsets[0].t_onset_s, static_cast<double>(at) / kRateHz, 0.5e-3);
+  EXPECT_TRUE(onsets[0].clipped);
+  EXPECT_GT(onsets[0].strength_db, 30.0);
+}
+
+TEST(OnsetDetector, DcOffsetAndRumbleDoNotHideOrFakeAnOnset) {
+  std::vector<float> x = white_noise(kRateHz, kNoiseRms, 61);
+  for (size_t i = 0; i < x.size(); ++i)  // DC plus a loud 40 Hz hum
+    x[i] += static_cast<float>(0.2 + 0.1 * std::sin(2 * M_PI * 40.0 * i / kRateHz));
+  add_click(x, 36000, 1e-6 * db_to_power(20), 0.003, 62);
+  const auto onsets = detect_impact_onsets(make_track(x));
+  ASSERT_EQ(onsets.size(), 1u);
+  EXPECT_NEAR(onsets[0].t_onset_s, 36000.0 / kRateHz, 1e-3);
+}
+
+TEST(OnsetDetector, BadInputThrowsInputErrors) {
+  io::AudioTrack no_rate;
+  no_rate.samples.assign(1000, 0.0f);
+  try {
+    detect_impact_onsets(no_rate);
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    EXPECT_NE(std::string(e.what()).find("sample rate"), std::string::npos);
+  }
+  OnsetOptions bad;
+  bad.hop_ms = 5.0;  // longer than the window
+  try {
+    detect_impact_onsets(make_track(std::vector<float>(1000)), bad);
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    EXPECT_EQ(e.field(), "hop_ms");
+  }
+  bad = {};
+  bad.highpass_hz = 30000.0;
+  EXPECT_THROW(detect_impact_onsets(make_track(std::vector<float>(1000)), bad), Error);
+}
+
+}  // namespace
+}  // namespace fbd::audio
