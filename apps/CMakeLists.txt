@@ -1,2 +1,3 @@
 # One thin main per command; each is added by the issue that builds it.
 fbd_add_app(fbd-simulate SOURCES fbd_simulate.cc LINKS fbd::sim fbd::tool)
+fbd_add_app(fbd-build-dataset SOURCES fbd_build_dataset.cc LINKS fbd::dataset fbd::tool)

@@ -104,6 +104,18 @@ TEST(Simulate, ContactTimesComeFromThePhysicsNotTheFrames) {
   }
 }
 
+TEST(Simulate, FirstContactAndItsSoundFitInsideEveryClip) {
+  SimulationConfig c = simulation_profile("tiny");
+  c.distance_max_m = 65;
+  for (int i = 0; i < 60; ++i) {
+    const ClipPlan plan = plan_clip(c, i);
+    const Trajectory traj = build_trajectory(plan, c.seed);
+    const Contact& first = traj.contacts().front();
+    EXPECT_GT(first.t_s, 0.05) << plan.clip_id;
+    EXPECT_LT(first.t_s + first.position_m.norm() / 331.0 + 0.05, plan.duration_s) << plan.clip_id;
+  }
+}
+
 TEST(Simulate, AudioOnsetLandsAtContactPlusFlightTimePlusOffset) {
   log::set_level(log::Level::kWarn);
   TempDir dir;

@@ -147,7 +147,9 @@ ClipPlan plan_clip(const SimulationConfig& c, int index) {
     d.x_m = x_m;
     d.drop_height_m = std::clamp(uniform(rng, 0.3, 1.2), 0.1, std::max(0.15, 0.8 * room_above_m));
     const double fall_s = std::sqrt(2.0 * d.drop_height_m / d.gravity_mps2);
-    d.release_s = std::max(0.02, contact_s - fall_s);
+    // A long drop may have started before the recording: the object is then
+    // already falling in the first frame, as when a phone starts late.
+    d.release_s = contact_s - fall_s;
     d.horizontal_speed_mps = uniform(rng, -0.3, 0.3) * std::min(1.0, half_w);
     d.forward_speed_mps = uniform(rng, -0.1, 0.1);
     d.initial_roll_rad = uniform(rng, -kPi, kPi);

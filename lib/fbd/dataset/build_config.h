@@ -1,0 +1,76 @@
+#pragma once
+// Everything fbd-build-dataset can be told. Every field is a command-line flag
+// and a config key of the same name (dashes for underscores).
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace fbd::dataset {
+
+struct BuildConfig {
+  std::filesystem::path manifest;
+  std::filesystem::path rig;  // optional when no clip has a scan
+  std::filesystem::path out;
+  uint64_t seed = 1;
+  double train_share = 0.8;  // by recording; the manifest's split column wins
+  std::string shard = "";    // "i/N": build only clips with index % N == i
+
+  // Sequences.
+  double window_before_s = 0.15;  // around each detected collision
+  double window_after_s = 0.15;
+  double min_window_gap_s = 0.3;  // onsets closer than this share one sequence
+  int full_width = 256;           // full-frame downscale width (height keeps the aspect)
+  int crop_size = 128;            // square crop around the moving region
+  std::vector<int> fps_variants = {240, 120, 60, 30};
+  int audio_rate_hz = 48000;
+
+  // Pairs and depth samples.
+  int pairs_per_sequence = 20;  // valid pairs; as many invalid ones
+  double impact_clip_s = 2.0 / 30.0;  // A_impact: two 30 fps frame periods
+  double impact_lead_s = 0.010;       // of A_impact before the onset
+  double depth_clip_s = 0.25;         // audio per depth sample
+  double depth_lead_s = 0.02;         // of the depth clip before the video collision time
+  bool oracle_video_time = false;     // take video times from truth/<id>.json (simulated data)
+  std::string flow = "dis";           // optical flow backend for pairs and events
+
+  // LiDAR.
+  double hfov_deg = 67.0;          // phone camera FOV when the rig does not describe a clip
+  double max_distance_disagreement_m = 0.5;  // manifest vs LiDAR: warn above this
+
+  bool keep_going = false;  // exit 0 even when some clips failed
+};
+
+template <typename Visitor>
+void visit_build_fields(Visitor&& v) {
+  v("manifest", &BuildConfig::manifest, "Manifest CSV of the recordings (docs/formats.md)");
+  v("rig", &BuildConfig::rig, "rig.toml (intrinsics, LiDAR extrinsic); needed when clips have scans");
+  v("out", &BuildConfig::out, "Output folder (store.h5, report.md, report.csv, events.csv)");
+  v("seed", &BuildConfig::seed, "Seed for splits and pair sampling");
+  v("train_share", &BuildConfig::train_share, "Share of recordings in the training split");
+  v("shard", &BuildConfig::shard, "Build one shard i/N of the clips (join shards with 'merge')");
+  v("window_before_s", &BuildConfig::window_before_s, "Sequence start before each collision");
+  v("window_after_s", &BuildConfig::window_after_s, "Sequence end after each collision");
+  v("min_window_gap_s", &BuildConfig::min_window_gap_s, "Collisions closer than this share a sequence");
+  v("full_width", &BuildConfig::full_width, "Width of the full-frame downscale");
+  v("crop_size", &BuildConfig::crop_size, "Side of the square crop around the moving object");
+  v("fps_variants", &BuildConfig::fps_variants, "Frame rates derived by decimation");
+  v("audio_rate_hz", &BuildConfig::audio_rate_hz, "Audio sample rate in the store");
+  v("pairs_per_sequence", &BuildConfig::pairs_per_sequence, "Valid audio-visual pairs per sequence (as many invalid)");
+  v("impact_clip_s", &BuildConfig::impact_clip_s, "Length of the impact clip A_impact");
+  v("impact_lead_s", &BuildConfig::impact_lead_s, "Part of A_impact before the sound onset");
+  v("depth_clip_s", &BuildConfig::depth_clip_s, "Audio length of a depth sample");
+  v("depth_lead_s", &BuildConfig::depth_lead_s, "Part of the depth clip before the video collision time");
+  v("oracle_video_time", &BuildConfig::oracle_video_time, "Take video collision times from truth files (marked as oracle)");
+  v("flow", &BuildConfig::flow, "Optical flow backend");
+  v("hfov_deg", &BuildConfig::hfov_deg, "Camera field of view used when the rig does not describe a clip");
+  v("max_distance_disagreement_m", &BuildConfig::max_distance_disagreement_m, "Warn when manifest and LiDAR distances differ by more");
+  v("keep_going", &BuildConfig::keep_going, "Exit 0 even when some clips failed");
+}
+
+// Throws fbd::Error (input) naming the field for impossible values.
+void validate(const BuildConfig& config);
+// "i/N" → (i, N); "" → (0, 1).
+std::pair<int, int> parse_shard(const std::string& shard);
+
+}  // namespace fbd::dataset

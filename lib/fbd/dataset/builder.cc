@@ -1,0 +1,135 @@
+#include "fbd/dataset/builder.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <mutex>
+#include <optional>
+
+#include "fbd/core/config_text.h"
+#include "fbd/core/error.h"
+#include "fbd/core/log.h"
+#include "fbd/core/parallel.h"
+#include "fbd/core/progress.h"
+#include "fbd/dataset/clip_processor.h"
+#include "fbd/dataset/report.h"
+#include "fbd/dataset/splits.h"
+#include "fbd/dataset/store_writer.h"
+#include "fbd/io/manifest.h"
+#include "fbd/io/rig.h"
+#include "fbd/sim/material.h"
+
+namespace fbd::dataset {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string config_text(const BuildConfig& c) {
+  ConfigText t;
+  t.comment("fbd-build-dataset settings of this store");
+  visit_build_fields([&](const char* name, auto member, const char*) { t.add(name, c.*member); });
+  return t.str();
+}
+
+std::string reason_of(const std::exception_ptr& e) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const std::exception& x) {
+    return x.what();
+  }
+}
+
+}  // namespace
+
+BuildSummary build_dataset(const BuildConfig& c, bool merge_only) {
+  validate(c);
+  const io::Manifest manifest = io::read_manifest(c.manifest);
+  std::optional<io::Rig> rig;
+  if (!c.rig.empty()) rig = io::read_rig(c.rig);
+  const auto [shard_i, shard_n] = parse_shard(c.shard);
+  fs::create_directories(c.out / "parts");
+  const std::vector<std::string> splits = assign_splits(manifest.entries, c.train_share, c.seed);
+
+  BuildSummary summary;
+  std::vector<size_t> mine;
+  for (size_t i = 0; i < manifest.entries.size(); ++i)
+    if (static_cast<int>(i % static_cast<size_t>(shard_n)) == shard_i) mine.push_back(i);
+  summary.clips = static_cast<int>(mine.size());
+  auto part_of = [&](size_t i) { return c.out / "parts" / (manifest.entries[i].clip_id + ".h5"); };
+
+  std::vector<ClipReport> reports(manifest.entries.size());
+  std::vector<std::vector<EventRow>> events(manifest.entries.size());
+  std::vector<bool> ok(manifest.entries.size(), false);
+  std::mutex mutex;
+  if (!merge_only) {
+    const ClipProcessor processor(c, manifest, rig);
+    log::info("building ", mine.size(), " clips from ", c.manifest.string(), " into ", c.out.string(),
+              shard_n > 1 ? " (shard " + c.shard + ")" : "");
+    Progress progress("build", static_cast<int64_t>(mine.size()), "clips");
+    const auto errors = parallel_for(static_cast<int64_t>(mine.size()), [&](int64_t k) {
+      const size_t i = mine[static_cast<size_t>(k)];
+      const io::ManifestEntry& e = manifest.entries[i];
+      if (part_complete(part_of(i))) {
+        std::lock_guard<std::mutex> lock(mutex);
+        ++summary.skipped;
+      } else {
+        if (!e.material.empty()) sim::parse_material(e.material);  // unknown material: this clip fails
+        const ProcessedClip clip = processor.process(e, splits[i]);
+        write_clip_part(part_of(i), clip);
+        std::lock_guard<std::mutex> lock(mutex);
+        ++summary.built;
+      }
+      progress.advance();
+    });
+    progress.finish();
+    for (size_t k = 0; k < mine.size(); ++k) {
+      if (!errors[k]) continue;
+      const size_t i = mine[k];
+      const std::string why = reason_of(errors[k]);
+      log::error(manifest.entries[i].clip_id, ": ", why);
+      summary.failed.push_back(manifest.entries[i].clip_id + ": " + why);
+      reports[i].clip_id = manifest.entries[i].clip_id;
+      reports[i].status = "failed";
+      reports[i].reason = why;
+    }
+  }
+  if (shard_n > 1 && !merge_only) return summary;
+
+  // Assemble every complete part of the manifest, in manifest order.
+  std::vector<fs::path> parts;
+  BuildTotals totals;
+  for (size_t i = 0; i < manifest.entries.size(); ++i) {
+    if (part_complete(part_of(i))) {
+      const PartSummary ps = read_part_summary(part_of(i));
+      reports[i] = ps.report;
+      events[i] = ps.events;
+      parts.push_back(part_of(i));
+      ok[i] = true;
+    } else if (reports[i].clip_id.empty()) {
+      reports[i].clip_id = manifest.entries[i].clip_id;
+      reports[i].status = "failed";
+      reports[i].reason = merge_only ? "no complete part file (build its shard first)" : "not built";
+      if (merge_only) summary.failed.push_back(reports[i].clip_id + ": " + reports[i].reason);
+    }
+  }
+  const AssemblySummary a = assemble_store(parts, c.out / "store.h5", c, config_text(c));
+  summary.assembled = true;
+  std::vector<EventRow> all_events;
+  for (const auto& ev : events) all_events.insert(all_events.end(), ev.begin(), ev.end());
+  totals.clips = static_cast<int>(manifest.entries.size());
+  totals.failed = static_cast<int>(std::count(ok.begin(), ok.end(), false));
+  totals.sequences = a.sequences;
+  totals.pairs_train = a.pairs_train;
+  totals.pairs_test = a.pairs_test;
+  totals.depth_train = a.depth_train;
+  totals.depth_test = a.depth_test;
+  totals.default_intrinsics = !rig.has_value();
+  totals.hfov_deg = c.hfov_deg;
+  totals.video_time_source = c.oracle_video_time ? "oracle" : "detected";
+  write_report(c.out, reports, all_events, totals);
+  log::info("store: ", (c.out / "store.h5").string(), " (", a.sequences, " sequences, ",
+            a.pairs_train + a.pairs_test, " pairs, ", a.depth_train + a.depth_test, " depth samples); report: ",
+            (c.out / "report.md").string());
+  return summary;
+}
+
+}  // namespace fbd::dataset

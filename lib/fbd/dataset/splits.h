@@ -1,0 +1,17 @@
+#pragma once
+// Train/test split by recording: every sequence of a clip lands on the same
+// side, and the manifest's split column wins where it is given.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "fbd/io/manifest.h"
+
+namespace fbd::dataset {
+
+// One "train"/"test" per manifest entry. Entries without a split are assigned
+// by a hash of (seed, clip_id), so adding clips never moves existing ones.
+std::vector<std::string> assign_splits(const std::vector<io::ManifestEntry>& entries,
+                                       double train_share, uint64_t seed);
+
+}  // namespace fbd::dataset

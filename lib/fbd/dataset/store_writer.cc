@@ -1,0 +1,370 @@
+#include "fbd/dataset/store_writer.h"
+
+#include <algorithm>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include <opencv2/imgproc.hpp>
+
+#include "fbd/core/atomic_file.h"
+#include "fbd/core/error.h"
+#include "fbd/core/progress.h"
+#include "fbd/dataset/report.h"
+#include "fbd/io/csv.h"
+#include "fbd/io/h5_store.h"
+#include "fbd/io/versions.h"
+
+namespace fbd::dataset {
+namespace fs = std::filesystem;
+using io::Dims;
+using io::H5Store;
+
+namespace {
+
+template <typename T>
+void append_mats(std::vector<T>& flat, const cv::Mat& m) {
+  const cv::Mat c = m.isContinuous() ? m : m.clone();
+  const T* p = reinterpret_cast<const T*>(c.data);
+  flat.insert(flat.end(), p, p + c.total() * c.channels());
+}
+
+template <typename T>
+std::vector<T> stack(const std::vector<cv::Mat>& mats) {
+  std::vector<T> flat;
+  for (const auto& m : mats) append_mats(flat, m);
+  return flat;
+}
+
+Dims image_dims(const std::vector<cv::Mat>& mats) {
+  const cv::Mat& m = mats.front();
+  Dims d{mats.size(), static_cast<uint64_t>(m.rows), static_cast<uint64_t>(m.cols)};
+  if (m.channels() > 1) d.push_back(static_cast<uint64_t>(m.channels()));
+  return d;
+}
+
+std::string csv_line(const std::vector<std::string>& header, const std::vector<std::string>& cells) {
+  io::CsvWriter w(header);
+  w.add_row(cells);
+  return w.str();
+}
+
+void write_sequence(H5Store& s, const std::string& g, const Sequence& q, const std::vector<float>& a_impact) {
+  std::vector<cv::Mat> rgb_full, rgb_crop;
+  for (const auto& m : q.full) {
+    cv::Mat r;
+    cv::cvtColor(m, r, cv::COLOR_BGR2RGB);
+    rgb_full.push_back(r);
+  }
+  for (const auto& m : q.crop) {
+    cv::Mat r;
+    cv::cvtColor(m, r, cv::COLOR_BGR2RGB);
+    rgb_crop.push_back(r);
+  }
+  s.write(g + "/t_video_s", q.t_video_s, {q.t_video_s.size()});
+  s.write(g + "/frames_full", stack<uint8_t>(rgb_full), image_dims(rgb_full));
+  s.write(g + "/frames_crop", stack<uint8_t>(rgb_crop), image_dims(rgb_crop));
+  s.write(g + "/mask_crop", stack<uint8_t>(q.crop_mask), image_dims(q.crop_mask));
+  s.write(g + "/collision_label", q.collision_label, {q.collision_label.size()});
+  s.write(g + "/audio", q.audio, {q.audio.size()});
+  s.write(g + "/a_impact", a_impact, {a_impact.size()});
+  s.write(g + "/onsets_s", q.onsets_s, {q.onsets_s.size()});
+  if (!q.depth_map.empty())
+    s.write(g + "/depth_map", stack<float>({q.depth_map}),
+            {static_cast<uint64_t>(q.depth_map.rows), static_cast<uint64_t>(q.depth_map.cols)});
+  std::vector<int32_t> vt_fps;
+  std::vector<double> vt;
+  for (const auto& [fps, idx] : q.fps_frames) {
+    s.write(g + "/fps/" + std::to_string(fps), std::vector<int32_t>(idx.begin(), idx.end()), {idx.size()});
+    auto it = q.video_time_s.find(fps);
+    if (it != q.video_time_s.end()) vt_fps.push_back(fps), vt.push_back(it->second);
+  }
+  s.write(g + "/video_time_fps", vt_fps, {vt_fps.size()});
+  s.write(g + "/video_time_s", vt, {vt.size()});
+  const auto& e = q.entry;
+  s.set_attr(g, "clip_id", q.clip_id);
+  s.set_attr(g, "window_index", static_cast<int64_t>(q.window_index));
+  s.set_attr(g, "split", q.split);
+  s.set_attr(g, "object", e.object);
+  s.set_attr(g, "material", e.material);
+  s.set_attr(g, "motion", e.motion);
+  s.set_attr(g, "environment", e.environment);
+  s.set_attr(g, "distance_m", q.distance_m);
+  s.set_attr(g, "distance_source", q.distance_source);
+  s.set_attr(g, "anchor_range_m", q.anchor_range_m);
+  s.set_attr(g, "anchor_spread_m", q.anchor_spread_m);
+  s.set_attr(g, "device_fps", q.device_fps);
+  s.set_attr(g, "source_width", static_cast<int64_t>(q.source_width));
+  s.set_attr(g, "source_height", static_cast<int64_t>(q.source_height));
+  s.set_attr(g, "rotation_deg", static_cast<int64_t>(q.rotation_deg));
+  s.set_attr(g, "time_mapping", q.time_mapping);
+  s.set_attr(g, "source_video", e.video.generic_string());
+  s.set_attr(g, "crop_box", std::to_string(q.crop_box.x) + "," + std::to_string(q.crop_box.y) + "," +
+                                std::to_string(q.crop_box.width) + "," + std::to_string(q.crop_box.height));
+  s.set_attr(g, "audio_rate_hz", static_cast<int64_t>(q.audio_rate_hz));
+  s.set_attr(g, "audio_t0_s", q.audio_t0_s);
+  s.set_enum_attr(g, "video_time_source", q.video_time_source, {"detected", "oracle"});
+  s.set_attr(g, "mask_iou", q.mask_iou);
+}
+
+}  // namespace
+
+void write_clip_part(const fs::path& path, const ProcessedClip& clip) {
+  H5Store s = H5Store::create(path);
+  for (size_t i = 0; i < clip.sequences.size(); ++i) {
+    const Sequence& q = clip.sequences[i];
+    const std::string g = "/seq/" + q.id;
+    write_sequence(s, g, q, clip.a_impact[i]);
+    const auto& pairs = clip.pairs[i];
+    if (pairs.empty()) continue;
+    std::vector<cv::Mat> rgb, flow, mask;
+    std::vector<float> audio;
+    std::vector<uint8_t> label;
+    std::vector<int32_t> kind, frame;
+    const size_t audio_len = clip.a_impact[i].size();
+    for (const Pair& p : pairs) {
+      rgb.push_back(p.rgb);
+      flow.push_back(p.flow);
+      mask.push_back(p.mask);
+      std::vector<float> a = p.audio;
+      a.resize(audio_len, 0.0f);
+      audio.insert(audio.end(), a.begin(), a.end());
+      label.push_back(p.label);
+      kind.push_back(static_cast<int32_t>(p.kind));
+      frame.push_back(p.frame);
+    }
+    const std::string pg = "/pairs/" + q.id;
+    s.write(pg + "/rgb", stack<uint8_t>(rgb), image_dims(rgb));
+    s.write(pg + "/flow", stack<float>(flow), image_dims(flow));
+    s.write(pg + "/mask", stack<uint8_t>(mask), image_dims(mask));
+    s.write(pg + "/audio", audio, {pairs.size(), audio_len});
+    s.write(pg + "/label", label, {label.size()});
+    s.write(pg + "/kind", kind, {kind.size()});
+    s.write(pg + "/frame", frame, {frame.size()});
+  }
+  s.set_attr("/", "clip_id", clip.report.clip_id);
+  s.set_attr("/", "report", csv_line(report_columns(), report_cells(clip.report)));
+  io::CsvWriter ev(event_columns());
+  for (const auto& q : clip.sequences)
+    for (const auto& e : q.events) ev.add_row(event_cells(e));
+  s.set_attr("/", "events", ev.str());
+  s.set_attr("/", "complete", int64_t{1});
+  s.commit();
+}
+
+bool part_complete(const fs::path& path) {
+  if (!fs::exists(path)) return false;
+  try {
+    H5Store s = H5Store::open_read(path);
+    return s.has_attr("/", "complete") && s.attr_int("/", "complete") == 1;
+  } catch (const Error&) {
+    return false;
+  }
+}
+
+PartSummary read_part_summary(const fs::path& path) {
+  H5Store s = H5Store::open_read(path);
+  PartSummary out;
+  const io::CsvTable rep = io::CsvTable::parse(s.attr_string("/", "report"), path.string());
+  std::vector<std::string> cells;
+  for (const auto& h : rep.header()) cells.push_back(rep.cell(0, h));
+  out.report = report_from_cells(rep.header(), cells);
+  const io::CsvTable ev = io::CsvTable::parse(s.attr_string("/", "events"), path.string());
+  for (size_t r = 0; r < ev.rows(); ++r) {
+    std::vector<std::string> c;
+    for (const auto& h : ev.header()) c.push_back(ev.cell(r, h));
+    out.events.push_back(event_from_cells(c));
+  }
+  return out;
+}
+
+namespace {
+
+struct SequenceRef {
+  fs::path part;
+  std::string id, split, object;
+  std::vector<float> a_impact;
+};
+
+void copy_dataset_u8(H5Store& from, H5Store& to, const std::string& src, const std::string& dst) {
+  Dims d;
+  auto v = from.read<uint8_t>(src, &d);
+  to.write(dst, v, d);
+}
+template <typename T>
+void copy_dataset(H5Store& from, H5Store& to, const std::string& src, const std::string& dst) {
+  Dims d;
+  auto v = from.read<T>(src, &d);
+  to.write(dst, v, d);
+}
+
+}  // namespace
+
+AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::path& store_path,
+                               const BuildConfig& c, const std::string& provenance_config) {
+  // Pass 1: every sequence's split, object and impact clip (small) for the
+  // cross-sequence pairs.
+  std::vector<SequenceRef> refs;
+  for (const auto& part : parts) {
+    H5Store p = H5Store::open_read(part);
+    if (!p.exists("/seq")) continue;
+    for (const auto& id : p.children("/seq")) {
+      SequenceRef r;
+      r.part = part;
+      r.id = id;
+      r.split = p.attr_string("/seq/" + id, "split");
+      r.object = p.attr_string("/seq/" + id, "object");
+      r.a_impact = p.read<float>("/seq/" + id + "/a_impact");
+      refs.push_back(std::move(r));
+    }
+  }
+  AssemblySummary sum;
+  H5Store store = H5Store::create(store_path);
+  store.set_attr("/", "format", std::string("fbd-store"));
+  store.set_attr("/", "schema_version", int64_t{kStoreSchemaVersion});
+  store.set_attr("/", "tool", io::version_line());
+  store.set_attr("/", "config", provenance_config);
+  store.create_group("/sequences");
+  std::vector<std::string> ids;
+  for (const auto& r : refs) ids.push_back(r.id);
+  store.write_strings("/index/sequences", ids);
+
+  Progress progress("assemble", static_cast<int64_t>(refs.size()), "sequences");
+  for (size_t i = 0; i < refs.size(); ++i) {
+    const SequenceRef& r = refs[i];
+    H5Store p = H5Store::open_read(r.part);
+    const std::string src = "/seq/" + r.id, dst = "/sequences/" + r.id;
+    // Sequence datasets and attributes.
+    for (const auto& name : p.children(src)) {
+      const std::string from = src + "/" + name;
+      if (name == "fps") {
+        for (const auto& f : p.children(from)) copy_dataset<int32_t>(p, store, from + "/" + f, dst + "/fps/" + f);
+      } else if (name == "frames_full" || name == "frames_crop" || name == "mask_crop" || name == "collision_label") {
+        copy_dataset_u8(p, store, from, dst + "/" + name);
+      } else if (name == "t_video_s" || name == "onsets_s" || name == "video_time_s") {
+        copy_dataset<double>(p, store, from, dst + "/" + name);
+      } else if (name == "video_time_fps") {
+        copy_dataset<int32_t>(p, store, from, dst + "/" + name);
+      } else {
+        copy_dataset<float>(p, store, from, dst + "/" + name);
+      }
+    }
+    for (const char* a : {"clip_id", "split", "object", "material", "motion", "environment", "distance_source",
+                          "time_mapping", "source_video", "crop_box"})
+      store.set_attr(dst, a, p.attr_string(src, a));
+    for (const char* a : {"distance_m", "anchor_range_m", "anchor_spread_m", "device_fps", "audio_t0_s", "mask_iou"})
+      store.set_attr(dst, a, p.attr_double(src, a));
+    for (const char* a : {"window_index", "source_width", "source_height", "rotation_deg", "audio_rate_hz"})
+      store.set_attr(dst, a, p.attr_int(src, a));
+    const std::string vts = p.attr_enum(src, "video_time_source");
+    store.set_enum_attr(dst, "video_time_source", vts, {"detected", "oracle"});
+    ++sum.sequences;
+
+    // Pairs: the other-object impact clip comes from a sequence of the same
+    // split showing a different object, drawn by seed.
+    const std::string pg = "/pairs/" + r.id;
+    if (p.exists(pg)) {
+      const std::string out = "/pairs/" + r.split;
+      Dims d;
+      auto audio = p.read<float>(pg + "/audio", &d);
+      const auto kind = p.read<int32_t>(pg + "/kind");
+      std::vector<size_t> partners;
+      for (size_t j = 0; j < refs.size(); ++j)
+        if (j != i && refs[j].split == r.split && refs[j].object != r.object) partners.push_back(j);
+      std::mt19937_64 rng(c.seed * 1000003ull + i);
+      std::vector<int32_t> audio_seq(kind.size(), static_cast<int32_t>(i));
+      std::vector<uint8_t> keep(kind.size(), 1);
+      for (size_t k = 0; k < kind.size(); ++k) {
+        if (kind[k] != static_cast<int32_t>(PairKind::kOtherImpact)) continue;
+        if (partners.empty()) {
+          keep[k] = 0;  // nobody else to borrow from: drop rather than mislabel
+          continue;
+        }
+        const size_t j = partners[std::uniform_int_distribution<size_t>(0, partners.size() - 1)(rng)];
+        std::vector<float> a = refs[j].a_impact;
+        a.resize(d[1], 0.0f);
+        std::copy(a.begin(), a.end(), audio.begin() + static_cast<long>(k * d[1]));
+        audio_seq[k] = static_cast<int32_t>(j);
+      }
+      auto select = [&](auto values, uint64_t row) {
+        decltype(values) outv;
+        for (size_t k = 0; k < keep.size(); ++k)
+          if (keep[k]) outv.insert(outv.end(), values.begin() + static_cast<long>(k * row), values.begin() + static_cast<long>((k + 1) * row));
+        return outv;
+      };
+      const uint64_t kept = static_cast<uint64_t>(std::count(keep.begin(), keep.end(), 1));
+      if (kept > 0) {
+        auto rows = [&](const std::string& name, auto tag) {
+          using T = decltype(tag);
+          Dims dd;
+          auto v = p.read<T>(pg + "/" + name, &dd);
+          uint64_t row = 1;
+          for (size_t q = 1; q < dd.size(); ++q) row *= dd[q];
+          dd[0] = kept;
+          store.append(out + "/" + name, select(v, row), dd);
+        };
+        rows("rgb", uint8_t{});
+        rows("flow", float{});
+        rows("mask", uint8_t{});
+        rows("label", uint8_t{});
+        rows("kind", int32_t{});
+        rows("frame", int32_t{});
+        store.append(out + "/audio", select(audio, d[1]), {kept, d[1]});
+        store.append(out + "/sequence", select(std::vector<int32_t>(kind.size(), static_cast<int32_t>(i)), 1), {kept});
+        store.append(out + "/audio_sequence", select(audio_seq, 1), {kept});
+        (r.split == "train" ? sum.pairs_train : sum.pairs_test) += static_cast<int>(kept);
+      }
+    }
+
+    // Depth samples: per frame rate with a video collision time, the audio
+    // from depth_lead before that time, and the time's sample index in it.
+    const auto vt_fps = p.read<int32_t>(src + "/video_time_fps");
+    const auto vt = p.read<double>(src + "/video_time_s");
+    if (!vt.empty()) {
+      const auto seq_audio = p.read<float>(src + "/audio");
+      const double t0 = p.attr_double(src, "audio_t0_s");
+      const int rate = static_cast<int>(p.attr_int(src, "audio_rate_hz"));
+      const uint64_t len = static_cast<uint64_t>(std::llround(c.depth_clip_s * rate));
+      const int32_t lead = static_cast<int32_t>(std::llround(c.depth_lead_s * rate));
+      std::vector<float> clips;
+      std::vector<int32_t> fps, seq, sample;
+      std::vector<float> dist;
+      std::vector<uint8_t> oracle;
+      for (size_t k = 0; k < vt.size(); ++k) {
+        const int64_t start = std::llround((vt[k] - t0) * rate) - lead;
+        for (uint64_t n = 0; n < len; ++n) {
+          const int64_t j = start + static_cast<int64_t>(n);
+          clips.push_back(j >= 0 && j < static_cast<int64_t>(seq_audio.size()) ? seq_audio[static_cast<size_t>(j)] : 0.0f);
+        }
+        fps.push_back(vt_fps[k]);
+        seq.push_back(static_cast<int32_t>(i));
+        sample.push_back(lead);
+        dist.push_back(static_cast<float>(p.attr_double(src, "distance_m")));
+        oracle.push_back(vts == "oracle" ? 1 : 0);
+      }
+      const std::string dg = "/depth/" + r.split;
+      store.append(dg + "/audio", clips, {vt.size(), len});
+      store.append(dg + "/video_sample", sample, {vt.size()});
+      store.append(dg + "/fps", fps, {vt.size()});
+      store.append(dg + "/sequence", seq, {vt.size()});
+      store.append(dg + "/distance_m", dist, {vt.size()});
+      store.append(dg + "/oracle_video_time", oracle, {vt.size()});
+      (r.split == "train" ? sum.depth_train : sum.depth_test) += static_cast<int>(vt.size());
+    }
+    progress.advance();
+  }
+  progress.finish();
+  for (const char* split : {"train", "test"}) {
+    if (store.exists(std::string("/pairs/") + split))
+      store.set_attr(std::string("/pairs/") + split, "audio_rate_hz", static_cast<int64_t>(c.audio_rate_hz));
+    if (store.exists(std::string("/depth/") + split)) {
+      store.set_attr(std::string("/depth/") + split, "audio_rate_hz", static_cast<int64_t>(c.audio_rate_hz));
+      store.set_attr(std::string("/depth/") + split, "video_sample_meaning",
+                     std::string("index in audio of the video collision time"));
+    }
+  }
+  store.commit();
+  return sum;
+}
+
+}  // namespace fbd::dataset
