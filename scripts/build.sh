@@ -6,6 +6,8 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${FBD_BUILD_DIR:-$root/build}"
 jobs="${FBD_JOBS:-$(nproc)}"
 mkdir -p "$build"
+# ccache keys on paths relative to the checkout, so clean clones (CI) hit the cache.
+export CCACHE_BASEDIR="$root"
 log="$build/configure.log"
 if ! cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release "$@" >"$log" 2>&1; then
   cat "$log" >&2
