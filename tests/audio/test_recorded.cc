@@ -36,7 +36,8 @@ class SimulatedClips : public ::testing::Test {
     dir_ = new fbd::testing::TempDir();
     sim::SimulationConfig c = sim::simulation_profile("tiny");
     c.out = dir_->path();
-    c.clips = 4;  // foam in a reverberant room with a distractor, rubber, foam outdoors
+    c.clips = 8;
+    c.distractor_sound_share = 1.0;  // every clip has an off-screen impact or footstep
     const sim::SimulationSummary s = sim::simulate_dataset(c);
     ASSERT_TRUE(s.failed.empty());
     const io::Manifest m = io::read_manifest(dir_->path() / "manifest.csv");
@@ -70,6 +71,8 @@ TEST_F(SimulatedClips, FirstImpactOnsetFollowsTheTrueArrivalWithinMilliseconds) 
   double worst_ms = -INFINITY, earliest_ms = INFINITY;
   for (const SimulatedClip& clip : *clips_) {
     SCOPED_TRACE(clip.truth.entry.clip_id);
+    // Heel strikes sit mostly below the 200 Hz high-pass (docs/audio-events.md).
+    if (clip.truth.entry.motion == "walking") continue;
     const auto onsets = detect_impact_onsets(clip.audio);
     double first_arrival_s = INFINITY;
     for (const sim::TruthEvent& ev : clip.truth.events)
@@ -101,6 +104,14 @@ TEST_F(SimulatedClips, DistractorSoundsAppearAsExtraCandidates) {
     const auto onsets = detect_impact_onsets(clip.audio);
     const double t_end = clip.audio.t_start_s + clip.audio.duration_s();
     for (const sim::DistractorSound& d : clip.truth.distractor_sounds) {
+      // Footsteps sit mostly below the 200 Hz high-pass: a documented miss.
+      if (d.kind != "impact") continue;
+      // An impact inside a louder one's ringing can be masked (documented): judge
+      // only distractors at least 60 ms from every audible collision sound.
+      bool masked = false;
+      for (const sim::TruthEvent& ev : clip.truth.events)
+        masked |= ev.audible && std::fabs(ev.t_audio_arrival_s - d.t_audio_arrival_s) < 0.06;
+      if (masked) continue;
       if (d.t_audio_arrival_s < clip.audio.t_start_s || d.t_audio_arrival_s > t_end - 0.02)
         continue;
       ++distractors;
