@@ -144,6 +144,13 @@ TEST_F(BuildTest, StoreHoldsSequencesPairsAndDepthSamplesByTheRules) {
   EXPECT_EQ(valid, 20 * 6);
   EXPECT_GE(total, pairs_expected - 20);  // other-object pairs need a partner in the split
   EXPECT_LE(total, pairs_expected);
+  // Multi-collision pairs: about a quarter as many as single ones, 2–3 collisions each.
+  ASSERT_TRUE(s.exists("/multi/train"));
+  const auto multi_label = s.read<uint8_t>("/multi/train/label");
+  const int train_pairs = static_cast<int>(s.dims("/pairs/train/label").at(0));
+  EXPECT_NEAR(static_cast<double>(multi_label.size()), 0.25 * train_pairs, 1.0);
+  EXPECT_GT(std::count(multi_label.begin(), multi_label.end(), 1), 0);
+  for (int32_t n : s.read<int32_t>("/multi/train/seq_collisions")) EXPECT_TRUE(n == 2 || n == 3);
   // Report and events are written beside the store.
   const io::CsvTable rep = io::CsvTable::read(*root_ / "store" / "report.csv");
   EXPECT_EQ(rep.rows(), 6u);

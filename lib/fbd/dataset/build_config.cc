@@ -37,6 +37,7 @@ void validate(const BuildConfig& c) {
   for (int f : c.fps_variants) require(f > 0 && f <= 1000, "fps-variants", "frame rates must lie in (0, 1000]");
   require(c.audio_rate_hz >= 8000 && c.audio_rate_hz <= 192000, "audio-rate-hz", "must lie in [8000, 192000]");
   require(c.pairs_per_sequence >= 1, "pairs-per-sequence", "must be at least 1");
+  require(c.multi_pair_share >= 0 && c.multi_pair_share <= 4, "multi-pair-share", "must lie in [0, 4]");
   require(c.impact_clip_s > 0 && c.impact_lead_s >= 0 && c.impact_lead_s < c.impact_clip_s, "impact-clip-s",
           "needs 0 <= impact-lead-s < impact-clip-s");
   require(c.depth_clip_s > 0 && c.depth_lead_s >= 0 && c.depth_lead_s < c.depth_clip_s, "depth-clip-s",

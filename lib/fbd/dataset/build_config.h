@@ -27,6 +27,7 @@ struct BuildConfig {
 
   // Pairs and depth samples.
   int pairs_per_sequence = 20;  // valid pairs; as many invalid ones
+  double multi_pair_share = 0.25;  // multi-collision pairs per single pair (the study: ~¼)
   double impact_clip_s = 2.0 / 30.0;  // A_impact: two 30 fps frame periods
   double impact_lead_s = 0.010;       // of A_impact before the onset
   double depth_clip_s = 0.25;         // audio per depth sample
@@ -57,6 +58,7 @@ void visit_build_fields(Visitor&& v) {
   v("fps_variants", &BuildConfig::fps_variants, "Frame rates derived by decimation");
   v("audio_rate_hz", &BuildConfig::audio_rate_hz, "Audio sample rate in the store");
   v("pairs_per_sequence", &BuildConfig::pairs_per_sequence, "Valid audio-visual pairs per sequence (as many invalid)");
+  v("multi_pair_share", &BuildConfig::multi_pair_share, "Multi-collision pairs per single-collision pair");
   v("impact_clip_s", &BuildConfig::impact_clip_s, "Length of the impact clip A_impact");
   v("impact_lead_s", &BuildConfig::impact_lead_s, "Part of A_impact before the sound onset");
   v("depth_clip_s", &BuildConfig::depth_clip_s, "Audio length of a depth sample");

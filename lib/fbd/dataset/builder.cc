@@ -122,6 +122,8 @@ BuildSummary build_dataset(const BuildConfig& c, bool merge_only) {
   totals.pairs_test = a.pairs_test;
   totals.depth_train = a.depth_train;
   totals.depth_test = a.depth_test;
+  totals.multi_train = a.multi_train;
+  totals.multi_test = a.multi_test;
   totals.default_intrinsics = !rig.has_value();
   totals.hfov_deg = c.hfov_deg;
   totals.video_time_source = c.oracle_video_time ? "oracle" : "detected";

@@ -311,6 +311,8 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, const std::
     s.audio_t0_s = t0;
     s.audio = audio_slice(track, t0, (t1 - t0) + distance_m / v + c.depth_clip_s + 0.05);
     const std::vector<float> a_impact = audio_slice(track, onset - c.impact_lead_s, c.impact_clip_s);
+    s.a_impact_t0_s = onset - c.impact_lead_s;
+    s.t_collision_est_s = t_contact_est;
 
     // Pairs.
     std::vector<Pair> pairs;

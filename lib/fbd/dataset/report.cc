@@ -101,6 +101,7 @@ void write_report(const std::filesystem::path& folder, const std::vector<ClipRep
      << t.sequences << " sequences.\n\n"
      << "| set | train | test |\n|---|---|---|\n"
      << "| audio-visual pairs | " << t.pairs_train << " | " << t.pairs_test << " |\n"
+     << "| multi-collision pairs | " << t.multi_train << " | " << t.multi_test << " |\n"
      << "| depth samples | " << t.depth_train << " | " << t.depth_test << " |\n\n"
      << "Video collision times of the depth samples: " << t.video_time_source
      << (t.video_time_source == "oracle" ? " (taken from the simulator's truth, not detected)" : "") << ".\n\n";

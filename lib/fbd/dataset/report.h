@@ -21,6 +21,7 @@ EventRow event_from_cells(const std::vector<std::string>& cells);
 struct BuildTotals {
   int clips = 0, failed = 0, sequences = 0;
   int pairs_train = 0, pairs_test = 0, depth_train = 0, depth_test = 0;
+  int multi_train = 0, multi_test = 0;
   bool default_intrinsics = false;  // no rig: intrinsics from resolution + FOV
   double hfov_deg = 0;
   std::string video_time_source;

@@ -57,6 +57,8 @@ struct Sequence {
   int audio_rate_hz = 48000;
   double audio_t0_s = 0;
   std::vector<double> onsets_s;
+  double a_impact_t0_s = 0;       // start of the impact clip A_impact (clip timeline)
+  double t_collision_est_s = 0;   // collision time estimated from the sound and the distance
 
   // Video collision time per fps variant: detected, or from truth when asked.
   std::vector<EventRow> events;

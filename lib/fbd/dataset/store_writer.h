@@ -29,6 +29,7 @@ struct AssemblySummary {
   int sequences = 0;
   int pairs_train = 0, pairs_test = 0;
   int depth_train = 0, depth_test = 0;
+  int multi_train = 0, multi_test = 0;
 };
 
 // Joins the part files (in this order) into `store_path`, replacing it only on success.
