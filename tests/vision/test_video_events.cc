@@ -178,6 +178,30 @@ TEST(VideoEventsTest, BoxesInsteadOfMasks) {
   EXPECT_LT(std::abs(error_ms(detect_video_events(frames), m.t_contact_s)), 0.3);
 }
 
+TEST(VideoEventsTest, ObjectSampleTimesFollowTheObjectsRow) {
+  // 240 fps, 4 ms readout: an object low in the frame is seen ~3 ms after
+  // row 0, almost a frame later; the coarse stage must use that time.
+  std::vector<ObjectFrame> frames(3);
+  for (int k = 0; k < 3; ++k) {
+    frames[k].bgr = cv::Mat::zeros(144, 192, CV_8UC3);
+    frames[k].t_s = k / 240.0;
+  }
+  FineOptions o;
+  o.readout_s = 0.004;
+  o.exposure_s = 0.002;
+  const std::vector<cv::Point2d> at = {{50, 108}, {50, 36}, {50, 72}};
+  const std::vector<double> t = object_sample_times(frames, at, {true, true, true}, o);
+  EXPECT_NEAR(t[0], 0.001 + 0.004 * 108 / 144, 1e-12);
+  EXPECT_NEAR(t[1], 1 / 240.0 + 0.001 + 0.004 * 36 / 144, 1e-12);
+  // An unseen frame counts as seen mid-frame.
+  const std::vector<double> u = object_sample_times(frames, at, {true, false, true}, o);
+  EXPECT_NEAR(u[1], 1 / 240.0 + 0.001 + 0.002, 1e-12);
+  // A readout longer than the frame gap would reorder frames: fall back.
+  o.readout_s = 0.02;
+  const std::vector<double> w = object_sample_times(frames, at, {true, true, true}, o);
+  EXPECT_NEAR(w[1] - w[0], 1 / 240.0, 1e-12);
+}
+
 TEST(VideoEventsTest, RejectsFramesOutOfOrder) {
   SyntheticMotion m;
   auto frames = make_synthetic_clip(m);

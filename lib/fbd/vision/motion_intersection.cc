@@ -93,8 +93,8 @@ double median_of(std::vector<double> v) {
 // Contiguous frames around the contact where the object is seen.
 std::vector<int> side_frames(const std::vector<ObjectFrame>& frames, int from, int step, int k) {
   std::vector<int> out;
-  for (int j = from; j >= 0 && j < static_cast<int>(frames.size()) &&
-                     static_cast<int>(out.size()) < k;
+  for (int j = from;
+       j >= 0 && j < static_cast<int>(frames.size()) && static_cast<int>(out.size()) < k;
        j += step) {
     if (!object_in_view(frames[j])) break;
     out.push_back(j);
@@ -116,9 +116,12 @@ FitModel parse_fit_model(const std::string& name) {
 
 std::string to_string(EventQuality quality) {
   switch (quality) {
-    case EventQuality::kGood: return "good";
-    case EventQuality::kFair: return "fair";
-    case EventQuality::kPoor: return "poor";
+    case EventQuality::kGood:
+      return "good";
+    case EventQuality::kFair:
+      return "fair";
+    case EventQuality::kPoor:
+      return "poor";
   }
   return "poor";
 }
@@ -138,8 +141,7 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
   };
 
   const std::vector<int> before = side_frames(frames, e, -1, options.k);
-  const std::vector<int> after =
-      side_frames(frames, s, +1, window.rests_after ? 1 : options.k);
+  const std::vector<int> after = side_frames(frames, s, +1, window.rests_after ? 1 : options.k);
   if (static_cast<int>(before.size()) < degree + 1)
     return fail("too few frames before the contact seen in full");
   if (!window.rests_after && static_cast<int>(after.size()) < degree + 1)
@@ -195,39 +197,108 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
     return q;
   };
 
-  std::vector<double> times, tau_e_all, tau_s_all;
-  times.reserve(pixels.size());
-  int moving = 0;
-  std::vector<double> tb, ta;
-  std::vector<cv::Point2d> pb, pa;
+  // Each anchor pixel's samples on both sides and its fit before the contact.
+  struct Track {
+    std::vector<double> tb, ta;
+    std::vector<cv::Point2d> pb, pa;
+    Path path_b;
+    double speed_b = 0;
+  };
+  std::vector<Track> tracks;
+  tracks.reserve(pixels.size());
   for (const cv::Point& p : pixels) {
-    tb.clear(), pb.clear(), ta.clear(), pa.clear();
+    Track tr;
     for (int j : before) {
-      pb.push_back(position(j, p));
-      tb.push_back(sample_tau(j, pb.back().y));
+      tr.pb.push_back(position(j, p));
+      tr.tb.push_back(sample_tau(j, tr.pb.back().y));
     }
     for (int j : after) {
-      pa.push_back(position(j, p));
-      ta.push_back(sample_tau(j, pa.back().y));
+      tr.pa.push_back(position(j, p));
+      tr.ta.push_back(sample_tau(j, tr.pa.back().y));
     }
-    Path path_b;
-    if (!fit_path(tb, pb, degree, &path_b)) continue;
-    const double tau_e = tb.front(), tau_s = ta.front();
+    if (!fit_path(tr.tb, tr.pb, degree, &tr.path_b)) continue;
+    const double tau_e = tr.tb.front();
+    tr.speed_b = std::hypot(tr.path_b.x[1] + 2 * tr.path_b.x[2] * tau_e,
+                            tr.path_b.y[1] + 2 * tr.path_b.y[2] * tau_e);
     // A pixel that does not move before the contact carries no timing.
-    const double speed_b = std::hypot(path_b.x[1] + 2 * path_b.x[2] * tau_e,
-                                      path_b.y[1] + 2 * path_b.y[2] * tau_e);
-    if (speed_b * period < 0.3) continue;
-    ++moving;
+    if (tr.speed_b * period < 0.3) continue;
+    tracks.push_back(std::move(tr));
+  }
+  const int moving = static_cast<int>(tracks.size());
+
+  // The contact side: anchor pixels farthest along the incoming motion. They
+  // touch the surface first and stay on it while a soft body squashes.
+  std::vector<char> front(tracks.size(), 1);
+  cv::Point2d dir(0, 0);
+  if (moving > 0) {
+    std::vector<double> vx, vy, depth;
+    for (const Track& tr : tracks) {
+      vx.push_back(tr.path_b.x[1] + 2 * tr.path_b.x[2] * tr.tb.front());
+      vy.push_back(tr.path_b.y[1] + 2 * tr.path_b.y[2] * tr.tb.front());
+    }
+    dir = cv::Point2d(median_of(vx), median_of(vy));
+    dir *= 1.0 / std::max(cv::norm(dir), 1e-12);
+    for (const Track& tr : tracks) depth.push_back(tr.pb.front().dot(dir));
+    std::vector<double> sorted = depth;
+    std::sort(sorted.begin(), sorted.end());
+    const double cut =
+        sorted[static_cast<size_t>((1.0 - options.contact_side_share) * (sorted.size() - 1))];
+    if (sorted.size() >= 25)
+      for (size_t i = 0; i < tracks.size(); ++i) front[i] = depth[i] >= cut;
+  }
+
+  // A soft contact seen in I_s: the contact side in I_s lies deeper along the
+  // incoming motion than the motion after it (frames after I_s) puts it, so
+  // I_s is still on the surface and the motions' intersection would land
+  // inside the contact, late by up to e·D/(1+e) for a contact of D.
+  bool soft = false;
+  if (!window.rests_after && options.detect_soft_contact && after.size() >= 3) {
+    std::vector<double> excess, steps;
+    for (size_t i = 0; i < tracks.size(); ++i) {
+      if (!front[i]) continue;
+      const Track& tr = tracks[i];
+      Path later;
+      const std::vector<double> tl(tr.ta.begin() + 1, tr.ta.end());
+      const std::vector<cv::Point2d> pl(tr.pa.begin() + 1, tr.pa.end());
+      if (!fit_path(tl, pl, 1, &later)) continue;
+      // Free flight curves the path after I_s too: remove the miss a line
+      // through two later frames has at I_s under the acceleration seen before.
+      double bend = 0;
+      Path curved;
+      if (tr.tb.size() >= 3 && fit_path(tr.tb, tr.pb, 2, &curved)) {
+        const double a_dir = 2 * (curved.x[2] * dir.x + curved.y[2] * dir.y);
+        bend = 0.5 * a_dir * (tr.ta[0] - tr.ta[1]) * (tr.ta[0] - tr.ta[2]);
+      }
+      excess.push_back((tr.pa.front() - later.at(tr.ta.front())).dot(dir) - bend);
+      steps.push_back(tr.speed_b * period);
+    }
+    if (excess.size() >= 5)
+      soft = median_of(excess) >
+             std::max(options.max_miss_px, options.soft_excess_ratio * median_of(steps));
+  }
+  const bool rest_rule = window.rests_after || soft;
+
+  std::vector<double> times, tau_e_all, tau_s_all;
+  times.reserve(tracks.size());
+  int candidates = 0;  // pixels asked for a time
+  for (size_t i = 0; i < tracks.size(); ++i) {
+    const Track& tr = tracks[i];
+    if (soft && !front[i]) continue;
+    ++candidates;
+    const Path& path_b = tr.path_b;
+    const double speed_b = tr.speed_b;
+    const double tau_e = tr.tb.front(), tau_s = tr.ta.front();
     const double lo = tau_e - 0.5 * period, hi = tau_s + 0.5 * period;
     double miss = 0, tau = 0;
-    if (window.rests_after) {
-      const cv::Point2d rest = pa.front();
+    if (rest_rule) {
+      // Where the incoming motion reaches the contact side's place in I_s.
+      const cv::Point2d rest = tr.pa.front();
       tau = minimise([&](double t) { return cv::norm(path_b.at(t) - rest); }, lo, tau_s, &miss);
     } else {
       Path path_a;
-      if (!fit_path(ta, pa, degree, &path_a)) continue;
-      tau = minimise([&](double t) { return cv::norm(path_b.at(t) - path_a.at(t)); }, lo, hi,
-                     &miss);
+      if (!fit_path(tr.ta, tr.pa, degree, &path_a)) continue;
+      tau =
+          minimise([&](double t) { return cv::norm(path_b.at(t) - path_a.at(t)); }, lo, hi, &miss);
     }
     if (tau <= lo + 1e-9 || tau >= hi - 1e-9) continue;  // the paths never meet here
     if (miss > std::max(options.max_miss_px, 0.2 * speed_b * period)) continue;
@@ -238,7 +309,7 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
   if (moving == 0) return fail("no object pixel moves before the contact");
   if (times.size() < 5)
     return fail("the motions before and after do not intersect (" + std::to_string(times.size()) +
-                " of " + std::to_string(moving) + " moving pixels)");
+                " of " + std::to_string(candidates) + " moving pixels)");
 
   // argmin_t Σ|t − I_p| is the median; reject outliers by robust spread and redo.
   double med = median_of(times);
@@ -266,8 +337,9 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
   ev.frame_after = s;
   ev.flow_backend = flow.backend();
   ev.pixels_used = static_cast<int>(inliers.size());
-  ev.inlier_share = static_cast<double>(inliers.size()) / moving;
+  ev.inlier_share = static_cast<double>(inliers.size()) / std::max(1, candidates);
   ev.rests_after = window.rests_after;
+  ev.soft_contact = soft;
   if (ev.pixels_used >= 30 && ev.inlier_share >= 0.5 && inlier_spread < 0.25 * period) {
     ev.quality = EventQuality::kGood;
   } else if (ev.pixels_used >= 10 && inlier_spread < 0.5 * period) {

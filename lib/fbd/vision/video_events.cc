@@ -20,12 +20,35 @@ void check_frames(const std::vector<ObjectFrame>& frames) {
       throw_input_error("video events",
                         "mask of frame " + std::to_string(i) + " is not 8-bit of the frame size");
     if (i > 0 && !(f.t_s > frames[i - 1].t_s))
-      throw_input_error("video events", "frame times are not increasing at frame " +
-                                            std::to_string(i));
+      throw_input_error("video events",
+                        "frame times are not increasing at frame " + std::to_string(i));
   }
 }
 
 }  // namespace
+
+std::vector<double> object_sample_times(const std::vector<ObjectFrame>& frames,
+                                        const std::vector<cv::Point2d>& positions,
+                                        const std::vector<bool>& valid,
+                                        const FineOptions& options) {
+  // With a rolling shutter the object's rows are read up to a whole readout
+  // after row 0, which at 240 fps is about one frame: a contact can fall
+  // before the object's rows of the frame whose row 0 precedes it. The coarse
+  // stage must order frames by when the object itself was seen.
+  std::vector<double> t(frames.size());
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const double rows = frames[i].bgr.rows > 0 ? frames[i].bgr.rows : 1;
+    const double row = valid[i] ? positions[i].y : 0.5 * rows;
+    t[i] = frames[i].t_s + 0.5 * options.exposure_s + options.readout_s * row / rows;
+  }
+  for (size_t i = 1; i < t.size(); ++i)
+    if (!(t[i] > t[i - 1])) {
+      // A readout longer than the frame gap: fall back to the frames' own order.
+      for (size_t j = 0; j < t.size(); ++j) t[j] = frames[j].t_s + 0.5 * options.exposure_s;
+      break;
+    }
+  return t;
+}
 
 VideoEventResult detect_video_events(const std::vector<ObjectFrame>& frames,
                                      const VideoEventOptions& options) {
@@ -43,8 +66,8 @@ VideoEventResult detect_video_events(const std::vector<ObjectFrame>& frames, Opt
   for (size_t i = 0; i < frames.size(); ++i) {
     valid[i] = object_in_view(frames[i]);
     if (valid[i]) positions[i] = object_centroid(frames[i]);
-    t_s[i] = frames[i].t_s;
   }
+  t_s = object_sample_times(frames, positions, valid, options.fine);
   if (frames.size() < 4) {
     result.reason = "too few frames (" + std::to_string(frames.size()) + ")";
     return result;

@@ -19,11 +19,18 @@ struct VideoEventOptions {
 };
 
 struct VideoEventResult {
-  std::vector<VideoEvent> events;  // sorted by time
-  std::string reason;              // set when events is empty
+  std::vector<VideoEvent> events;    // sorted by time
+  std::string reason;                // set when events is empty
   std::vector<std::string> skipped;  // "frames e–s: reason" for windows the fine stage dropped
   bool found() const { return !events.empty(); }
 };
+
+// When the object (centroid row) was seen in each frame: t_s + exposure/2 +
+// readout·row/H. The coarse stage runs on these times, so a contact read out
+// after a frame's row 0 but before the object's rows falls in the right window.
+std::vector<double> object_sample_times(const std::vector<ObjectFrame>& frames,
+                                        const std::vector<cv::Point2d>& positions,
+                                        const std::vector<bool>& valid, const FineOptions& options);
 
 // Throws fbd::Error (input) when frames are not in time order or differ in size.
 VideoEventResult detect_video_events(const std::vector<ObjectFrame>& frames,
