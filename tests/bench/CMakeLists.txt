@@ -19,3 +19,12 @@ add_test(NAME bench_simulate_smoke COMMAND bench_simulate --benchmark_filter=tin
 add_test(NAME bench_video_events_smoke COMMAND bench_video_events --benchmark_min_time=0.01)
 set_tests_properties(bench_simulate_smoke bench_video_events_smoke PROPERTIES TIMEOUT 300)
 # ---- end simulator ----------------------------------------------------------
+
+# ---- build dataset (issue 4) ------------------------------------------------
+add_executable(bench_build_dataset bench_build_dataset.cc)
+target_compile_options(bench_build_dataset PRIVATE -Wall -Wextra)
+target_link_libraries(bench_build_dataset PRIVATE fbd::dataset fbd::sim benchmark::benchmark)
+add_test(NAME bench_build_dataset_smoke
+         COMMAND bench_build_dataset --clips=1 --benchmark_min_time=0.01)
+set_tests_properties(bench_build_dataset_smoke PROPERTIES TIMEOUT 300)
+# ---- end build dataset ------------------------------------------------------

@@ -280,3 +280,51 @@ TEST_F(BuildTest, BadClipsFailOneByOneWithClearReasons) {
 
 }  // namespace
 }  // namespace fbd::dataset
+
+namespace fbd::dataset {
+namespace {
+
+TEST_F(BuildTest, HandLabelsReplaceTheAutomaticOnesAndTimes) {
+  const fs::path day = *root_ / "day";
+  const io::Manifest m = io::read_manifest(day / "manifest.csv");
+  const io::ManifestEntry& e = m.entries[1];
+  const sim::ClipTruth t = sim::read_truth(day / "truth" / (e.clip_id + ".json"));
+  const double onset = t.events.front().t_audio_arrival_s, contact = t.events.front().t_contact_s;
+  std::ofstream labels(*root_ / "labels.csv");
+  labels.precision(12);
+  labels << "clip_id,t_onset_s,t_video_s\n" << e.clip_id << "," << onset << "," << contact << "\n";
+  labels.close();
+  // Without a rig and scans: distances from the manifest, intrinsics from defaults.
+  io::ManifestEntry row = e;
+  row.video = day / e.video;
+  row.lidar.clear();
+  io::write_manifest(*root_ / "one.csv", {row});
+  BuildConfig c = config("labelled", "one.csv");
+  c.rig.clear();
+  c.labels = *root_ / "labels.csv";
+  const BuildSummary s = build_dataset(c);
+  ASSERT_TRUE(s.failed.empty()) << s.failed.front();
+  io::H5Store store = io::H5Store::open_read(*root_ / "labelled" / "store.h5");
+  const std::string g = "/sequences/" + e.clip_id;
+  EXPECT_EQ(store.attr_enum(g, "video_time_source"), "manual");
+  for (double v : store.read<double>(g + "/video_time_s")) EXPECT_NEAR(v, contact, 1e-9);
+  const auto onsets = store.read<double>(g + "/onsets_s");
+  ASSERT_EQ(onsets.size(), 1u);
+  EXPECT_NEAR(onsets[0], onset, 1e-9);
+  EXPECT_EQ(store.attr_string(g, "distance_source"), "manifest");
+  const std::string report = read_text_file(*root_ / "labelled" / "report.md");
+  EXPECT_NE(report.find("No rig file was given"), std::string::npos) << report;
+  std::ofstream(*root_ / "bad_labels.csv") << "clip_id,t_onset_s,t_video_s\nx,0.3,0.5\n";
+  c.labels = *root_ / "bad_labels.csv";
+  c.out = *root_ / "labelled2";
+  try {
+    build_dataset(c);
+    FAIL() << "accepted a collision seen after it was heard";
+  } catch (const Error& err) {
+    EXPECT_NE(std::string(err.what()).find("bad_labels.csv: line 2, column 't_video_s'"), std::string::npos)
+        << err.what();
+  }
+}
+
+}  // namespace
+}  // namespace fbd::dataset

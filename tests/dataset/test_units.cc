@@ -55,32 +55,6 @@ TEST(Pairs, FramesNearTheCollision) {
   EXPECT_EQ(sample_pair_frames(72, 36, 12, 20, 7), f);
 }
 
-TEST(MovingRegion, FollowsAMovingDiscNotTheStaticScene) {
-  std::vector<cv::Mat> frames;
-  std::vector<cv::Point> centres;
-  cv::Mat bg(180, 320, CV_8UC3);
-  cv::randu(bg, 60, 120);
-  cv::GaussianBlur(bg, bg, {7, 7}, 2);
-  for (int k = 0; k < 40; ++k) {
-    cv::Mat f = bg.clone();
-    const cv::Point c(60 + 5 * k, 40 + (k < 20 ? 4 * k : 160 - 4 * k));
-    cv::circle(f, c, 9, cv::Scalar(30, 200, 240), cv::FILLED);
-    centres.push_back(c);
-    frames.push_back(f);
-  }
-  const MovingRegion r = segment_moving_region(frames, 20);
-  EXPECT_GE(r.found_frames, 36);
-  for (size_t k = 0; k < frames.size(); ++k) {
-    if (r.masks[k].empty()) continue;
-    cv::Mat truth = cv::Mat::zeros(180, 320, CV_8UC1);
-    cv::circle(truth, centres[k], 9, 255, cv::FILLED);
-    EXPECT_GT(mask_iou(r.masks[k], truth), 0.6) << k;
-  }
-  // Nothing moves: nothing found.
-  std::vector<cv::Mat> still(10, bg);
-  EXPECT_EQ(segment_moving_region(still, 5).found_frames, 0);
-}
-
 TEST(BuildConfig, RejectsImpossibleValues) {
   BuildConfig c;
   c.manifest = "m.csv";

@@ -12,6 +12,7 @@ struct BuildConfig {
   std::filesystem::path manifest;
   std::filesystem::path rig;  // optional when no clip has a scan
   std::filesystem::path out;
+  std::filesystem::path labels;  // optional hand labels (docs/formats.md, label overrides)
   uint64_t seed = 1;
   double train_share = 0.8;  // by recording; the manifest's split column wins
   std::string shard = "";    // "i/N": build only clips with index % N == i
@@ -47,6 +48,7 @@ void visit_build_fields(Visitor&& v) {
   v("manifest", &BuildConfig::manifest, "Manifest CSV of the recordings (docs/formats.md)");
   v("rig", &BuildConfig::rig, "rig.toml (intrinsics, LiDAR extrinsic); needed when clips have scans");
   v("out", &BuildConfig::out, "Output folder (store.h5, report.md, report.csv, events.csv)");
+  v("labels", &BuildConfig::labels, "CSV of hand labels (clip_id, t_onset_s[, t_video_s]) replacing automatic ones");
   v("seed", &BuildConfig::seed, "Seed for splits and pair sampling");
   v("train_share", &BuildConfig::train_share, "Share of recordings in the training split");
   v("shard", &BuildConfig::shard, "Build one shard i/N of the clips (join shards with 'merge')");

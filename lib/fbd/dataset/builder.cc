@@ -11,6 +11,7 @@
 #include "fbd/core/parallel.h"
 #include "fbd/core/progress.h"
 #include "fbd/dataset/clip_processor.h"
+#include "fbd/dataset/label_overrides.h"
 #include "fbd/dataset/report.h"
 #include "fbd/dataset/splits.h"
 #include "fbd/dataset/store_writer.h"
@@ -61,7 +62,8 @@ BuildSummary build_dataset(const BuildConfig& c, bool merge_only) {
   std::vector<bool> ok(manifest.entries.size(), false);
   std::mutex mutex;
   if (!merge_only) {
-    const ClipProcessor processor(c, manifest, rig);
+    const ClipProcessor processor(c, manifest, rig,
+                                  c.labels.empty() ? LabelOverrides{} : read_label_overrides(c.labels));
     log::info("building ", mine.size(), " clips from ", c.manifest.string(), " into ", c.out.string(),
               shard_n > 1 ? " (shard " + c.shard + ")" : "");
     Progress progress("build", static_cast<int64_t>(mine.size()), "clips");

@@ -109,8 +109,9 @@ cv::Mat to_rgb(const cv::Mat& bgr) {
 
 }  // namespace
 
-ClipProcessor::ClipProcessor(const BuildConfig& config, const io::Manifest& manifest, std::optional<io::Rig> rig)
-    : config_(config), manifest_(manifest), rig_(std::move(rig)) {}
+ClipProcessor::ClipProcessor(const BuildConfig& config, const io::Manifest& manifest, std::optional<io::Rig> rig,
+                             LabelOverrides labels)
+    : config_(config), manifest_(manifest), rig_(std::move(rig)), labels_(std::move(labels)) {}
 
 ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, const std::string& split) const {
   const BuildConfig& c = config_;
@@ -188,7 +189,21 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, const std::
   rep.distance_m = distance_m;
 
   // Impacts in the audio, then one sequence per group.
-  const auto onsets = audio::detect_impact_onsets(track);
+  // Hand labels, when given for this clip, replace the detected onsets.
+  const auto manual = labels_.find(entry.clip_id);
+  std::vector<audio::ImpactOnset> onsets;
+  if (manual != labels_.end()) {
+    for (const CollisionLabel& l : manual->second) {
+      audio::ImpactOnset o;
+      o.t_onset_s = o.t_peak_s = l.t_onset_s;
+      o.strength_db = 100;
+      o.confidence = 1;
+      onsets.push_back(o);
+    }
+    rep.reason += "hand-labelled onsets; ";
+  } else {
+    onsets = audio::detect_impact_onsets(track);
+  }
   rep.onsets = static_cast<int>(onsets.size());
   if (onsets.empty()) throw_input_error(video.string(), "no impact sound found in the audio");
   const auto groups = group_onsets(onsets, c.min_window_gap_s, 3);
@@ -295,7 +310,14 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, const std::
       }
     }
     s.video_time_source = c.oracle_video_time ? "oracle" : "detected";
-    if (c.oracle_video_time) {
+    if (manual != labels_.end()) {
+      for (const CollisionLabel& l : manual->second)
+        if (l.t_video_s && std::abs(l.t_onset_s - onset) < c.min_window_gap_s) {
+          for (int fps : c.fps_variants) s.video_time_s[fps] = *l.t_video_s;
+          s.video_time_source = "manual";
+        }
+    }
+    if (c.oracle_video_time && s.video_time_source != "manual") {
       // The main object's contact nearest to the estimate from the sound.
       const sim::TruthEvent* best = nullptr;
       for (const auto& e : truth->events)

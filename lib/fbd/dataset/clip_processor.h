@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "fbd/dataset/build_config.h"
+#include "fbd/dataset/label_overrides.h"
 #include "fbd/dataset/pairs.h"
 #include "fbd/dataset/sequence.h"
 #include "fbd/io/manifest.h"
@@ -42,7 +43,7 @@ struct ProcessedClip {
 class ClipProcessor {
  public:
   ClipProcessor(const BuildConfig& config, const io::Manifest& manifest,
-                std::optional<io::Rig> rig);
+                std::optional<io::Rig> rig, LabelOverrides labels = {});
   // Throws fbd::Error naming the clip's file and the reason when the clip
   // cannot be built; the caller records it and goes on with the others.
   ProcessedClip process(const io::ManifestEntry& entry, const std::string& split) const;
@@ -51,6 +52,7 @@ class ClipProcessor {
   BuildConfig config_;
   io::Manifest manifest_;
   std::optional<io::Rig> rig_;
+  LabelOverrides labels_;
 };
 
 }  // namespace fbd::dataset

@@ -2,9 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
 
 #include "fbd/core/error.h"
+#include "fbd/core/log.h"
+#include "fbd/vision/object_track.h"
+#include "fbd/vision/optical_flow.h"
 
 namespace fbd::dataset {
 namespace {
@@ -22,6 +28,52 @@ cv::Mat median_background(const std::vector<cv::Mat>& gray) {
     }
   }
   return bg;
+}
+
+// Median of a one-channel 8-bit or float image's values.
+double median_of(const cv::Mat& m) {
+  cv::Mat flat;
+  m.reshape(1, 1).convertTo(flat, CV_32F);
+  if (flat.cols == 0) return 0;
+  auto* p = flat.ptr<float>(0);
+  std::nth_element(p, p + flat.cols / 2, p + flat.cols);
+  return p[flat.cols / 2];
+}
+
+// The camera's own motion from `gray` to `key_gray`: a similarity (shift,
+// rotation, zoom — what a shaking hand does over a fraction of a second)
+// fitted with RANSAC to corners of the key frame followed by pyramidal
+// Lucas–Kanade. Moving objects are the outliers. Identity when too few
+// corners agree or the motion is below a tenth of a pixel everywhere (a
+// tripod: resampling would only blur).
+cv::Mat background_motion(const cv::Mat& key_gray, const std::vector<cv::Point2f>& corners,
+                          const cv::Mat& gray, double ransac_px) {
+  const cv::Mat identity = cv::Mat::eye(2, 3, CV_64F);
+  constexpr size_t kMinCorners = 8;
+  if (corners.size() < kMinCorners || &key_gray == &gray) return identity;
+  std::vector<cv::Point2f> moved;
+  std::vector<uint8_t> status;
+  std::vector<float> err;
+  cv::calcOpticalFlowPyrLK(key_gray, gray, corners, moved, status, err, {15, 15}, 3);
+  std::vector<cv::Point2f> from, to;
+  for (size_t i = 0; i < corners.size(); ++i) {
+    if (!status[i]) continue;
+    from.push_back(moved[i]);
+    to.push_back(corners[i]);
+  }
+  if (from.size() < kMinCorners) return identity;
+  std::vector<uint8_t> inliers;
+  cv::Mat a = cv::estimateAffinePartial2D(from, to, inliers, cv::RANSAC, ransac_px);
+  const size_t n_in = static_cast<size_t>(std::count(inliers.begin(), inliers.end(), 1));
+  if (a.empty() || n_in < std::max(kMinCorners, from.size() / 3)) return identity;
+  double largest_px = 0;
+  for (cv::Point2d c : {cv::Point2d(0, 0), cv::Point2d(gray.cols, 0), cv::Point2d(0, gray.rows),
+                        cv::Point2d(gray.cols, gray.rows)}) {
+    const double x = a.at<double>(0, 0) * c.x + a.at<double>(0, 1) * c.y + a.at<double>(0, 2);
+    const double y = a.at<double>(1, 0) * c.x + a.at<double>(1, 1) * c.y + a.at<double>(1, 2);
+    largest_px = std::max(largest_px, std::hypot(x - c.x, y - c.y));
+  }
+  return largest_px < 0.1 ? identity : a;
 }
 
 struct Blob {
@@ -49,6 +101,190 @@ std::vector<Blob> blobs_of(const cv::Mat& fg, cv::Mat* labels, double min_area) 
   return out;
 }
 
+// Fills the enclosed holes of a binary mask (an object whose inside matches
+// the background is still one solid object).
+void fill_holes(cv::Mat& mask) {
+  cv::Mat padded;
+  cv::copyMakeBorder(mask, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
+  cv::floodFill(padded, cv::Point(0, 0), 255);
+  cv::Mat holes = padded(cv::Rect(1, 1, mask.cols, mask.rows)) == 0;
+  mask |= holes;
+}
+
+cv::Rect grown(const cv::Rect& r, double fraction, int px, const cv::Size& frame) {
+  const int dx = static_cast<int>(std::ceil(fraction * r.width)) + px;
+  const int dy = static_cast<int>(std::ceil(fraction * r.height)) + px;
+  return cv::Rect(r.x - dx, r.y - dy, r.width + 2 * dx, r.height + 2 * dy) & cv::Rect({0, 0}, frame);
+}
+
+// Corners of every part of the frame, each cell ranked on its own: a
+// high-contrast moving object must not own most of the corners, or its motion
+// would pass for the camera's.
+std::vector<cv::Point2f> spread_corners(const cv::Mat& gray) {
+  constexpr int kCols = 8, kRows = 6, kPerCell = 6;
+  std::vector<cv::Point2f> out;
+  const int cw = gray.cols / kCols, ch = gray.rows / kRows;
+  if (cw < 8 || ch < 8) return out;
+  for (int r = 0; r < kRows; ++r) {
+    for (int c = 0; c < kCols; ++c) {
+      const cv::Rect cell(c * cw, r * ch, cw, ch);
+      std::vector<cv::Point2f> found;
+      cv::goodFeaturesToTrack(gray(cell), found, kPerCell, 0.05, 3.0);
+      for (const auto& p : found) out.emplace_back(p.x + cell.x, p.y + cell.y);
+    }
+  }
+  return out;
+}
+
+// Working-resolution, stabilised copies of the sequence.
+struct Stabilised {
+  std::vector<cv::Mat> bgr, gray;   // in the key frame's coordinates
+  std::vector<cv::Mat> to_key;      // 2×3, frame → key frame
+  std::vector<cv::Mat> valid;       // pixels that came from inside the frame
+};
+
+Stabilised stabilise(const std::vector<cv::Mat>& frames, size_t key, cv::Size work,
+                     const MovingRegionOptions& o) {
+  const size_t n = frames.size();
+  Stabilised s;
+  std::vector<cv::Mat> small(n), gray(n);
+  for (size_t k = 0; k < n; ++k) {
+    cv::resize(frames[k], small[k], work, 0, 0, cv::INTER_AREA);
+    cv::cvtColor(small[k], gray[k], cv::COLOR_BGR2GRAY);
+  }
+  std::vector<cv::Point2f> corners;
+  if (o.stabilize) corners = spread_corners(gray[key]);
+  s.bgr.resize(n);
+  s.gray.resize(n);
+  s.to_key.resize(n);
+  s.valid.resize(n);
+  const cv::Mat ones(work, CV_8UC1, cv::Scalar(255));
+  for (size_t k = 0; k < n; ++k) {
+    s.to_key[k] = background_motion(gray[key], corners, gray[k], o.stabilize_ransac_px);
+    const bool moved = cv::norm(s.to_key[k], cv::Mat::eye(2, 3, CV_64F), cv::NORM_INF) > 0;
+    if (moved) {
+      cv::warpAffine(small[k], s.bgr[k], s.to_key[k], work, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+      cv::warpAffine(ones, s.valid[k], s.to_key[k], work, cv::INTER_NEAREST, cv::BORDER_CONSTANT, 0);
+      cv::erode(s.valid[k], s.valid[k], cv::Mat(), {-1, -1}, 1);
+    } else {
+      s.bgr[k] = small[k];
+      s.valid[k] = ones;
+    }
+    cv::Mat g;
+    cv::cvtColor(s.bgr[k], g, cv::COLOR_BGR2GRAY);
+    cv::GaussianBlur(g, s.gray[k], {3, 3}, 0.8);
+  }
+  return s;
+}
+
+// Per frame: pixels that differ from the median background by more than the
+// frame's noise (σ from the median absolute difference: most pixels are
+// background), closed, as labelled blobs.
+struct Foreground {
+  std::vector<cv::Mat> mask, labels;
+  std::vector<std::vector<Blob>> blobs;
+};
+
+Foreground foreground(const Stabilised& s, cv::Size work, const MovingRegionOptions& o) {
+  const size_t n = s.gray.size();
+  const cv::Mat bg = median_background(s.gray);
+  const double min_area = std::max(3.0, o.min_area_fraction * work.area());
+  const cv::Mat kernel =
+      cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * o.close_px + 1, 2 * o.close_px + 1});
+  Foreground f;
+  f.mask.resize(n);
+  f.labels.resize(n);
+  f.blobs.resize(n);
+  for (size_t k = 0; k < n; ++k) {
+    cv::Mat diff;
+    cv::absdiff(s.gray[k], bg, diff);
+    const double sigma = 1.4826 * median_of(diff);
+    const double thr = std::max(o.min_threshold, o.noise_sigmas * sigma);
+    cv::Mat fg = (diff > thr) & s.valid[k];
+    cv::morphologyEx(fg, fg, cv::MORPH_CLOSE, kernel);
+    f.blobs[k] = blobs_of(fg, &f.labels[k], min_area);
+    f.mask[k] = fg;
+  }
+  return f;
+}
+
+// Median speed (pixels per frame, relative to the stabilised background) of
+// each blob of frame `j` over the `frames` flows ending at `j`.
+std::vector<double> blob_speeds(const Stabilised& s, const Foreground& f, size_t j, int frames) {
+  std::vector<double> speed(f.blobs[j].size(), 0.0);
+  if (j == 0 || f.blobs[j].empty()) return speed;
+  vision::FlowOptions fo;
+  fo.dis_preset = "fast";
+  auto flow = vision::make_optical_flow(fo);
+  std::vector<std::vector<float>> samples(speed.size());
+  const size_t first = j >= static_cast<size_t>(frames) ? j - static_cast<size_t>(frames) + 1 : 1;
+  for (size_t k = first; k <= j; ++k) {
+    const cv::Mat uv = flow->compute(s.bgr[k - 1], s.bgr[k]);
+    for (size_t b = 0; b < speed.size(); ++b) {
+      const Blob& blob = f.blobs[j][b];
+      cv::Mat mag;
+      std::vector<cv::Mat> c;
+      cv::split(uv(blob.box), c);
+      cv::magnitude(c[0], c[1], mag);
+      const cv::Mat inside = f.labels[j](blob.box) == blob.label;
+      for (int y = 0; y < mag.rows; ++y)
+        for (int x = 0; x < mag.cols; ++x)
+          if (inside.at<uint8_t>(y, x)) samples[b].push_back(mag.at<float>(y, x));
+    }
+  }
+  for (size_t b = 0; b < speed.size(); ++b) {
+    auto& v = samples[b];
+    if (v.empty()) continue;
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    speed[b] = v[v.size() / 2];
+  }
+  return speed;
+}
+
+// Tracker boxes in working coordinates; all empty when tracking is off or fails.
+std::vector<cv::Rect> tracked_boxes(const Stabilised& s, size_t start, cv::Rect box, double speed_px,
+                                    cv::Size work, const MovingRegionOptions& o) {
+  if (!o.track) return std::vector<cv::Rect>(s.bgr.size());
+  // CSRT needs some context around a small object.
+  const int min_side = 12;
+  if (box.width < min_side || box.height < min_side) {
+    const cv::Point c = (box.tl() + box.br()) / 2;
+    const int w = std::max(box.width, min_side), h = std::max(box.height, min_side);
+    box = cv::Rect(c.x - w / 2, c.y - h / 2, w, h) & cv::Rect({0, 0}, work);
+  }
+  // At high frame rates the object moves a few pixels a frame: tracking every
+  // `stride`-th frame and interpolating between them keeps CSRT affordable, as
+  // long as the object stays well inside its box from one tracked frame to the next.
+  const size_t n = s.bgr.size();
+  const double half_size_px = 0.5 * std::min(box.width, box.height);
+  const int steps = static_cast<int>(std::floor(half_size_px / std::max(speed_px, 0.5)));
+  const size_t stride = static_cast<size_t>(std::clamp(steps, 1, std::max(1, o.max_track_stride)));
+  std::vector<size_t> index;
+  for (size_t i = start % stride; i < n; i += stride) index.push_back(i);
+  std::vector<cv::Mat> sub;
+  for (size_t i : index) sub.push_back(s.bgr[i]);
+  std::vector<cv::Rect> sub_boxes;
+  try {
+    sub_boxes = vision::track_object(sub, start / stride, box);
+  } catch (const std::exception& e) {
+    log::debug("moving region: tracker failed: ", e.what());
+    return std::vector<cv::Rect>(n);
+  }
+  std::vector<cv::Rect> boxes(n);
+  for (size_t j = 0; j < index.size(); ++j) {
+    boxes[index[j]] = sub_boxes[j];
+    if (j + 1 == index.size() || sub_boxes[j].empty() || sub_boxes[j + 1].empty()) continue;
+    for (size_t i = index[j] + 1; i < index[j + 1]; ++i) {
+      const double w = static_cast<double>(i - index[j]) / static_cast<double>(stride);
+      const cv::Rect& a = sub_boxes[j];
+      const cv::Rect& b = sub_boxes[j + 1];
+      auto mix = [w](int x, int y) { return static_cast<int>(std::lround((1 - w) * x + w * y)); };
+      boxes[i] = cv::Rect(mix(a.x, b.x), mix(a.y, b.y), mix(a.width, b.width), mix(a.height, b.height));
+    }
+  }
+  return boxes;
+}
+
 }  // namespace
 
 MovingRegion segment_moving_region(const std::vector<cv::Mat>& frames, size_t key_frame,
@@ -62,76 +298,101 @@ MovingRegion segment_moving_region(const std::vector<cv::Mat>& frames, size_t ke
   const double scale = std::min(1.0, static_cast<double>(o.work_width) / src.width);
   const cv::Size work(std::max(1, static_cast<int>(std::lround(src.width * scale))),
                       std::max(1, static_cast<int>(std::lround(src.height * scale))));
-  std::vector<cv::Mat> gray(n);
+
+  const Stabilised s = stabilise(frames, key_frame, work, o);
+  const Foreground f = foreground(s, work, o);
+
+  // The colliding object moves fastest just before contact: rank the blobs of
+  // the frame before the collision by their speed against the background.
+  const size_t start = key_frame > 0 && !f.blobs[key_frame - 1].empty() ? key_frame - 1 : key_frame;
+  if (f.blobs[start].empty()) return out;
+  const std::vector<double> speed = blob_speeds(s, f, start, std::max(1, o.speed_frames));
+  size_t best = 0;
+  for (size_t b = 1; b < speed.size(); ++b) {
+    const bool faster = speed[b] > speed[best];
+    const bool tie = speed[b] == speed[best] && f.blobs[start][b].area > f.blobs[start][best].area;
+    if (faster || tie) best = b;
+  }
+  const Blob first = f.blobs[start][best];
+  const std::vector<cv::Rect> track = tracked_boxes(s, start, first.box, speed[best], work, o);
+
+  // Working-resolution masks, frame by frame away from the start.
+  std::vector<cv::Mat> work_masks(n);
+  auto take = [&](size_t k, const cv::Mat& m) {
+    cv::Mat filled = m.clone();
+    fill_holes(filled);
+    work_masks[k] = filled;
+  };
+  take(start, f.labels[start] == first.label);
+  // The tracker says where and the foreground which pixels — but only while
+  // the tracker agrees with the object's own motion (CSRT can stick to a
+  // textured background behind a small object). Otherwise the blob nearest
+  // where the object's velocity predicts it. A few frames without either are
+  // bridged; after that the rest stays empty rather than guessed.
+  constexpr int kMaxGap = 3;
+  for (int dir : {1, -1}) {
+    Blob prev = first;
+    cv::Point2d velocity(0, 0);  // per frame, in the walking direction
+    int gap = 0;
+    for (int ki = static_cast<int>(start) + dir; ki >= 0 && ki < static_cast<int>(n); ki += dir) {
+      const size_t k = static_cast<size_t>(ki);
+      const double steps = gap + 1.0;
+      const cv::Point2d predicted = prev.centre + steps * velocity;
+      const double reach = 1.5 * std::max(prev.box.width, prev.box.height) + 4 + steps * cv::norm(velocity);
+      auto compatible = [&](double area, cv::Point2d centre) {
+        const double size_ratio = area / prev.area;
+        return cv::norm(centre - predicted) < reach && size_ratio > 0.25 && size_ratio < 4.0;
+      };
+      cv::Mat m;
+      if (!track[k].empty()) {
+        const cv::Rect roi = grown(track[k], 0.25, 2, work);
+        cv::Mat in_box = cv::Mat::zeros(work, CV_8UC1);
+        for (const Blob& b : f.blobs[k])
+          if ((b.box & roi).area() > 0) in_box(roi) |= f.labels[k](roi) == b.label;
+        const cv::Moments mo = cv::moments(in_box, true);
+        if (mo.m00 > 0 && compatible(mo.m00, {mo.m10 / mo.m00, mo.m01 / mo.m00})) m = in_box;
+      }
+      if (m.empty()) {
+        const Blob* next = nullptr;
+        double best_d = std::numeric_limits<double>::infinity();
+        for (const Blob& b : f.blobs[k]) {
+          const double d = cv::norm(b.centre - predicted);
+          if (d < best_d && compatible(b.area, b.centre)) best_d = d, next = &b;
+        }
+        if (next) m = f.labels[k] == next->label;
+      }
+      if (m.empty()) {
+        if (++gap > kMaxGap) break;
+        continue;
+      }
+      take(k, m);
+      const cv::Moments mo = cv::moments(work_masks[k], true);
+      const cv::Point2d centre(mo.m10 / mo.m00, mo.m01 / mo.m00);
+      velocity = (centre - prev.centre) / steps;
+      prev.box = cv::boundingRect(work_masks[k]);
+      prev.area = mo.m00;
+      prev.centre = centre;
+      gap = 0;
+    }
+  }
+
+  // Back to each frame's own coordinates and the source resolution.
   for (size_t k = 0; k < n; ++k) {
-    cv::Mat g, small;
-    cv::cvtColor(frames[k], g, cv::COLOR_BGR2GRAY);
-    cv::resize(g, small, work, 0, 0, cv::INTER_AREA);
-    cv::GaussianBlur(small, gray[k], {3, 3}, 0.8);
-  }
-  const cv::Mat bg = median_background(gray);
-  const double min_area = std::max(3.0, o.min_area_fraction * work.area());
-  const cv::Mat kernel =
-      cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * o.close_px + 1, 2 * o.close_px + 1});
-
-  // Foreground and blobs of every frame.
-  std::vector<cv::Mat> labels(n);
-  std::vector<std::vector<Blob>> blobs(n);
-  for (size_t k = 0; k < n; ++k) {
-    cv::Mat diff;
-    cv::absdiff(gray[k], bg, diff);
-    // Noise level from the median absolute difference: most pixels are background.
-    cv::Mat flat = diff.reshape(1, 1).clone();
-    std::nth_element(flat.begin<uint8_t>(), flat.begin<uint8_t>() + flat.cols / 2, flat.end<uint8_t>());
-    const double sigma = 1.4826 * flat.at<uint8_t>(0, flat.cols / 2);
-    const double thr = std::max(o.min_threshold, o.noise_sigmas * sigma);
-    cv::Mat fg = diff > thr;
-    cv::morphologyEx(fg, fg, cv::MORPH_CLOSE, kernel);
-    blobs[k] = blobs_of(fg, &labels[k], min_area);
-  }
-
-  // The object at the collision: the blob whose pixels change most between the
-  // neighbouring frames (a colliding object moves fast just before contact).
-  const size_t kp = key_frame > 0 ? key_frame - 1 : key_frame + 1;
-  const size_t kn = key_frame + 1 < n ? key_frame + 1 : key_frame - 1;
-  cv::Mat motion;
-  cv::absdiff(gray[kp], gray[kn], motion);
-  int best = -1;
-  double best_score = 0;
-  for (size_t b = 0; b < blobs[key_frame].size(); ++b) {
-    const Blob& blob = blobs[key_frame][b];
-    const cv::Mat inside = labels[key_frame](blob.box) == blob.label;
-    const double score = cv::sum(motion(blob.box) & inside)[0] / 255.0 + blob.area;
-    if (score > best_score) best_score = score, best = static_cast<int>(b);
-  }
-  if (best < 0) return out;
-
-  auto keep = [&](size_t k, const Blob& b) {
-    cv::Mat m = labels[k] == b.label;
+    if (work_masks[k].empty()) continue;
+    cv::Mat own = work_masks[k];
+    if (cv::norm(s.to_key[k], cv::Mat::eye(2, 3, CV_64F), cv::NORM_INF) > 0) {
+      cv::Mat inverse;
+      cv::invertAffineTransform(s.to_key[k], inverse);
+      cv::warpAffine(work_masks[k], own, inverse, work, cv::INTER_NEAREST, cv::BORDER_CONSTANT, 0);
+    }
     cv::Mat full;
-    cv::resize(m, full, src, 0, 0, cv::INTER_NEAREST);
+    cv::resize(own, full, src, 0, 0, work == src ? cv::INTER_NEAREST : cv::INTER_LINEAR);
+    full = full > 127;
+    if (cv::countNonZero(full) == 0) continue;
     out.masks[k] = full;
     out.boxes[k] = cv::boundingRect(full);
     out.union_box = out.found_frames == 0 ? out.boxes[k] : (out.union_box | out.boxes[k]);
     ++out.found_frames;
-  };
-  keep(key_frame, blobs[key_frame][static_cast<size_t>(best)]);
-  // Follow the blob forwards and backwards: the nearest blob of similar size.
-  for (int dir : {1, -1}) {
-    Blob prev = blobs[key_frame][static_cast<size_t>(best)];
-    for (int k = static_cast<int>(key_frame) + dir; k >= 0 && k < static_cast<int>(n); k += dir) {
-      const double reach = 1.5 * std::max(prev.box.width, prev.box.height) + 4;
-      const Blob* next = nullptr;
-      double best_d = reach;
-      for (const Blob& b : blobs[static_cast<size_t>(k)]) {
-        const double d = cv::norm(b.centre - prev.centre);
-        const double size_ratio = b.area / prev.area;
-        if (d < best_d && size_ratio > 0.25 && size_ratio < 4.0) best_d = d, next = &b;
-      }
-      if (!next) break;  // lost: leave the rest empty rather than guess
-      keep(static_cast<size_t>(k), *next);
-      prev = *next;
-    }
   }
   return out;
 }

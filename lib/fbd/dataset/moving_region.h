@@ -1,9 +1,16 @@
 #pragma once
-// Masks of the moving object around a collision, made without any labels:
-// a per-pixel median background over the sequence (the camera is on a
-// tripod or held still for a fraction of a second), the difference of each
-// frame to it, and a connected component followed from frame to frame
-// starting at the frame of the collision.
+// Masks of the moving object around a collision, made without any labels.
+//  1. Stabilise: each frame's dominant (background) motion to the collision
+//     frame, a similarity fitted with RANSAC to tracked corners, so a hand-held
+//     phone's shake is removed before anything is compared.
+//  2. Foreground: difference of each stabilised frame to the per-pixel median
+//     background, above a multiple of the noise σ measured in that frame.
+//  3. Pick the object: the foreground blob moving fastest (dense optical flow
+//     relative to the background) just before the collision frame — the
+//     colliding object, not a walking person, a car or a swaying branch.
+//  4. Follow it with a CSRT tracker through the sequence, and in each frame
+//     keep the foreground components inside the tracked box (or, where the
+//     tracker is lost, the component nearest the last one), holes filled.
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -12,9 +19,15 @@ namespace fbd::dataset {
 struct MovingRegionOptions {
   int work_width = 480;           // segmentation runs on frames downscaled to this width
   double noise_sigmas = 5.0;      // foreground: difference above this many noise σ
-  double min_threshold = 10.0;    // and above this many 8-bit levels
+  double min_threshold = 10.0;    // and above this many 8-bit levels (compression noise)
   double min_area_fraction = 2e-5;  // of the working frame; smaller blobs are noise
   int close_px = 2;               // morphological closing radius (working pixels)
+  bool stabilize = true;          // remove the camera's own motion first
+  double stabilize_ransac_px = 1.0;  // background corners agree with the fit to this
+  int speed_frames = 3;           // frames before the collision that rank the blobs' speeds
+  bool track = true;              // follow the object with CSRT (else blob to blob only)
+  int max_track_stride = 4;       // CSRT on every n-th frame (boxes interpolated) while the
+                                  // object moves less than half its size in n frames
 };
 
 struct MovingRegion {

@@ -25,6 +25,8 @@ using io::H5Store;
 
 namespace {
 
+const std::vector<std::string> kVideoTimeSources = {"detected", "oracle", "manual"};
+
 template <typename T>
 void append_mats(std::vector<T>& flat, const cv::Mat& m) {
   const cv::Mat c = m.isContinuous() ? m : m.clone();
@@ -108,7 +110,7 @@ void write_sequence(H5Store& s, const std::string& g, const Sequence& q, const s
   s.set_attr(g, "audio_t0_s", q.audio_t0_s);
   s.set_attr(g, "a_impact_t0_s", q.a_impact_t0_s);
   s.set_attr(g, "t_collision_est_s", q.t_collision_est_s);
-  s.set_enum_attr(g, "video_time_source", q.video_time_source, {"detected", "oracle"});
+  s.set_enum_attr(g, "video_time_source", q.video_time_source, kVideoTimeSources);
   s.set_attr(g, "mask_iou", q.mask_iou);
 }
 
@@ -366,7 +368,7 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
     for (const char* a : {"window_index", "source_width", "source_height", "rotation_deg", "audio_rate_hz"})
       store.set_attr(dst, a, p.attr_int(src, a));
     const std::string vts = p.attr_enum(src, "video_time_source");
-    store.set_enum_attr(dst, "video_time_source", vts, {"detected", "oracle"});
+    store.set_enum_attr(dst, "video_time_source", vts, kVideoTimeSources);
     ++sum.sequences;
 
     // Pairs: the other-object impact clip comes from a sequence of the same

@@ -1,0 +1,35 @@
+#include "fbd/dataset/label_overrides.h"
+
+#include <algorithm>
+
+#include "fbd/core/error.h"
+#include "fbd/io/csv.h"
+
+namespace fbd::dataset {
+
+LabelOverrides read_label_overrides(const std::filesystem::path& path) {
+  const io::CsvTable t = io::CsvTable::read(path);
+  for (const char* c : {"clip_id", "t_onset_s"})
+    if (!t.has_column(c)) throw_input_error(path.string(), std::string("missing column '") + c + "'");
+  for (const auto& h : t.header())
+    if (h != "clip_id" && h != "t_onset_s" && h != "t_video_s")
+      throw_input_error(path.string(), "unknown column '" + h + "' (known: clip_id, t_onset_s, t_video_s)");
+  LabelOverrides out;
+  for (size_t r = 0; r < t.rows(); ++r) {
+    const std::string& id = t.cell(r, "clip_id");
+    if (id.empty()) t.fail(r, "clip_id", "empty clip id");
+    const auto onset = t.number(r, "t_onset_s");
+    if (!onset) t.fail(r, "t_onset_s", "an onset time is required");
+    CollisionLabel label;
+    label.t_onset_s = *onset;
+    if (t.has_column("t_video_s")) label.t_video_s = t.number(r, "t_video_s");
+    if (label.t_video_s && *label.t_video_s > label.t_onset_s)
+      t.fail(r, "t_video_s", "the collision cannot be seen after it is heard");
+    out[id].push_back(label);
+  }
+  for (auto& [id, labels] : out)
+    std::sort(labels.begin(), labels.end(), [](auto& a, auto& b) { return a.t_onset_s < b.t_onset_s; });
+  return out;
+}
+
+}  // namespace fbd::dataset

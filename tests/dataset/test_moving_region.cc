@@ -1,0 +1,163 @@
+// Automatic object masks on frames drawn here (not by our simulator): a
+// textured scene, a falling ball that hits the floor at the key frame, a
+// slower distractor walking through, sensor noise and a shaking hand-held camera.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "fbd/dataset/moving_region.h"
+
+namespace fbd::dataset {
+namespace {
+
+TEST(MovingRegion, FollowsAMovingDiscNotTheStaticScene) {
+  std::vector<cv::Mat> frames;
+  std::vector<cv::Point> centres;
+  cv::Mat bg(180, 320, CV_8UC3);
+  cv::randu(bg, 60, 120);
+  cv::GaussianBlur(bg, bg, {7, 7}, 2);
+  for (int k = 0; k < 40; ++k) {
+    cv::Mat f = bg.clone();
+    const cv::Point c(60 + 5 * k, 40 + (k < 20 ? 4 * k : 160 - 4 * k));
+    cv::circle(f, c, 9, cv::Scalar(30, 200, 240), cv::FILLED);
+    centres.push_back(c);
+    frames.push_back(f);
+  }
+  const MovingRegion r = segment_moving_region(frames, 20);
+  EXPECT_GE(r.found_frames, 36);
+  for (size_t k = 0; k < frames.size(); ++k) {
+    if (r.masks[k].empty()) continue;
+    cv::Mat truth = cv::Mat::zeros(180, 320, CV_8UC1);
+    cv::circle(truth, centres[k], 9, 255, cv::FILLED);
+    EXPECT_GT(mask_iou(r.masks[k], truth), 0.6) << k;
+  }
+  // Nothing moves: nothing found.
+  std::vector<cv::Mat> still(10, bg);
+  EXPECT_EQ(segment_moving_region(still, 5).found_frames, 0);
+}
+
+// A hand-held recording: the world (textured wall and floor, a ball falling
+// onto the floor and bouncing, a person-sized block walking slowly) seen
+// through a camera that shakes by a few pixels and a fraction of a degree
+// each frame, with sensor noise.
+struct ShakyScene {
+  std::vector<cv::Mat> frames, ball_truth, walker_truth;
+  size_t key_frame = 0;
+};
+
+ShakyScene shaky_scene(uint64_t seed, double shake_sigma_px = 1.5, double shake_sigma_deg = 0.25) {
+  constexpr int kFrames = 36, kWidth = 320, kHeight = 180, kRadius = 8;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> shake_px(0.0, shake_sigma_px), shake_deg(0.0, shake_sigma_deg);
+  cv::Mat world(kHeight, kWidth, CV_8UC3);
+  cv::randu(world, 40, 200);
+  cv::GaussianBlur(world, world, {0, 0}, 2.5);
+  world.rowRange(120, kHeight) = world.rowRange(120, kHeight) * 0.6 + cv::Scalar(40, 60, 80) * 0.4;
+  ShakyScene s;
+  s.key_frame = 18;
+  const double floor_y = 150;
+  for (int k = 0; k < kFrames; ++k) {
+    cv::Mat w = world.clone();
+    cv::Mat ball = cv::Mat::zeros(world.size(), CV_8UC1), walker = ball.clone();
+    // Walker: 30×70 px, 1.2 px/frame — bigger than the ball, but slower.
+    const cv::Rect person(40 + static_cast<int>(std::lround(1.2 * k)), 70, 30, 70);
+    w(person).setTo(cv::Scalar(70, 90, 150));
+    cv::rectangle(w, person, cv::Scalar(30, 40, 60), 2);
+    walker(person).setTo(255);
+    // Ball: falls at up to 6 px/frame, contact at the key frame, bounces back at half speed.
+    const double dt = static_cast<double>(k) - static_cast<double>(s.key_frame);
+    const double y = dt <= 0 ? floor_y - kRadius - (6.0 * -dt - 0.1 * dt * dt)
+                             : floor_y - kRadius - (3.0 * dt - 0.1 * dt * dt);
+    const cv::Point2d c(200 + 0.5 * k, y);
+    cv::circle(w, c, kRadius, cv::Scalar(20, 180, 230), cv::FILLED, cv::LINE_AA);
+    cv::circle(ball, c, kRadius, 255, cv::FILLED);
+    // The camera: the world warped by this frame's shake.
+    cv::Mat a = cv::getRotationMatrix2D({kWidth / 2.0, kHeight / 2.0}, shake_deg(rng), 1.0);
+    a.at<double>(0, 2) += shake_px(rng);
+    a.at<double>(1, 2) += shake_px(rng);
+    cv::Mat seen, ball_seen, walker_seen;
+    cv::warpAffine(w, seen, a, w.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
+    cv::warpAffine(ball, ball_seen, a, w.size(), cv::INTER_NEAREST);
+    cv::warpAffine(walker, walker_seen, a, w.size(), cv::INTER_NEAREST);
+    cv::Mat noise(seen.size(), CV_16SC3);
+    cv::randn(noise, 0, 2.0);
+    seen.convertTo(seen, CV_16SC3);
+    seen += noise;
+    seen.convertTo(seen, CV_8UC3);
+    s.frames.push_back(seen);
+    s.ball_truth.push_back(ball_seen);
+    s.walker_truth.push_back(walker_seen);
+  }
+  return s;
+}
+
+TEST(MovingRegion, KeepsTheCollidingBallUnderCameraShakeAndADistractor) {
+  const ShakyScene s = shaky_scene(7);
+  const MovingRegion r = segment_moving_region(s.frames, s.key_frame);
+  // Around the collision every frame has the ball, and only the ball.
+  int found_near = 0;
+  double iou_sum = 0;
+  int iou_n = 0;
+  for (size_t k = 0; k < s.frames.size(); ++k) {
+    const bool near = k + 12 >= s.key_frame && k <= s.key_frame + 12;
+    if (r.masks[k].empty()) continue;
+    found_near += near;
+    const double iou = mask_iou(r.masks[k], s.ball_truth[k]);
+    iou_sum += iou;
+    ++iou_n;
+    EXPECT_GT(iou, 0.4) << "frame " << k;
+    const int on_walker = cv::countNonZero(r.masks[k] & s.walker_truth[k]);
+    EXPECT_LT(on_walker, cv::countNonZero(s.ball_truth[k]) / 4) << "frame " << k;
+  }
+  EXPECT_EQ(found_near, 25);
+  ASSERT_GT(iou_n, 0);
+  EXPECT_GT(iou_sum / iou_n, 0.6);
+  EXPECT_GE(r.found_frames, 30);
+  EXPECT_TRUE((r.union_box & cv::boundingRect(s.walker_truth[0])).area() <
+              r.union_box.area() / 4);
+}
+
+TEST(MovingRegion, StabilisingIsWhatCopesWithTheShake) {
+  // A stronger shake (a walking or breathing holder): without removing the
+  // camera's motion the textured background itself differs from its median
+  // everywhere and the masks are far worse. (A mild shake the noise-scaled
+  // threshold absorbs either way.)
+  const ShakyScene s = shaky_scene(11, 4.0, 0.5);
+  MovingRegionOptions on, off;
+  on.track = off.track = false;  // the tracker is not what this is about
+  off.stabilize = false;
+  auto mean_iou = [&](const MovingRegion& r) {
+    double sum = 0;
+    for (size_t k = 0; k < s.frames.size(); ++k)
+      sum += r.masks[k].empty() ? 0.0 : mask_iou(r.masks[k], s.ball_truth[k]);
+    return sum / static_cast<double>(s.frames.size());
+  };
+  const double with = mean_iou(segment_moving_region(s.frames, s.key_frame, on));
+  const double without = mean_iou(segment_moving_region(s.frames, s.key_frame, off));
+  EXPECT_GT(with, 0.6);
+  EXPECT_GT(with, without + 0.2);
+}
+
+TEST(MovingRegion, TooFewFramesOrKeyOutsideFindNothing) {
+  std::vector<cv::Mat> two(2, cv::Mat(40, 40, CV_8UC3, cv::Scalar::all(90)));
+  EXPECT_EQ(segment_moving_region(two, 1).found_frames, 0);
+  std::vector<cv::Mat> five(5, cv::Mat(40, 40, CV_8UC3, cv::Scalar::all(90)));
+  const MovingRegion r = segment_moving_region(five, 9);
+  EXPECT_EQ(r.found_frames, 0);
+  EXPECT_EQ(r.masks.size(), 5u);
+}
+
+TEST(MaskIou, CountsOverlapAndEmptyMasks) {
+  cv::Mat a = cv::Mat::zeros(10, 10, CV_8UC1), b = a.clone();
+  a(cv::Rect(0, 0, 4, 5)).setTo(255);  // 20 px
+  b(cv::Rect(2, 0, 4, 5)).setTo(1);    // 20 px, 10 shared
+  EXPECT_NEAR(mask_iou(a, b), 10.0 / 30.0, 1e-12);
+  EXPECT_EQ(mask_iou(cv::Mat(), cv::Mat()), 1.0);
+  EXPECT_EQ(mask_iou(cv::Mat(), a), 0.0);
+  EXPECT_EQ(mask_iou(cv::Mat(), cv::Mat::zeros(3, 3, CV_8UC1)), 1.0);
+}
+
+}  // namespace
+}  // namespace fbd::dataset
