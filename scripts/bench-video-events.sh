@@ -22,7 +22,7 @@ mkdir -p "$out"
 rm -rf "$data"  # a fresh dataset each run (the simulator does not mix runs)
 # 240 fps capture; lower rates are every 2nd/4th/8th frame of it.
 "$build/bin/fbd-simulate" --profile "$profile" --out "$data" --clips "$clips" --seed 5 \
-  --fps 240 --lidar false --quiet || echo "some clips failed to simulate; measuring the rest" >&2
+  --fps 240 --lidar=false --quiet || echo "some clips failed to simulate; measuring the rest" >&2
 "$build/tests/bench/video_events_accuracy" "$data" "$out" "$flow"
 "$build/tests/bench/bench_video_events" --benchmark_counters_tabular=true | tee "$out/bench.txt"
 /usr/bin/python3 scripts/plot-video-events.py "$out"

@@ -18,9 +18,9 @@ mkdir -p "$out"
 for m in wood metal foam rubber plastic paper; do
   "$sim" --quiet --profile quick --out "$work/$m" --clips 1 --seed 7 --width 1280 --height 720 \
     --materials "$m" --motions free_fall --multi-collision-share 0 --distance-min-m 6 \
-    --distance-max-m 12 --audio-codec pcm --lidar false --distractor-sound-share 0
+    --distance-max-m 12 --audio-codec pcm --lidar=false --distractor-sound-share 0
 done
 "$sim" --quiet --profile quick --out "$work/human" --clips 4 --seed 3 --width 1280 --height 720 \
-  --motions walking,hammer --lidar false
+  --motions walking,hammer --lidar=false
 /usr/bin/python3 "$root/scripts/plot-simulator-figures.py" "$work" "$out"
 echo "simulator-figures: wrote $out"

@@ -1,4 +1,5 @@
 #include "fbd/tool/command.h"
+#include "fbd/tool/field_options.h"
 
 #include <gtest/gtest.h>
 
@@ -96,6 +97,46 @@ TEST(Command, MapsErrorsToExitCodesWithoutStackTraces) {
   EXPECT_NE(err.find("error: clips/a.mov: no audio stream\n"), std::string::npos) << err;
   EXPECT_NE(err.find("error: encoder: failed\n"), std::string::npos) << err;
   set_num_threads(0);
+}
+
+}  // namespace
+}  // namespace fbd::tool
+
+namespace fbd::tool {
+namespace {
+
+struct Flags {
+  bool blur = true;
+  bool keep_going = false;
+  int count = 3;
+};
+
+TEST(FieldOptions, BooleansAreFlagsAndOnlyGivenFieldsOverrideTheBase) {
+  ::fbd::testing::TempDir dir;
+  auto run = [&](std::vector<const char*> args, Flags base) {
+    Command cmd("fbd-test", "test");
+    FieldOptions<Flags> fields(cmd.app(), Flags{}, [](auto v) {
+      v("blur", &Flags::blur, "Blur");
+      v("keep_going", &Flags::keep_going, "Keep going");
+      v("count", &Flags::count, "Count");
+    });
+    args.insert(args.begin(), "fbd-test");
+    EXPECT_EQ(cmd.parse(static_cast<int>(args.size()), args.data()), -1);
+    return fields.apply(base);
+  };
+  Flags base;
+  base.count = 9;  // a profile's value
+  Flags f = run({"--keep-going", "--blur=false"}, base);
+  EXPECT_TRUE(f.keep_going);
+  EXPECT_FALSE(f.blur);
+  EXPECT_EQ(f.count, 9) << "an option not given must keep the profile's value";
+  const auto cfg = (dir / "c.toml").string();
+  std::ofstream(cfg) << "blur = false\ncount = 4\n";
+  f = run({"--config", cfg.c_str()}, base);
+  EXPECT_FALSE(f.blur);
+  EXPECT_EQ(f.count, 4);
+  f = run({"--config", cfg.c_str(), "--count", "5"}, base);
+  EXPECT_EQ(f.count, 5);
 }
 
 }  // namespace

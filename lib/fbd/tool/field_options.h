@@ -19,8 +19,14 @@ class FieldOptions {
   template <typename Visit>
   FieldOptions(CLI::App& app, const Config& shown_defaults, Visit visit) : parsed_(shown_defaults) {
     visit([&](const char* name, auto member, const char* help) {
-      CLI::Option* opt = app.add_option("--" + ConfigText::flag_name(name), parsed_.*member, help);
       using Field = std::decay_t<decltype(parsed_.*member)>;
+      const std::string flag = "--" + ConfigText::flag_name(name);
+      CLI::Option* opt = nullptr;
+      // Booleans are flags: --name sets true, --name=false sets false.
+      if constexpr (std::is_same_v<Field, bool>)
+        opt = app.add_flag(flag, parsed_.*member, help);
+      else
+        opt = app.add_option(flag, parsed_.*member, help);
       if constexpr (std::is_same_v<Field, std::vector<std::string>> ||
                     std::is_same_v<Field, std::vector<double>> ||
                     std::is_same_v<Field, std::vector<int>>)
