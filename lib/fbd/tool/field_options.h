@@ -24,7 +24,9 @@ class FieldOptions {
       CLI::Option* opt = nullptr;
       // Booleans are flags: --name sets true, --name=false sets false.
       if constexpr (std::is_same_v<Field, bool>)
-        opt = app.add_flag(flag, parsed_.*member, help);
+        opt = app.add_flag(flag, parsed_.*member,
+                           std::string(help) + (parsed_.*member ? " (default: on; --" : " (default: off; --") +
+                               ConfigText::flag_name(name) + "=false turns it off)");
       else
         opt = app.add_option(flag, parsed_.*member, help);
       if constexpr (std::is_same_v<Field, std::vector<std::string>> ||
