@@ -165,27 +165,15 @@ void decode_v1_points(const Bytes& b, size_t at, const V1PointLayout& layout,
 
 LidarRecording read_lvx1(const Bytes& b) {
   LidarRecording rec;
-  rec.version_major = b.u8(16);
-  rec.version_minor = b.u8(17);
-  b.require(kPublicHeaderBytes, kPrivateHeaderBytes, "private header");
-  rec.frame_duration_ms = b.u32(kPublicHeaderBytes);
-  const size_t device_count = b.u8(kPublicHeaderBytes + 4);
-  size_t at = kPublicHeaderBytes + kPrivateHeaderBytes;
-  b.require(at, device_count * kV1DeviceInfoBytes,
-            std::to_string(device_count) + " device info blocks");
+  size_t device_count = 0;
+  size_t at = lvx_detail::read_headers(b, rec, kV1DeviceInfoBytes, &device_count);
   for (size_t d = 0; d < device_count; ++d, at += kV1DeviceInfoBytes) {
     LidarDeviceInfo dev;
     dev.lidar_sn = b.text(at, 16);
     dev.hub_sn = b.text(at + 16, 16);
     dev.device_index = b.u8(at + 32);
     dev.device_type = b.u8(at + 33);
-    dev.extrinsic.enabled = b.u8(at + 34) != 0;
-    dev.extrinsic.roll_deg = b.f32(at + 35);
-    dev.extrinsic.pitch_deg = b.f32(at + 39);
-    dev.extrinsic.yaw_deg = b.f32(at + 43);
-    dev.extrinsic.x_m = b.f32(at + 47);
-    dev.extrinsic.y_m = b.f32(at + 51);
-    dev.extrinsic.z_m = b.f32(at + 55);
+    dev.extrinsic = lvx_detail::read_extrinsic(b, at + 34);
     rec.devices.push_back(dev);
   }
 

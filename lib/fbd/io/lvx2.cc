@@ -36,14 +36,8 @@ size_t v2_point_bytes(uint8_t data_type) {
 
 LidarRecording read_lvx2(const Bytes& b) {
   LidarRecording rec;
-  rec.version_major = b.u8(16);
-  rec.version_minor = b.u8(17);
-  b.require(kPublicHeaderBytes, kPrivateHeaderBytes, "private header");
-  rec.frame_duration_ms = b.u32(kPublicHeaderBytes);
-  const size_t device_count = b.u8(kPublicHeaderBytes + 4);
-  size_t at = kPublicHeaderBytes + kPrivateHeaderBytes;
-  b.require(at, device_count * kV2DeviceInfoBytes,
-            std::to_string(device_count) + " device info blocks");
+  size_t device_count = 0;
+  size_t at = read_headers(b, rec, kV2DeviceInfoBytes, &device_count);
   for (size_t d = 0; d < device_count; ++d, at += kV2DeviceInfoBytes) {
     LidarDeviceInfo dev;
     dev.lidar_sn = b.text(at, 16);
@@ -51,13 +45,7 @@ LidarRecording read_lvx2(const Bytes& b) {
     dev.device_index = static_cast<uint8_t>(d);
     dev.lidar_id = b.u32(at + 32);
     dev.device_type = b.u8(at + 37);
-    dev.extrinsic.enabled = b.u8(at + 38) != 0;
-    dev.extrinsic.roll_deg = b.f32(at + 39);
-    dev.extrinsic.pitch_deg = b.f32(at + 43);
-    dev.extrinsic.yaw_deg = b.f32(at + 47);
-    dev.extrinsic.x_m = b.f32(at + 51);
-    dev.extrinsic.y_m = b.f32(at + 55);
-    dev.extrinsic.z_m = b.f32(at + 59);
+    dev.extrinsic = read_extrinsic(b, at + 38);
     rec.devices.push_back(dev);
   }
 

@@ -85,4 +85,32 @@ void apply_device_extrinsic(const LidarDeviceInfo& device, std::vector<LidarPoin
 // The LVX2 part of read_lvx, after the public header has been checked.
 LidarRecording read_lvx2(const Bytes& bytes);
 
+// Version, frame duration and device count from the public and private
+// headers, with the device blocks of `device_bytes` each checked to fit.
+// Returns the offset of the first device block.
+inline size_t read_headers(const Bytes& b, LidarRecording& rec, size_t device_bytes,
+                           size_t* device_count) {
+  rec.version_major = b.u8(16);
+  rec.version_minor = b.u8(17);
+  b.require(kPublicHeaderBytes, kPrivateHeaderBytes, "private header");
+  rec.frame_duration_ms = b.u32(kPublicHeaderBytes);
+  *device_count = b.u8(kPublicHeaderBytes + 4);
+  const size_t at = kPublicHeaderBytes + kPrivateHeaderBytes;
+  b.require(at, *device_count * device_bytes, std::to_string(*device_count) + " device info blocks");
+  return at;
+}
+
+// The enable byte at `at`, then roll, pitch, yaw (degrees) and x, y, z (metres) as floats.
+inline LidarExtrinsic read_extrinsic(const Bytes& b, size_t at) {
+  LidarExtrinsic e;
+  e.enabled = b.u8(at) != 0;
+  e.roll_deg = b.f32(at + 1);
+  e.pitch_deg = b.f32(at + 5);
+  e.yaw_deg = b.f32(at + 9);
+  e.x_m = b.f32(at + 13);
+  e.y_m = b.f32(at + 17);
+  e.z_m = b.f32(at + 21);
+  return e;
+}
+
 }  // namespace fbd::io::lvx_detail
