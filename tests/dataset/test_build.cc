@@ -151,6 +151,19 @@ TEST_F(BuildTest, StoreHoldsSequencesPairsAndDepthSamplesByTheRules) {
   EXPECT_NEAR(static_cast<double>(multi_label.size()), 0.25 * train_pairs, 1.0);
   EXPECT_GT(std::count(multi_label.begin(), multi_label.end(), 1), 0);
   for (int32_t n : s.read<int32_t>("/multi/train/seq_collisions")) EXPECT_TRUE(n == 2 || n == 3);
+  // Readable with h5py, as docs/formats.md promises.
+  if (fbd::testing::run_quiet("/usr/bin/python3 -c 'import h5py'") == 0) {
+    std::ofstream(*root_ / "check.py") << "import h5py, sys\n"
+                                          "f = h5py.File(sys.argv[1], 'r')\n"
+                                          "assert f.attrs['schema_version'] == 1\n"
+                                          "ids = [i.decode() if isinstance(i, bytes) else i for i in f['index/sequences'][:]]\n"
+                                          "g = f['sequences/' + ids[0]]\n"
+                                          "assert g['frames_crop'].shape[1:] == (128, 128, 3)\n"
+                                          "assert f['pairs/train/flow'].shape[-1] == 2\n"
+                                          "assert f['depth/train/audio'].shape[0] == f['depth/train/distance_m'].shape[0]\n";
+    EXPECT_EQ(fbd::testing::run_quiet("/usr/bin/python3 " + (*root_ / "check.py").string() + " " +
+                                      (*root_ / "store" / "store.h5").string()), 0);
+  }
   // Report and events are written beside the store.
   const io::CsvTable rep = io::CsvTable::read(*root_ / "store" / "report.csv");
   EXPECT_EQ(rep.rows(), 6u);
@@ -298,10 +311,20 @@ TEST_F(BuildTest, HandLabelsReplaceTheAutomaticOnesAndTimes) {
   io::ManifestEntry row = e;
   row.video = day / e.video;
   row.lidar.clear();
-  io::write_manifest(*root_ / "one.csv", {row});
-  BuildConfig c = config("labelled", "one.csv");
+  io::write_manifest(day / "one.csv", {row});  // beside truth/, as a simulated day has it
+  // Hand-drawn boxes: the truth track's boxes at a few frames, as a user would draw them.
+  std::ofstream boxes(*root_ / "boxes.csv");
+  boxes.precision(12);
+  boxes << "clip_id,t_video_s,x,y,width,height\n";
+  for (size_t k = 0; k < t.frames.size(); k += 6)
+    if (t.frames[k].visible)
+      boxes << e.clip_id << "," << t.frames[k].t_s << "," << t.frames[k].bbox[0] << "," << t.frames[k].bbox[1] << ","
+            << t.frames[k].bbox[2] << "," << t.frames[k].bbox[3] << "\n";
+  boxes.close();
+  BuildConfig c = config("labelled", "day/one.csv");
   c.rig.clear();
   c.labels = *root_ / "labels.csv";
+  c.boxes = *root_ / "boxes.csv";
   const BuildSummary s = build_dataset(c);
   ASSERT_TRUE(s.failed.empty()) << s.failed.front();
   io::H5Store store = io::H5Store::open_read(*root_ / "labelled" / "store.h5");
@@ -312,8 +335,15 @@ TEST_F(BuildTest, HandLabelsReplaceTheAutomaticOnesAndTimes) {
   ASSERT_EQ(onsets.size(), 1u);
   EXPECT_NEAR(onsets[0], onset, 1e-9);
   EXPECT_EQ(store.attr_string(g, "distance_source"), "manifest");
+  // Masks confined to hand-drawn truth boxes agree well with the truth masks.
+  EXPECT_GT(store.attr_double(g, "mask_iou"), 0.5);
   const std::string report = read_text_file(*root_ / "labelled" / "report.md");
   EXPECT_NE(report.find("No rig file was given"), std::string::npos) << report;
+  std::ofstream(*root_ / "bad_boxes.csv") << "clip_id,t_video_s,x,y,width,height\nx,0.3,1,2,0,4\n";
+  BuildConfig bad_boxes = c;
+  bad_boxes.boxes = *root_ / "bad_boxes.csv";
+  bad_boxes.out = *root_ / "labelled3";
+  EXPECT_THROW(build_dataset(bad_boxes), Error);
   std::ofstream(*root_ / "bad_labels.csv") << "clip_id,t_onset_s,t_video_s\nx,0.3,0.5\n";
   c.labels = *root_ / "bad_labels.csv";
   c.out = *root_ / "labelled2";

@@ -7,6 +7,7 @@
 #include "fbd/core/error.h"
 #include "fbd/dataset/build_config.h"
 #include "fbd/dataset/decimation.h"
+#include "fbd/dataset/label_overrides.h"
 #include "fbd/dataset/moving_region.h"
 #include "fbd/dataset/pairs.h"
 #include "fbd/dataset/splits.h"
@@ -53,6 +54,15 @@ TEST(Pairs, FramesNearTheCollision) {
   ASSERT_EQ(f.size(), 20u);
   for (int x : f) EXPECT_TRUE(x >= 24 && x <= 48 && x >= 1);
   EXPECT_EQ(sample_pair_frames(72, 36, 12, 20, 7), f);
+}
+
+TEST(BoxOverrides, InterpolatesBetweenHandDrawnBoxes) {
+  const std::vector<ObjectBox> boxes = {{0.0, 10, 20, 30, 40}, {1.0, 110, 20, 50, 40}};
+  const ObjectBox mid = box_at(boxes, 0.25);
+  EXPECT_EQ(mid.x, 35);
+  EXPECT_EQ(mid.width, 35);
+  EXPECT_EQ(box_at(boxes, -1.0).x, 10);
+  EXPECT_EQ(box_at(boxes, 2.0).x, 110);
 }
 
 TEST(BuildConfig, RejectsImpossibleValues) {

@@ -13,6 +13,7 @@ struct BuildConfig {
   std::filesystem::path rig;  // optional when no clip has a scan
   std::filesystem::path out;
   std::filesystem::path labels;  // optional hand labels (docs/formats.md, label overrides)
+  std::filesystem::path boxes;   // optional hand-drawn object boxes (docs/formats.md)
   uint64_t seed = 1;
   double train_share = 0.8;  // by recording; the manifest's split column wins
   std::string shard = "";    // "i/N": build only clips with index % N == i
@@ -49,6 +50,7 @@ void visit_build_fields(Visitor&& v) {
   v("rig", &BuildConfig::rig, "rig.toml (intrinsics, LiDAR extrinsic); needed when clips have scans");
   v("out", &BuildConfig::out, "Output folder (store.h5, report.md, report.csv, events.csv)");
   v("labels", &BuildConfig::labels, "CSV of hand labels (clip_id, t_onset_s[, t_video_s]) replacing automatic ones");
+  v("boxes", &BuildConfig::boxes, "CSV of hand-drawn object boxes (clip_id, t_video_s, x, y, width, height) for the masks");
   v("seed", &BuildConfig::seed, "Seed for splits and pair sampling");
   v("train_share", &BuildConfig::train_share, "Share of recordings in the training split");
   v("shard", &BuildConfig::shard, "Build one shard i/N of the clips (join shards with 'merge')");

@@ -63,7 +63,8 @@ BuildSummary build_dataset(const BuildConfig& c, bool merge_only) {
   std::mutex mutex;
   if (!merge_only) {
     const ClipProcessor processor(c, manifest, rig,
-                                  c.labels.empty() ? LabelOverrides{} : read_label_overrides(c.labels));
+                                  c.labels.empty() ? LabelOverrides{} : read_label_overrides(c.labels),
+                                  c.boxes.empty() ? BoxOverrides{} : read_box_overrides(c.boxes));
     log::info("building ", mine.size(), " clips from ", c.manifest.string(), " into ", c.out.string(),
               shard_n > 1 ? " (shard " + c.shard + ")" : "");
     Progress progress("build", static_cast<int64_t>(mine.size()), "clips");

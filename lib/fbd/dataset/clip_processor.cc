@@ -101,6 +101,31 @@ double truth_mask_iou(const fs::path& mask_file, const std::vector<double>& t, c
   return n > 0 ? sum / n : -1.0;
 }
 
+// Hand-drawn boxes win over the automatic masks: the foreground inside each
+// frame's box, or the whole box where the automatic mask found nothing there.
+void confine_to_boxes(MovingRegion& region, const std::vector<ObjectBox>& boxes, const std::vector<double>& t,
+                      cv::Size frame) {
+  region.found_frames = 0;
+  region.union_box = cv::Rect();
+  for (size_t k = 0; k < t.size(); ++k) {
+    const ObjectBox b = box_at(boxes, t[k]);
+    const cv::Rect box = cv::Rect(b.x, b.y, b.width, b.height) & cv::Rect(0, 0, frame.width, frame.height);
+    cv::Mat mask = cv::Mat::zeros(frame, CV_8UC1);
+    if (box.area() > 0) {
+      if (!region.masks[k].empty() && cv::countNonZero(region.masks[k](box)) > 0)
+        region.masks[k](box).copyTo(mask(box));
+      else
+        mask(box).setTo(255);
+    }
+    region.masks[k] = mask;
+    region.boxes[k] = box;
+    if (box.area() > 0) {
+      region.union_box = region.found_frames == 0 ? box : (region.union_box | box);
+      ++region.found_frames;
+    }
+  }
+}
+
 cv::Mat to_rgb(const cv::Mat& bgr) {
   cv::Mat rgb;
   cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
@@ -110,8 +135,12 @@ cv::Mat to_rgb(const cv::Mat& bgr) {
 }  // namespace
 
 ClipProcessor::ClipProcessor(const BuildConfig& config, const io::Manifest& manifest, std::optional<io::Rig> rig,
-                             LabelOverrides labels)
-    : config_(config), manifest_(manifest), rig_(std::move(rig)), labels_(std::move(labels)) {}
+                             LabelOverrides labels, BoxOverrides boxes)
+    : config_(config),
+      manifest_(manifest),
+      rig_(std::move(rig)),
+      labels_(std::move(labels)),
+      boxes_(std::move(boxes)) {}
 
 ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, const std::string& split) const {
   const BuildConfig& c = config_;
@@ -255,7 +284,11 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, const std::
       bgr.push_back(f.bgr);
     }
     const size_t key = static_cast<size_t>(FrameTimeline(s.t_video_s).nearest_frame(t_contact_est));
-    const MovingRegion region = segment_moving_region(bgr, key);
+    MovingRegion region = segment_moving_region(bgr, key);
+    if (const auto hand = boxes_.find(entry.clip_id); hand != boxes_.end()) {
+      confine_to_boxes(region, hand->second, s.t_video_s, bgr[0].size());
+      rep.reason += "hand-drawn boxes; ";
+    }
     s.crop_box = square_crop(region.union_box, bgr[0].size(), c.crop_size);
     for (size_t k = 0; k < bgr.size(); ++k) {
       cv::Mat full, crop, mask;

@@ -43,7 +43,7 @@ struct ProcessedClip {
 class ClipProcessor {
  public:
   ClipProcessor(const BuildConfig& config, const io::Manifest& manifest,
-                std::optional<io::Rig> rig, LabelOverrides labels = {});
+                std::optional<io::Rig> rig, LabelOverrides labels = {}, BoxOverrides boxes = {});
   // Throws fbd::Error naming the clip's file and the reason when the clip
   // cannot be built; the caller records it and goes on with the others.
   ProcessedClip process(const io::ManifestEntry& entry, const std::string& split) const;
@@ -53,6 +53,7 @@ class ClipProcessor {
   io::Manifest manifest_;
   std::optional<io::Rig> rig_;
   LabelOverrides labels_;
+  BoxOverrides boxes_;
 };
 
 }  // namespace fbd::dataset

@@ -1,6 +1,7 @@
 #include "fbd/dataset/label_overrides.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "fbd/core/error.h"
 #include "fbd/io/csv.h"
@@ -29,6 +30,55 @@ LabelOverrides read_label_overrides(const std::filesystem::path& path) {
   }
   for (auto& [id, labels] : out)
     std::sort(labels.begin(), labels.end(), [](auto& a, auto& b) { return a.t_onset_s < b.t_onset_s; });
+  return out;
+}
+
+BoxOverrides read_box_overrides(const std::filesystem::path& path) {
+  const io::CsvTable t = io::CsvTable::read(path);
+  const std::vector<std::string> cols = {"clip_id", "t_video_s", "x", "y", "width", "height"};
+  for (const auto& c : cols)
+    if (!t.has_column(c)) throw_input_error(path.string(), "missing column '" + c + "'");
+  for (const auto& h : t.header())
+    if (std::find(cols.begin(), cols.end(), h) == cols.end())
+      throw_input_error(path.string(), "unknown column '" + h + "' (known: clip_id, t_video_s, x, y, width, height)");
+  BoxOverrides out;
+  for (size_t r = 0; r < t.rows(); ++r) {
+    ObjectBox b;
+    auto need = [&](const char* c) {
+      const auto v = t.number(r, c);
+      if (!v) t.fail(r, c, "a value is required");
+      return *v;
+    };
+    b.t_video_s = need("t_video_s");
+    b.x = static_cast<int>(need("x"));
+    b.y = static_cast<int>(need("y"));
+    b.width = static_cast<int>(need("width"));
+    b.height = static_cast<int>(need("height"));
+    if (b.width <= 0 || b.height <= 0) t.fail(r, "width", "box must have a positive size");
+    const std::string& id = t.cell(r, "clip_id");
+    if (id.empty()) t.fail(r, "clip_id", "empty clip id");
+    out[id].push_back(b);
+  }
+  for (auto& [id, boxes] : out)
+    std::sort(boxes.begin(), boxes.end(), [](auto& a, auto& b) { return a.t_video_s < b.t_video_s; });
+  return out;
+}
+
+ObjectBox box_at(const std::vector<ObjectBox>& boxes, double t_s) {
+  if (boxes.front().t_video_s >= t_s) return boxes.front();
+  if (boxes.back().t_video_s <= t_s) return boxes.back();
+  const auto hi = std::upper_bound(boxes.begin(), boxes.end(), t_s,
+                                   [](double t, const ObjectBox& b) { return t < b.t_video_s; });
+  const ObjectBox& b = *hi;
+  const ObjectBox& a = *(hi - 1);
+  const double w = (t_s - a.t_video_s) / (b.t_video_s - a.t_video_s);
+  auto mix = [&](int p, int q) { return static_cast<int>(std::lround(p + w * (q - p))); };
+  ObjectBox out;
+  out.t_video_s = t_s;
+  out.x = mix(a.x, b.x);
+  out.y = mix(a.y, b.y);
+  out.width = mix(a.width, b.width);
+  out.height = mix(a.height, b.height);
   return out;
 }
 

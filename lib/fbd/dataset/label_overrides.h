@@ -25,4 +25,18 @@ using LabelOverrides = std::map<std::string, std::vector<CollisionLabel>>;
 // Throws fbd::Error (input) naming the file, line and column for bad rows.
 LabelOverrides read_label_overrides(const std::filesystem::path& path);
 
+// Hand-drawn object boxes (source pixels) at some frame times of a clip,
+// CSV: clip_id, t_video_s, x, y, width, height. The object's mask in each
+// frame is then confined to the box interpolated between the nearest given
+// times (the automatic foreground inside it, or the whole box where none).
+struct ObjectBox {
+  double t_video_s = 0;
+  int x = 0, y = 0, width = 0, height = 0;
+};
+using BoxOverrides = std::map<std::string, std::vector<ObjectBox>>;
+
+BoxOverrides read_box_overrides(const std::filesystem::path& path);
+// The box at `t_s`: linear between the given boxes, the nearest one outside them.
+ObjectBox box_at(const std::vector<ObjectBox>& boxes, double t_s);
+
 }  // namespace fbd::dataset
