@@ -183,7 +183,7 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, const std::
     try {
       ar = lidar::estimate_anchor_range(cloud, *rig_, ao);
     } catch (const Error& e) {
-      throw_input_error(scan_path.string(), e.reason().empty() ? e.what() : e.what());
+      throw_input_error(scan_path.string(), e.what());
     }
     distance_m = ar.ground_range_m;
     rep.distance_source = "lidar";
