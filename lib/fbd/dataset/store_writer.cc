@@ -193,11 +193,6 @@ struct SequenceRef {
   std::vector<float> a_impact;
 };
 
-void copy_dataset_u8(H5Store& from, H5Store& to, const std::string& src, const std::string& dst) {
-  Dims d;
-  auto v = from.read<uint8_t>(src, &d);
-  to.write(dst, v, d);
-}
 template <typename T>
 void copy_dataset(H5Store& from, H5Store& to, const std::string& src, const std::string& dst) {
   Dims d;
@@ -350,7 +345,7 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
       if (name == "fps") {
         for (const auto& f : p.children(from)) copy_dataset<int32_t>(p, store, from + "/" + f, dst + "/fps/" + f);
       } else if (name == "frames_full" || name == "frames_crop" || name == "mask_crop" || name == "collision_label") {
-        copy_dataset_u8(p, store, from, dst + "/" + name);
+        copy_dataset<uint8_t>(p, store, from, dst + "/" + name);
       } else if (name == "t_video_s" || name == "onsets_s" || name == "video_time_s") {
         copy_dataset<double>(p, store, from, dst + "/" + name);
       } else if (name == "video_time_fps") {

@@ -25,10 +25,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Settings that change what a clip looks like; a rerun into the same folder
-// must use the same ones (only the clip count may grow).
-std::string settings_fingerprint(const SimulationConfig& c) {
-  std::istringstream in(to_config_text(c));
+// A config text without its clip count: the settings that change what a
+// clip looks like (a rerun into the same folder may only grow the count).
+std::string without_clip_count(const std::string& config_text) {
+  std::istringstream in(config_text);
   std::string line, out;
   while (std::getline(in, line))
     if (line.rfind("clips =", 0) != 0) out += line + "\n";
@@ -38,12 +38,7 @@ std::string settings_fingerprint(const SimulationConfig& c) {
 void check_resume_settings(const SimulationConfig& c) {
   const fs::path settings = c.out / "simulate.toml";
   if (!fs::exists(settings)) return;
-  const std::string before = read_text_file(settings);
-  std::istringstream in(before);
-  std::string line, old;
-  while (std::getline(in, line))
-    if (line.rfind("clips =", 0) != 0) old += line + "\n";
-  if (old != settings_fingerprint(c))
+  if (without_clip_count(read_text_file(settings)) != without_clip_count(to_config_text(c)))
     throw_input_error(c.out.string(), "holds a dataset simulated with other settings (see its "
                                       "simulate.toml); use another --out or the same settings");
 }
