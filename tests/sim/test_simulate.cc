@@ -10,6 +10,7 @@
 #include "fbd/core/atomic_file.h"
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
+#include "fbd/io/h5_store.h"
 #include "fbd/io/lvx.h"
 #include "fbd/io/manifest.h"
 #include "fbd/io/media_reader.h"
@@ -83,6 +84,29 @@ TEST(Simulate, TinyDatasetReadsBackWithOurReadersAndFfprobe) {
     }
   }
   EXPECT_TRUE(fs::exists(dir / "truth" / (m.entries[0].clip_id + "_mask.h5")));
+}
+
+TEST(Simulate, TruthMasksLabelEachBody) {
+  // Multi-body clips: every body that makes a sound is in the masks under its
+  // own label (index + 1), so each contact can be checked on its own body.
+  log::set_level(log::Level::kWarn);
+  TempDir dir;
+  SimulationConfig c = tiny(dir.path(), 2);
+  c.multi_collision_share = 1.0;
+  c.motions = {"free_fall"};
+  c.lidar = false;
+  ASSERT_EQ(simulate_dataset(c).generated, 2);
+  for (const auto& e : io::read_manifest(dir / "manifest.csv").entries) {
+    SCOPED_TRACE(e.clip_id);
+    const ClipTruth t = read_truth(dir.path() / "truth" / (e.clip_id + ".json"));
+    const io::H5Store store = io::H5Store::open_read(dir.path() / "truth" / t.mask_file);
+    const std::vector<uint8_t> labels = store.read<uint8_t>("/mask");
+    const std::set<int> seen(labels.begin(), labels.end());
+    std::set<int> bodies;
+    for (const TruthEvent& ev : t.events) bodies.insert(ev.body);
+    EXPECT_GE(bodies.size(), 2u);
+    for (int b : bodies) EXPECT_TRUE(seen.count(b + 1)) << "body " << b << " has no mask pixels";
+  }
 }
 
 TEST(Simulate, ContactTimesComeFromThePhysicsNotTheFrames) {

@@ -1,7 +1,8 @@
 #pragma once
 // Loads a simulated clip (video, truth and masks) as ObjectFrames, optionally
 // keeping every `step`-th frame to stand in for a lower frame rate. Shared by
-// the tests and the accuracy benchmark.
+// the tests and the accuracy benchmark. The truth masks label each body
+// (index + 1), so a multi-body clip can be timed one body at a time.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -16,8 +17,17 @@ namespace fbd::vision::testing {
 
 struct SimClip {
   sim::ClipTruth truth;
-  std::vector<ObjectFrame> frames;
+  std::vector<ObjectFrame> frames;  // mask: every body (empty without truth masks)
+  std::vector<cv::Mat> labels;      // per frame: body index + 1, 0 elsewhere
 };
+
+// The clip's frames with the mask of one body only (the truth event's `body`).
+inline std::vector<ObjectFrame> body_frames(const SimClip& clip, int body) {
+  std::vector<ObjectFrame> out = clip.frames;
+  for (size_t k = 0; k < out.size() && k < clip.labels.size(); ++k)
+    out[k].mask = clip.labels[k] == body + 1;
+  return out;
+}
 
 inline SimClip load_sim_clip(const std::filesystem::path& dataset, const io::ManifestEntry& entry,
                              int step = 1) {
@@ -39,6 +49,7 @@ inline SimClip load_sim_clip(const std::filesystem::path& dataset, const io::Man
     if (!masks.empty() && k < dims[0]) {
       cv::Mat m(static_cast<int>(dims[1]), static_cast<int>(dims[2]), CV_8UC1,
                 masks.data() + k * dims[1] * dims[2]);
+      clip.labels.push_back(m.clone());
       f.mask = m > 0;
     } else if (k < clip.truth.frames.size()) {
       const auto& b = clip.truth.frames[k].bbox;

@@ -238,10 +238,9 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
       if (tf.visible) tf.bbox = {frame.bbox.x, frame.bbox.y, frame.bbox.width, frame.bbox.height};
       truth.frames.push_back(tf);
       if (mask_store) {
-        cv::Mat bin = frame.mask > 0;
-        bin /= 255;
         const size_t px = static_cast<size_t>(c.width) * c.height;
-        mask_batch.insert(mask_batch.end(), bin.data, bin.data + px);
+        const cv::Mat labels = frame.mask.isContinuous() ? frame.mask : frame.mask.clone();
+        mask_batch.insert(mask_batch.end(), labels.data, labels.data + px);
         mask_times.push_back(t);
         if (mask_times.size() == 64 || k + 1 == n_frames) {
           mask_store->append("/mask", mask_batch,
@@ -258,7 +257,7 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
   }
   if (mask_store) {
     mask_store->set_attr("/", "clip_id", plan.clip_id);
-    mask_store->set_attr("/mask", "meaning", std::string("1 where the sound-making bodies are"));
+    mask_store->set_attr("/mask", "meaning", std::string("body index + 1 where a sound-making body is, 0 elsewhere"));
     mask_store->commit();
   }
 

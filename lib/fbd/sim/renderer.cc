@@ -16,6 +16,7 @@ struct VideoRenderer::Primitive {
   enum Kind { kBody, kCapsule, kShadow } kind = kBody;
   const ObjectSpec* spec = nullptr;
   bool in_mask = false;
+  int body = -1;  // trajectory body index of a kBody primitive
   cv::Rect bbox;  // pixels that may be covered
   // Body: pixel offset from the centre → world metres, then unsquash and unrotate.
   Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();
@@ -359,6 +360,7 @@ void VideoRenderer::primitives_at(double t_s, std::vector<Primitive>* out) const
     p.kind = Prim::kBody;
     p.spec = &spec;
     p.in_mask = true;
+    p.body = i;
     if (!camera_.project(pose.position_m, &p.centre_px)) continue;
     const Eigen::Matrix2d J = camera_.local_jacobian(pose.position_m);
     p.px_to_m = J.inverse();
@@ -460,6 +462,8 @@ void VideoRenderer::render_into(double t_s, RenderedFrame* out) {
             cv::Vec3f c(0, 0, 0);
             float a = 0.0f;
             bool hit = false;
+            uint8_t label = 0;  // the body that covers most of the pixel, nearer on ties
+            float label_alpha = 0.0f;
             // Back to front, in the primitives' drawing order.
             for (const Primitive& p : prims) {
               if (mask_pass && !p.in_mask) continue;
@@ -470,10 +474,14 @@ void VideoRenderer::render_into(double t_s, RenderedFrame* out) {
               c = c * (1.0f - pa) + pc * pa;
               a = a * (1.0f - pa) + pa;
               hit = true;
+              if (mask_pass && pa >= label_alpha) {
+                label_alpha = pa;
+                label = static_cast<uint8_t>(std::clamp(p.body + 1, 1, 255));
+              }
             }
             if (!hit) continue;
             if (mask_pass) {
-              if (a >= 0.5f) mask[u] = 255;
+              if (a >= 0.5f) mask[u] = label;
             } else {
               acc_c[u] += c * weight;
               acc_a[u] += a * weight;

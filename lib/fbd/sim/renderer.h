@@ -36,7 +36,7 @@ struct RenderConfig {
 struct RenderedFrame {
   double t_s = 0.0;
   cv::Mat bgr;    // CV_8UC3
-  cv::Mat mask;   // CV_8UC1: 255 where the sound-making body is, each row at its mid-exposure
+  cv::Mat mask;   // CV_8UC1: body index + 1 where a sound-making body is, each row at its mid-exposure
   cv::Rect bbox;  // of the mask; empty when the body is not in view
   bool target_visible = false;
 };
