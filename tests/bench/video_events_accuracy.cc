@@ -2,12 +2,13 @@
 // 240/120/60/30 fps (every 1st/2nd/4th/8th frame of a 240 fps capture),
 // detected contact times against the truth. Writes errors.csv and
 // protocol.csv (the study's check: lower rates against the 240 fps estimate).
-//   video_events_accuracy <dataset> <out_dir> [flow_backend] [dis_preset]
+//   video_events_accuracy <dataset> <out_dir> [flow_backend] [dis_preset] [fit=…] [track=…] [k=…]
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <algorithm>
 
 #include "../vision/sim_clip.h"
 #include "fbd/core/error.h"
@@ -16,6 +17,51 @@
 
 namespace fs = std::filesystem;
 using namespace fbd;
+
+namespace {
+
+// One errors.csv row for a true contact (the detection nearest it within one
+// frame period), and at rates below 240 fps a protocol.csv row against the
+// 240 fps estimate.
+void write_rows(const io::ManifestEntry& entry, const sim::TruthEvent& te, size_t ti, int fps,
+                bool rs, int step, double period, const vision::VideoEventResult& r,
+                vision::FlowBackend backend, std::ofstream& errors, std::ofstream& protocol,
+                std::map<int, double>& at_240) {
+  const vision::VideoEvent* best = nullptr;
+  for (const auto& ev : r.events)
+    if (std::abs(ev.t_video_s - te.t_contact_s) < period &&
+        (!best ||
+         std::abs(ev.t_video_s - te.t_contact_s) < std::abs(best->t_video_s - te.t_contact_s)))
+      best = &ev;
+  std::string reason = best ? "" : (r.found() ? "no detection near it" : r.reason);
+  for (char& ch : reason)
+    if (ch == ',' || ch == '"') ch = ';';
+  char line[1024];
+  std::snprintf(line, sizeof line,
+                "%s,%d,%d,%s,%s,%s,%.3f,%zu,%d,%s,%.6f,%d,%.6f,%.4f,%.4f,%s,%d,%d,%s,%s\n",
+                entry.clip_id.c_str(), fps, rs ? 1 : 0, entry.material.c_str(),
+                entry.motion.c_str(), entry.object.c_str(), te.distance_m, ti, te.body,
+                te.kind.c_str(), te.t_contact_s, best ? 1 : 0, best ? best->t_video_s : NAN,
+                best ? 1e3 * (best->t_video_s - te.t_contact_s) : NAN,
+                best ? 1e3 * best->uncertainty_s : NAN,
+                best ? vision::to_string(best->quality).c_str() : "",
+                best ? best->frame_before * step : -1, best ? best->frame_after * step : -1,
+                vision::to_string(backend).c_str(), reason.c_str());
+  errors << line;
+  if (!rs || !best) return;
+  const int key = static_cast<int>(ti);
+  if (fps == 240) {
+    at_240[key] = best->t_video_s;
+  } else if (at_240.count(key)) {
+    std::snprintf(line, sizeof line, "%s,%d,%s,%s,%zu,%.6f,%.6f,%.4f,%.4f\n",
+                  entry.clip_id.c_str(), fps, entry.material.c_str(), entry.motion.c_str(), ti,
+                  at_240[key], best->t_video_s, 1e3 * (best->t_video_s - at_240[key]),
+                  1e3 * (best->t_video_s - te.t_contact_s));
+    protocol << line;
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 3) {
@@ -28,10 +74,22 @@ int main(int argc, char** argv) {
     vision::VideoEventOptions base;
     if (argc > 3) base.flow.backend = vision::parse_flow_backend(argv[3]);
     if (argc > 4) base.flow.dis_preset = argv[4];
+    for (int a = 5; a < argc; ++a) {
+      const std::string arg = argv[a];
+      const size_t eq = arg.find('=');
+      const std::string key = arg.substr(0, eq), value = eq == std::string::npos ? "" : arg.substr(eq + 1);
+      if (key == "fit") base.fine.fit = vision::parse_fit_model(value);
+      else if (key == "track") base.fine.track = vision::parse_track_source(value);
+      else if (key == "k") base.fine.k = std::stoi(value);
+      else if (key == "soft") base.fine.find_dwell = value == "1";
+      else throw_input_error(arg, "unknown option (fit=, track=, k=, soft=)");
+    }
     auto flow = vision::make_optical_flow(base.flow);
     const io::Manifest manifest = io::read_manifest(dataset / "manifest.csv");
     std::ofstream errors(out / "errors.csv"), protocol(out / "protocol.csv");
-    errors << "clip,fps,rs_correction,material,motion,object,distance_m,event,kind,t_true_s,"
+    std::ofstream detections(out / "detections.csv");  // every detection and skipped window
+    detections << "clip,fps,rs_correction,body,t_video_s,frame_before,frame_after,quality,note\n";
+    errors << "clip,fps,rs_correction,material,motion,object,distance_m,event,body,kind,t_true_s,"
               "detected,t_video_s,error_ms,uncertainty_ms,quality,frame_before,frame_after,"
               "flow_backend,reason\n";
     protocol << "clip,fps,material,motion,event,t_240_s,t_fps_s,diff_ms,truth_error_ms\n";
@@ -39,54 +97,43 @@ int main(int argc, char** argv) {
       const vision::testing::SimClip full = vision::testing::load_sim_clip(dataset, entry, 1);
       const auto& truth = full.truth;
       std::map<int, double> at_240;  // truth event index → 240 fps estimate
+      std::vector<int> bodies;  // each body is timed on its own mask
+      for (const auto& te : truth.events)
+        if (std::find(bodies.begin(), bodies.end(), te.body) == bodies.end())
+          bodies.push_back(te.body);
       for (int fps : {240, 120, 60, 30}) {
         const int step = std::max(1, static_cast<int>(std::lround(truth.fps / fps)));
-        std::vector<vision::ObjectFrame> frames;
-        for (size_t k = 0; k < full.frames.size(); k += step) frames.push_back(full.frames[k]);
-        for (bool rs : {true, false}) {
-          if (!rs && fps != 240 && fps != 30) continue;
-          vision::VideoEventOptions o = base;
-          o.fine.readout_s = rs ? truth.readout_s : 0.0;
-          o.fine.exposure_s = truth.exposure_s;
-          const vision::VideoEventResult r = vision::detect_video_events(frames, *flow, o);
-          const double period = static_cast<double>(step) / truth.fps;
-          for (size_t ti = 0; ti < truth.events.size(); ++ti) {
-            const auto& te = truth.events[ti];
-            // The detection nearest this contact, within one frame period.
-            const vision::VideoEvent* best = nullptr;
+        const double period = static_cast<double>(step) / truth.fps;
+        for (int body : bodies) {
+          const std::vector<vision::ObjectFrame> all = full.labels.empty()
+                                                           ? full.frames
+                                                           : vision::testing::body_frames(full, body);
+          std::vector<vision::ObjectFrame> frames;
+          for (size_t k = 0; k < all.size(); k += step) frames.push_back(all[k]);
+          for (bool rs : {true, false}) {
+            if (!rs && fps != 240 && fps != 30) continue;
+            vision::VideoEventOptions o = base;
+            o.fine.readout_s = rs ? truth.readout_s : 0.0;
+            o.fine.exposure_s = truth.exposure_s;
+            const vision::VideoEventResult r = vision::detect_video_events(frames, *flow, o);
             for (const auto& ev : r.events)
-              if (std::abs(ev.t_video_s - te.t_contact_s) < period &&
-                  (!best || std::abs(ev.t_video_s - te.t_contact_s) <
-                                std::abs(best->t_video_s - te.t_contact_s)))
-                best = &ev;
-            char line[1024];
-            const std::string reason = best ? "" : (r.found() ? "no detection near it" : r.reason);
-            std::string safe = reason;
-            for (char& ch : safe)
-              if (ch == ',' || ch == '"') ch = ';';
-            std::snprintf(line, sizeof line,
-                          "%s,%d,%d,%s,%s,%s,%.3f,%zu,%s,%.6f,%d,%.6f,%.4f,%.4f,%s,%d,%d,%s,%s\n",
-                          entry.clip_id.c_str(), fps, rs ? 1 : 0, entry.material.c_str(),
-                          entry.motion.c_str(), entry.object.c_str(), te.distance_m, ti,
-                          te.kind.c_str(), te.t_contact_s, best ? 1 : 0,
-                          best ? best->t_video_s : NAN,
-                          best ? 1e3 * (best->t_video_s - te.t_contact_s) : NAN,
-                          best ? 1e3 * best->uncertainty_s : NAN,
-                          best ? vision::to_string(best->quality).c_str() : "",
-                          best ? best->frame_before * step : -1,
-                          best ? best->frame_after * step : -1,
-                          vision::to_string(flow->backend()).c_str(), safe.c_str());
-            errors << line;
-            if (!rs || !best) continue;
-            if (fps == 240) {
-              at_240[static_cast<int>(ti)] = best->t_video_s;
-            } else if (at_240.count(static_cast<int>(ti))) {
-              std::snprintf(line, sizeof line, "%s,%d,%s,%s,%zu,%.6f,%.6f,%.4f,%.4f\n",
-                            entry.clip_id.c_str(), fps, entry.material.c_str(),
-                            entry.motion.c_str(), ti, at_240[static_cast<int>(ti)],
-                            best->t_video_s, 1e3 * (best->t_video_s - at_240[static_cast<int>(ti)]),
-                            1e3 * (best->t_video_s - te.t_contact_s));
-              protocol << line;
+              detections << entry.clip_id << ',' << fps << ',' << rs << ',' << body << ','
+                         << ev.t_video_s << ',' << ev.frame_before * step << ','
+                         << ev.frame_after * step << ',' << vision::to_string(ev.quality) << ",\n";
+            for (std::string note : r.skipped) {
+              for (char& ch : note)
+                if (ch == ',') ch = ';';
+              detections << entry.clip_id << ',' << fps << ',' << rs << ',' << body << ",,,,,"
+                         << note << '\n';
+            }
+            if (!r.found())
+              detections << entry.clip_id << ',' << fps << ',' << rs << ',' << body << ",,,,,"
+                         << r.reason << '\n';
+            for (size_t ti = 0; ti < truth.events.size(); ++ti) {
+              const auto& te = truth.events[ti];
+              if (te.body != body) continue;
+              write_rows(entry, te, ti, fps, rs, step, period, r, flow->backend(), errors, protocol,
+                         at_240);
             }
           }
         }

@@ -23,6 +23,7 @@ struct SyntheticMotion {
   cv::Point2d v_out_px_s{60, -650};  // leaving it (ignored when rests)
   double g_px_s2 = 0.0;       // downward acceleration on both sides (parabola)
   bool rests = false;          // the disc stops on contact
+  double dwell_s = 0.0;        // soft contact: the disc stays on the surface this long, then leaves
   bool moves = true;           // false: the disc sits still all clip
   double spin_rad_s = 6.0;
   double radius_px = 14.0;
@@ -38,8 +39,9 @@ inline cv::Point2d disc_centre(const SyntheticMotion& m, double t) {
   const double s = t - m.t_contact_s;
   const cv::Point2d g(0, 0.5 * m.g_px_s2 * s * s);
   if (s < 0) return m.contact_px + m.v_in_px_s * s + g;
-  if (m.rests) return m.contact_px;
-  return m.contact_px + m.v_out_px_s * s + g;
+  if (m.rests || s < m.dwell_s) return m.contact_px;
+  const double f = s - m.dwell_s;  // in flight again
+  return m.contact_px + m.v_out_px_s * f + cv::Point2d(0, 0.5 * m.g_px_s2 * f * f);
 }
 
 inline double disc_angle(const SyntheticMotion& m, double t) {

@@ -58,6 +58,22 @@ TEST(CollisionWindowTest, FindsEachBounceBetweenTheRightFrames) {
   }
 }
 
+TEST(CollisionWindowTest, GravityAt30FpsIsNotAContact) {
+  // At 30 fps gravity changes the velocity by g·T per frame, as much as a
+  // soft contact; the score must take the steady acceleration out.
+  std::vector<double> contacts;
+  const Track tr = bouncing(30, 40, 150, 0.8, &contacts);
+  ASSERT_GE(contacts.size(), 2u);
+  const CoarseResult r = find_collision_windows(tr.p, tr.t, tr.valid);
+  ASSERT_GE(r.windows.size(), 2u) << r.reason;
+  for (const CollisionWindow& w : r.windows) {
+    bool brackets = false;
+    for (double c : contacts) brackets |= tr.t[w.frame_before] <= c && tr.t[w.frame_after] > c;
+    EXPECT_TRUE(brackets) << "window " << w.frame_before << "-" << w.frame_after
+                          << " holds no contact";
+  }
+}
+
 TEST(CollisionWindowTest, VariableFrameRateKeepsFreeFallQuiet) {
   // Pure free fall with jittered frame times: δa stays at rounding level.
   Track tr;

@@ -71,6 +71,8 @@ TEST(FlowBackendsTest, FarnebackTimesTheContactWithinAFrameQuarter) {
   const auto frames = make_synthetic_clip(m);
   VideoEventOptions o;
   o.flow.backend = FlowBackend::kFarneback;
+  o.fine.track = TrackSource::kFlow;
+  o.fine.fit = FitModel::kLinear;  // the shared fit's extra parameter amplifies Farneback's noise
   const VideoEventResult r = detect_video_events(frames, o);
   ASSERT_TRUE(r.found()) << r.reason;
   EXPECT_EQ(r.events[0].flow_backend, FlowBackend::kFarneback);

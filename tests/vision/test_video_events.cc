@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "fbd/core/error.h"
 #include "fbd/vision/video_events.h"
@@ -20,20 +23,32 @@ double error_ms(const VideoEventResult& r, double t_true_s) {
   return 1e3 * (r.events.front().t_video_s - t_true_s);
 }
 
+// The two ways of following the object: its mask centroid with the shared
+// fit (the default), and per-pixel flow with lines (the study's way).
+std::vector<std::pair<std::string, VideoEventOptions>> trackers() {
+  VideoEventOptions centroid, flow;
+  centroid.fine.track = TrackSource::kCentroid;
+  flow.fine.track = TrackSource::kFlow;
+  flow.fine.fit = FitModel::kLinear;
+  return {{"centroid", centroid}, {"flow", flow}};
+}
+
 TEST(VideoEventsTest, LinearBounceAt240FpsIsSubMillisecond) {
   SyntheticMotion m;
   m.t_contact_s = 0.0513;
   const auto frames = make_synthetic_clip(m);
-  const VideoEventResult r = detect_video_events(frames);
-  ASSERT_EQ(r.events.size(), 1u) << r.reason;
-  const VideoEvent& ev = r.events[0];
-  EXPECT_LE(frames[ev.frame_before].t_s, m.t_contact_s);
-  EXPECT_GT(frames[ev.frame_after].t_s, m.t_contact_s);
-  EXPECT_LT(std::abs(error_ms(r, m.t_contact_s)), 0.15);
-  EXPECT_EQ(ev.flow_backend, FlowBackend::kDis);
-  EXPECT_EQ(ev.quality, EventQuality::kGood);
-  EXPECT_GT(ev.uncertainty_s, 0.0);
-  EXPECT_LT(ev.uncertainty_s, 0.5e-3);
+  for (const auto& [name, o] : trackers()) {
+    const VideoEventResult r = detect_video_events(frames, o);
+    ASSERT_EQ(r.events.size(), 1u) << name << ": " << r.reason;
+    const VideoEvent& ev = r.events[0];
+    EXPECT_LE(frames[ev.frame_before].t_s, m.t_contact_s) << name;
+    EXPECT_GT(frames[ev.frame_after].t_s, m.t_contact_s) << name;
+    EXPECT_LT(std::abs(error_ms(r, m.t_contact_s)), 0.15) << name;
+    EXPECT_EQ(ev.flow_backend, FlowBackend::kDis);
+    EXPECT_EQ(ev.quality, EventQuality::kGood) << name;
+    EXPECT_GT(ev.uncertainty_s, 0.0) << name;
+    EXPECT_LT(ev.uncertainty_s, 0.5e-3) << name;
+  }
 }
 
 TEST(VideoEventsTest, ContactTimeIsFoundAnywhereBetweenFrames) {
@@ -43,22 +58,25 @@ TEST(VideoEventsTest, ContactTimeIsFoundAnywhereBetweenFrames) {
     SyntheticMotion m;
     m.t_contact_s = (12 + phase) / m.fps;
     const auto frames = make_synthetic_clip(m);
-    EXPECT_LT(std::abs(error_ms(detect_video_events(frames), m.t_contact_s)), 0.2)
-        << "phase " << phase;
+    for (const auto& [name, o] : trackers())
+      EXPECT_LT(std::abs(error_ms(detect_video_events(frames, o), m.t_contact_s)), 0.2)
+          << name << ", phase " << phase;
   }
 }
 
-TEST(VideoEventsTest, ParabolicPathsWithBothFitModels) {
+TEST(VideoEventsTest, ParabolicPathsWithEveryFitModel) {
   SyntheticMotion m;
   m.g_px_s2 = 12000.0;  // strong curvature over the 3 frames on each side
   m.t_contact_s = 0.0521;
   const auto frames = make_synthetic_clip(m);
-  VideoEventOptions linear, quadratic;
-  quadratic.fine.fit = FitModel::kQuadratic;
-  const double err_lin = error_ms(detect_video_events(frames, linear), m.t_contact_s);
-  const double err_quad = error_ms(detect_video_events(frames, quadratic), m.t_contact_s);
-  EXPECT_LT(std::abs(err_lin), 0.3);
-  EXPECT_LT(std::abs(err_quad), 0.3);
+  for (TrackSource track : {TrackSource::kFlow, TrackSource::kCentroid})
+    for (FitModel fit : {FitModel::kLinear, FitModel::kQuadratic, FitModel::kShared}) {
+      VideoEventOptions o;
+      o.fine.track = track;
+      o.fine.fit = fit;
+      EXPECT_LT(std::abs(error_ms(detect_video_events(frames, o), m.t_contact_s)), 0.3)
+          << to_string(track) << " " << to_string(fit);
+    }
 }
 
 TEST(VideoEventsTest, NoisyRotatingDiscAt30Fps) {
@@ -72,7 +90,8 @@ TEST(VideoEventsTest, NoisyRotatingDiscAt30Fps) {
   m.spin_rad_s = 3.0;
   m.noise_dn = 3.0;
   const auto frames = make_synthetic_clip(m);
-  EXPECT_LT(std::abs(error_ms(detect_video_events(frames), m.t_contact_s)), 1.0);
+  for (const auto& [name, o] : trackers())
+    EXPECT_LT(std::abs(error_ms(detect_video_events(frames, o), m.t_contact_s)), 1.0) << name;
 }
 
 TEST(VideoEventsTest, StopOnContact) {
@@ -92,12 +111,14 @@ TEST(VideoEventsTest, RollingShutterCorrectionRemovesTheRowDelay) {
   m.t_contact_s = 0.0506;
   m.contact_px = {80, 110};  // low in the frame: ~3 ms of row delay
   const auto frames = make_synthetic_clip(m);
-  VideoEventOptions plain, corrected;
-  corrected.fine.readout_s = m.readout_s;
-  const double err_plain = error_ms(detect_video_events(frames, plain), m.t_contact_s);
-  const double err_corr = error_ms(detect_video_events(frames, corrected), m.t_contact_s);
-  EXPECT_GT(std::abs(err_plain), 2.0);  // uncorrected: the row delay shows
-  EXPECT_LT(std::abs(err_corr), 0.2);
+  for (const auto& [name, plain] : trackers()) {
+    VideoEventOptions corrected = plain;
+    corrected.fine.readout_s = m.readout_s;
+    const double err_plain = error_ms(detect_video_events(frames, plain), m.t_contact_s);
+    const double err_corr = error_ms(detect_video_events(frames, corrected), m.t_contact_s);
+    EXPECT_GT(std::abs(err_plain), 2.0) << name;  // uncorrected: the row delay shows
+    EXPECT_LT(std::abs(err_corr), 0.2) << name;
+  }
 }
 
 TEST(VideoEventsTest, VariableFrameRateUsesRealTimestamps) {
@@ -106,7 +127,8 @@ TEST(VideoEventsTest, VariableFrameRateUsesRealTimestamps) {
   m.jitter_s = 0.002;  // ±24 % of a period
   m.t_contact_s = 0.1017;
   const auto frames = make_synthetic_clip(m);
-  EXPECT_LT(std::abs(error_ms(detect_video_events(frames), m.t_contact_s)), 0.4);
+  for (const auto& [name, o] : trackers())
+    EXPECT_LT(std::abs(error_ms(detect_video_events(frames, o), m.t_contact_s)), 0.4) << name;
 }
 
 TEST(VideoEventsTest, TwoBouncesGiveTwoEvents) {
@@ -165,6 +187,54 @@ TEST(VideoEventsTest, ObjectLeavingTheFrameIsNoEvent) {
   const VideoEventResult r = detect_video_events(make_synthetic_clip(m));
   EXPECT_FALSE(r.found());
   EXPECT_FALSE(r.reason.empty());
+}
+
+TEST(VideoEventsTest, SoftContactIsTimedFromItsStart) {
+  // The disc stays on the surface for 5 ms (a tennis ball's contact), so at
+  // least one frame shows it there. The motions before and after meet
+  // e·D/(1+e) ≈ 2 ms into the contact; the sound starts at its beginning.
+  for (double phase : {0.2, 0.7}) {
+    SyntheticMotion m;
+    m.dwell_s = 0.005;
+    m.t_contact_s = (12 + phase) / m.fps;
+    const auto frames = make_synthetic_clip(m);
+    VideoEventOptions plain, dwell;
+    plain.fine.find_dwell = false;
+    const double err_plain = error_ms(detect_video_events(frames, plain), m.t_contact_s);
+    const VideoEventResult r = detect_video_events(frames, dwell);
+    const double err_dwell = error_ms(r, m.t_contact_s);
+    EXPECT_GT(err_plain, 1.0) << "phase " << phase;
+    EXPECT_LT(std::abs(err_dwell), 0.5) << "phase " << phase;
+    ASSERT_TRUE(r.found());
+    EXPECT_TRUE(r.events[0].soft_contact);
+  }
+}
+
+TEST(VideoEventsTest, HardContactIsNotTakenForSoft) {
+  SyntheticMotion m;
+  m.t_contact_s = 0.0513;
+  m.noise_dn = 3.0;
+  const VideoEventResult r = detect_video_events(make_synthetic_clip(m));
+  ASSERT_TRUE(r.found()) << r.reason;
+  EXPECT_FALSE(r.events[0].soft_contact);
+}
+
+TEST(VideoEventsTest, MasksAreFollowedByCentroidAndBoxesByFlow) {
+  SyntheticMotion m;
+  m.t_contact_s = 0.0513;
+  auto frames = make_synthetic_clip(m);
+  const VideoEventResult with_masks = detect_video_events(frames);
+  ASSERT_TRUE(with_masks.found()) << with_masks.reason;
+  EXPECT_EQ(with_masks.events[0].track, TrackSource::kCentroid);
+  for (auto& f : frames) {
+    f.bbox = cv::boundingRect(f.mask);
+    f.mask.release();
+  }
+  const VideoEventResult with_boxes = detect_video_events(frames);
+  ASSERT_TRUE(with_boxes.found()) << with_boxes.reason;
+  EXPECT_EQ(with_boxes.events[0].track, TrackSource::kFlow);
+  EXPECT_EQ(parse_track_source("centroid"), TrackSource::kCentroid);
+  EXPECT_THROW(parse_track_source("kalman"), Error);
 }
 
 TEST(VideoEventsTest, BoxesInsteadOfMasks) {

@@ -45,6 +45,29 @@ double line_residual(const std::vector<cv::Point2d>& p, const std::vector<double
   return r;
 }
 
+// Median of the per-axis second differences (px/s²) over runs of three
+// valid frames in which the object moves; zero when there are none.
+cv::Point2d steady_acceleration(const std::vector<cv::Point2d>& p, const std::vector<double>& t,
+                                const std::vector<bool>& valid, double min_step_px) {
+  std::vector<double> ax, ay;
+  for (size_t i = 2; i < p.size(); ++i) {
+    if (!valid[i] || !valid[i - 1] || !valid[i - 2]) continue;
+    if (cv::norm(p[i] - p[i - 1]) < min_step_px || cv::norm(p[i - 1] - p[i - 2]) < min_step_px)
+      continue;
+    const cv::Point2d v1 = (p[i - 1] - p[i - 2]) / (t[i - 1] - t[i - 2]);
+    const cv::Point2d v2 = (p[i] - p[i - 1]) / (t[i] - t[i - 1]);
+    const cv::Point2d a = (v2 - v1) / (0.5 * (t[i] - t[i - 2]));
+    ax.push_back(a.x);
+    ay.push_back(a.y);
+  }
+  if (ax.size() < 3) return {0, 0};
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  return {median(ax), median(ay)};
+}
+
 }  // namespace
 
 CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
@@ -93,6 +116,15 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
     return result;
   }
 
+  // The object's steady acceleration (gravity, seen in the image) as the
+  // median second difference over frames where it moves: contacts are few,
+  // so they do not move the median. The split scores below work on positions
+  // with it taken out; otherwise free fall alone bends the lines at 30 fps
+  // (a velocity change of g·3T over three frames) as much as a contact.
+  const cv::Point2d accel = steady_acceleration(positions, t_s, valid, options.min_speed_px_per_frame);
+  const double t_mid = t_s[n / 2];
+  std::vector<cv::Point2d> level(positions);
+  for (int k = 0; k < n; ++k) level[k] -= 0.5 * (t_s[k] - t_mid) * (t_s[k] - t_mid) * accel;
   // The split score: how much the velocity of a line through the three frames
   // before a split differs from that of the frames after it, in px per frame.
   // It is δa summed over the split and far less sensitive to box jitter.
@@ -100,8 +132,8 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
     const int m = b - a + 1;
     double st = 0, stt = 0;
     cv::Point2d sp(0, 0), stp(0, 0);
-    for (int j = a; j <= b; ++j) st += t_s[j], stt += t_s[j] * t_s[j], sp += positions[j],
-                                  stp += t_s[j] * positions[j];
+    for (int j = a; j <= b; ++j) st += t_s[j], stt += t_s[j] * t_s[j], sp += level[j],
+                                  stp += t_s[j] * level[j];
     return (m * stp - st * sp) / (m * stt - st * st);
   };
   const int side = 3;
@@ -137,8 +169,8 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
     const double step_in = cv::norm(v_in) * (t_s[i] - t_s[i - 1]);
     if (i + 1 >= n || !valid[i + 1]) {
       // One frame after: a contact here cannot be timed, but say so.
-      const cv::Point2d pred = positions[i - 1] + v_in * (t_s[i] - t_s[i - 1]);
-      if (cv::norm(positions[i] - pred) > change_threshold &&
+      const cv::Point2d pred = level[i - 1] + v_in * (t_s[i] - t_s[i - 1]);
+      if (cv::norm(level[i] - pred) > change_threshold &&
           step_in >= options.min_speed_px_per_frame)
         last_reason = "too few frames after the contact between frames " + std::to_string(i - 1) +
                       " and " + std::to_string(i) + " (the object leaves the view or the clip ends)";
@@ -156,7 +188,7 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
       if (!all_valid(j - side, j + 1)) return std::numeric_limits<double>::infinity();
       int b = j + 1;
       while (b < std::min(n - 1, j + side - 1) && valid[b + 1]) ++b;
-      return line_residual(positions, t_s, j - side, j - 1) + line_residual(positions, t_s, j, b);
+      return line_residual(level, t_s, j - side, j - 1) + line_residual(level, t_s, j, b);
     };
     int best = i;
     for (int j : {i - 1, i + 1})
@@ -164,8 +196,8 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
     if (best == i && (i + 2 >= n || !valid[i + 2])) {
       // Only two frames follow: if I_s still lies on the motion before, the
       // contact may come after it, with a single frame left to time it.
-      const cv::Point2d pred = positions[i - 1] + v_in * (t_s[i] - t_s[i - 1]);
-      if (cv::norm(positions[i] - pred) < 0.5 * change[i]) {
+      const cv::Point2d pred = level[i - 1] + v_in * (t_s[i] - t_s[i - 1]);
+      if (cv::norm(level[i] - pred) < 0.5 * change[i]) {
         last_reason = "too few frames after the contact near frame " + std::to_string(i) +
                       " (the object leaves the view or the clip ends)";
         i += 1;

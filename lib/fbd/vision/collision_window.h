@@ -24,7 +24,10 @@ struct CoarseOptions {
   double min_delta_a_px = 1.0;      // below this a change of motion is tracking noise
   double noise_factor = 4.0;        // threshold also ≥ this × the median |δa| (noise)
   double min_speed_px_per_frame = 0.3;  // slower objects are "not moving"
-  double min_change_ratio = 0.25;   // |δa| must be this share of the incoming step
+  // The velocity jump must be this share of the incoming step: a bounce
+  // gives (1 + e)·v_n, a stop v_n, while a spinning body's centroid wobbles
+  // by far less.
+  double min_change_ratio = 0.25;
   double rest_ratio = 0.25;         // a step below this share of the incoming one is rest
   int min_frames_before = 3;        // consistent frames needed before a contact
   int min_frames_after = 2;         // frames needed after it

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 
 #include "fbd/core/error.h"
@@ -10,77 +12,6 @@
 namespace fbd::vision {
 
 namespace {
-
-// A pixel's position over time near the contact: x(τ), y(τ) as polynomials
-// in τ = t − t_ref of degree 1 or 2.
-struct Path {
-  std::array<double, 3> x{}, y{};
-  cv::Point2d at(double tau) const {
-    return {x[0] + tau * (x[1] + tau * x[2]), y[0] + tau * (y[1] + tau * y[2])};
-  }
-};
-
-// Least-squares polynomial of `degree` through (tau, v); false when singular.
-bool fit_poly(const std::vector<double>& tau, const std::vector<double>& v, int degree,
-              std::array<double, 3>* coef) {
-  const int m = degree + 1;
-  double ata[3][3] = {}, atb[3] = {};
-  for (size_t i = 0; i < tau.size(); ++i) {
-    double pw[3] = {1.0, tau[i], tau[i] * tau[i]};
-    for (int r = 0; r < m; ++r) {
-      atb[r] += pw[r] * v[i];
-      for (int c = 0; c < m; ++c) ata[r][c] += pw[r] * pw[c];
-    }
-  }
-  cv::Mat a(m, m, CV_64F), b(m, 1, CV_64F), x;
-  for (int r = 0; r < m; ++r) {
-    b.at<double>(r) = atb[r];
-    for (int c = 0; c < m; ++c) a.at<double>(r, c) = ata[r][c];
-  }
-  if (!cv::solve(a, b, x, cv::DECOMP_CHOLESKY)) return false;
-  *coef = {0, 0, 0};
-  for (int r = 0; r < m; ++r) (*coef)[r] = x.at<double>(r);
-  return true;
-}
-
-bool fit_path(const std::vector<double>& tau, const std::vector<cv::Point2d>& p, int degree,
-              Path* path) {
-  std::vector<double> xs(p.size()), ys(p.size());
-  for (size_t i = 0; i < p.size(); ++i) {
-    xs[i] = p[i].x;
-    ys[i] = p[i].y;
-  }
-  return fit_poly(tau, xs, degree, &path->x) && fit_poly(tau, ys, degree, &path->y);
-}
-
-// argmin over [lo, hi] of dist(τ): a coarse scan, then golden-section refinement.
-template <typename Dist>
-double minimise(Dist dist, double lo, double hi, double* best_dist) {
-  constexpr int kScan = 32;
-  double best_tau = lo, best = dist(lo);
-  for (int i = 1; i <= kScan; ++i) {
-    const double tau = lo + (hi - lo) * i / kScan;
-    const double d = dist(tau);
-    if (d < best) best = d, best_tau = tau;
-  }
-  const double step = (hi - lo) / kScan;
-  double a = std::max(lo, best_tau - step), b = std::min(hi, best_tau + step);
-  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-  double c = b - g * (b - a), d = a + g * (b - a);
-  double fc = dist(c), fd = dist(d);
-  for (int it = 0; it < 40; ++it) {
-    if (fc < fd) {
-      b = d, d = c, fd = fc, c = b - g * (b - a), fc = dist(c);
-    } else {
-      a = c, c = d, fc = fd, d = a + g * (b - a), fd = dist(d);
-    }
-  }
-  const double tau = 0.5 * (a + b);
-  const double f = dist(tau);
-  if (f < best) best = f, best_tau = tau;
-  *best_dist = best;
-  return best_tau;
-}
 
 double median_of(std::vector<double> v) {
   const size_t mid = v.size() / 2;
@@ -104,14 +35,23 @@ std::vector<int> side_frames(const std::vector<ObjectFrame>& frames, int from, i
 
 }  // namespace
 
-std::string to_string(FitModel model) {
-  return model == FitModel::kLinear ? "linear" : "quadratic";
+std::string to_string(TrackSource source) {
+  switch (source) {
+    case TrackSource::kAuto:
+      return "auto";
+    case TrackSource::kFlow:
+      return "flow";
+    case TrackSource::kCentroid:
+      return "centroid";
+  }
+  return "auto";
 }
 
-FitModel parse_fit_model(const std::string& name) {
-  if (name == "linear") return FitModel::kLinear;
-  if (name == "quadratic") return FitModel::kQuadratic;
-  throw_input_error(name, "unknown fit model (valid: linear, quadratic)", "fit");
+TrackSource parse_track_source(const std::string& name) {
+  if (name == "auto") return TrackSource::kAuto;
+  if (name == "flow") return TrackSource::kFlow;
+  if (name == "centroid") return TrackSource::kCentroid;
+  throw_input_error(name, "unknown track source (valid: auto, flow, centroid)", "track");
 }
 
 std::string to_string(EventQuality quality) {
@@ -126,6 +66,174 @@ std::string to_string(EventQuality quality) {
   return "poor";
 }
 
+namespace {
+
+EventQuality grade(int pixels, double inlier_share, double spread_s, double period_s) {
+  if (pixels >= 30 && inlier_share >= 0.5 && spread_s < 0.25 * period_s) return EventQuality::kGood;
+  if (pixels >= 10 && spread_s < 0.5 * period_s) return EventQuality::kFair;
+  return EventQuality::kPoor;
+}
+
+// The object's edge that leads along `dir` (unit), from the mask's moments:
+// the centroid plus two standard deviations along dir (an ellipse's
+// semi-axis). Sub-pixel, unlike the outermost mask pixel. Returns the point.
+cv::Point2d leading_edge(const ObjectFrame& f, const cv::Point2d& dir) {
+  const cv::Mat mask = object_mask(f);
+  const cv::Moments mo = cv::moments(mask, true);
+  if (mo.m00 <= 0) return object_centroid(f);
+  const cv::Point2d c(mo.m10 / mo.m00, mo.m01 / mo.m00);
+  const double var = (mo.mu20 * dir.x * dir.x + 2 * mo.mu11 * dir.x * dir.y + mo.mu02 * dir.y * dir.y) / mo.m00;
+  return c + 2.0 * std::sqrt(std::max(var, 0.0)) * dir;
+}
+
+// A soft body still on the surface in frame `mid`: it lies off both the
+// motion before (frames `before`, nearest first) and the motion after
+// (`after`, nearest first), on the surface's side, where a hard body's frame
+// would lie on one of them. The contact then began when the leading edge of
+// the motion before reached where it sits in `mid`. Returns that time (from
+// the anchor frame) or NaN when `mid` is not in contact.
+double dwell_contact_tau(const std::vector<ObjectFrame>& frames, int mid,
+                         const std::vector<int>& before, const std::vector<int>& after,
+                         const FineOptions& options, double period,
+                         const std::function<double(int, double)>& sample_tau) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (options.fit != FitModel::kShared || before.size() < 2 || after.size() < 2 ||
+      before.size() + after.size() < 5)
+    return nan;
+  SplitSamples pts;
+  for (int j : before) {
+    pts.pb.push_back(object_centroid(frames[j]));
+    pts.tb.push_back(sample_tau(j, pts.pb.back().y));
+  }
+  for (int j : after) {
+    pts.pa.push_back(object_centroid(frames[j]));
+    pts.ta.push_back(sample_tau(j, pts.pa.back().y));
+  }
+  const Meeting m = meet(pts, options.fit, 0, 0, period);
+  if (!m.ok) return nan;
+  const cv::Point2d p_mid = object_centroid(frames[mid]);
+  const double tau_mid = sample_tau(mid, p_mid.y);
+  cv::Point2d out = m.after.velocity(tau_mid) - m.before.velocity(tau_mid);  // off the surface
+  if (cv::norm(out) <= 0) return nan;
+  out *= 1.0 / cv::norm(out);
+  // Off by more than the fit noise and a share of the step per frame (model
+  // error grows with the frame period).
+  const double step_px = cv::norm(m.before.velocity(tau_mid)) * period;
+  const double tol = std::max({options.dwell_min_px, 3.0 * m.residual_px, 0.1 * step_px});
+  if ((p_mid - m.before.at(tau_mid)).dot(out) < tol || (p_mid - m.after.at(tau_mid)).dot(out) < tol)
+    return nan;
+  // The leading edge's path before the contact, with the fitted acceleration.
+  const cv::Point2d into = -out;
+  const double accel = 2.0 * (m.before.x[2] * into.x + m.before.y[2] * into.y);
+  std::vector<double> tau;
+  std::vector<cv::Point2d> u;  // (leading-edge depth less the acceleration term, 0)
+  for (int j : before) {
+    const cv::Point2d q = leading_edge(frames[j], into);
+    tau.push_back(sample_tau(j, q.y));
+    u.emplace_back(q.dot(into) - 0.5 * accel * tau.back() * tau.back(), 0.0);
+  }
+  Path line;
+  if (!fit_path(tau, u, 1, &line)) return nan;
+  const cv::Point2d q_mid = leading_edge(frames[mid], into);
+  const double u_mid = q_mid.dot(into);
+  double miss = 0;
+  const double t0 = minimise_on(
+      [&](double t) { return std::abs(line.x[0] + line.x[1] * t + 0.5 * accel * t * t - u_mid); },
+      tau.front(), sample_tau(mid, q_mid.y), &miss);
+  if (miss > std::max(options.max_miss_px, tol)) return nan;
+  return t0;
+}
+
+// The mask centroid as the one followed point (TrackSource::kCentroid).
+FineResult centroid_event(const std::vector<ObjectFrame>& frames, const CollisionWindow& window,
+                          const std::vector<int>& before, const std::vector<int>& after,
+                          const FineOptions& options, const std::function<double(int, double)>& sample_tau) {
+  FineResult result;
+  const int e = window.frame_before, s = window.frame_after;
+  const double period = frames[s].t_s - frames[e].t_s;
+  SplitSamples pts;
+  for (int j : before) {
+    pts.pb.push_back(object_centroid(frames[j]));
+    pts.tb.push_back(sample_tau(j, pts.pb.back().y));
+  }
+  // `after` holds one frame more than the fit uses, for the dwell check.
+  const size_t used = std::min<size_t>(after.size(), options.k);
+  for (size_t i = 0; i < used; ++i) {
+    pts.pa.push_back(object_centroid(frames[after[i]]));
+    pts.ta.push_back(sample_tau(after[i], pts.pa.back().y));
+  }
+  const double lo = pts.tb.front() - 0.5 * period, hi = pts.ta.front() + 0.5 * period;
+  Meeting m;
+  if (window.rests_after) {
+    Path path_b;
+    if (fit_path(pts.tb, pts.pb, before.size() >= 4 ? 2 : 1, &path_b)) {
+      const cv::Point2d rest = pts.pa.front();
+      m.tau = minimise_on([&](double t) { return cv::norm(path_b.at(t) - rest); }, lo,
+                       pts.ta.front(), &m.miss_px);
+      m.speed_change_px_s = cv::norm(path_b.velocity(m.tau));
+      m.residual_px = rms_residual(pts, path_b, path_b);
+      m.ok = true;
+    }
+  } else {
+    m = meet(pts, options.fit, lo, hi, period);
+  }
+  if (!m.ok) return result.reason = "the centroid's motion cannot be fitted", result;
+  const double speed_b = cv::norm(pts.pb.front() - pts.pb.back()) /
+                         std::max(1e-9, pts.tb.front() - pts.tb.back());
+  if (m.tau < lo || m.tau > hi ||
+      m.miss_px > std::max(options.max_miss_px, 0.2 * speed_b * period) ||
+      (!window.rests_after && m.speed_change_px_s < options.min_change_ratio * speed_b))
+    return result.reason = "the centroid's motions before and after do not meet near frames " +
+                           std::to_string(e) + "-" + std::to_string(s),
+           result;
+  const double tol = 0.1 * period;
+  if (m.tau < pts.tb.front() - tol || m.tau > pts.ta.front() + tol) {
+    result.shift = m.tau < pts.tb.front() ? -1 : +1;
+    result.reason = "the motions meet outside the frames " + std::to_string(e) + "-" +
+                    std::to_string(s) + " (the window is not this contact)";
+    return result;
+  }
+  VideoEvent& ev = result.event;
+  ev.t_video_s = frames[e].t_s + m.tau;
+  ev.frame_before = e;
+  ev.frame_after = s;
+  if (!window.rests_after && options.find_dwell) {
+    // Is I_s, or else I_e (a split one frame late), still on the surface?
+    const std::vector<int> after_s(after.begin() + 1, after.end());
+    double t0 = dwell_contact_tau(frames, s, before, after_s, options, period, sample_tau);
+    bool at_e = false;
+    if (!std::isfinite(t0) && e >= 1) {
+      const std::vector<int> before_e = side_frames(frames, e - 1, -1, options.k);
+      const std::vector<int> after_e(after.begin(), after.begin() + std::min<size_t>(after.size(), options.k));
+      t0 = dwell_contact_tau(frames, e, before_e, after_e, options, period, sample_tau);
+      at_e = std::isfinite(t0);
+    }
+    if (std::isfinite(t0) && t0 < m.tau) {
+      ev.t_video_s = frames[e].t_s + t0;
+      ev.soft_contact = true;
+      if (at_e) ev.frame_before = e - 1, ev.frame_after = e;
+    }
+  }
+  // How far the meeting can slide: the fit residual over the change of velocity.
+  ev.uncertainty_s = m.residual_px / std::max(m.speed_change_px_s, 1e-9);
+  ev.track = TrackSource::kCentroid;
+  ev.fit = options.fit;
+  ev.pixels_used = 1;
+  ev.inlier_share = 1.0;
+  ev.rests_after = window.rests_after;
+  if (ev.uncertainty_s < 0.1 * period) {
+    ev.quality = EventQuality::kGood;
+  } else if (ev.uncertainty_s < 0.25 * period) {
+    ev.quality = EventQuality::kFair;
+  } else {
+    ev.quality = EventQuality::kPoor;
+  }
+  result.found = true;
+  return result;
+}
+
+}  // namespace
+
 FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const CollisionWindow& window,
                             OpticalFlow& flow, const FineOptions& options) {
   FineResult result;
@@ -133,7 +241,9 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
   const int e = window.frame_before, s = window.frame_after;
   if (e < 0 || s <= e || s >= n) throw_input_error("intersect_motion", "window outside the frames");
   if (options.k < 2) throw_input_error("intersect_motion", "k must be at least 2", "k");
-  const int degree = options.fit == FitModel::kLinear ? 1 : 2;
+  // Frames each side needs: a line needs 2, a parabola 3; the shared model
+  // needs 5 samples in all, at least 2 on each side.
+  const int need = options.fit == FitModel::kQuadratic ? 3 : 2;
   auto fail = [&](const std::string& reason) {
     result.found = false;
     result.reason = reason;
@@ -142,13 +252,29 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
 
   const std::vector<int> before = side_frames(frames, e, -1, options.k);
   const std::vector<int> after = side_frames(frames, s, +1, window.rests_after ? 1 : options.k);
-  if (static_cast<int>(before.size()) < degree + 1)
+  if (static_cast<int>(before.size()) < need)
     return fail("too few frames before the contact seen in full");
-  if (!window.rests_after && static_cast<int>(after.size()) < degree + 1)
+  if (!window.rests_after && static_cast<int>(after.size()) < need)
     return fail("too few frames after the contact seen in full");
+  if (options.fit == FitModel::kShared && !window.rests_after && before.size() + after.size() < 5)
+    return fail("too few frames around the contact seen in full (the shared fit needs 5)");
   if (after.empty()) return fail("the object is not seen after the contact");
 
   const cv::Size frame_size = frames[e].bgr.size();
+  const double t_ref = frames[e].t_s;
+  const double period = frames[s].t_s - frames[e].t_s;
+  const double row_time_s = options.readout_s / frame_size.height;
+  // Sample time of a point seen at image row y in frame j.
+  auto sample_tau = [&](int j, double y) {
+    return frames[j].t_s - t_ref + 0.5 * options.exposure_s + row_time_s * y;
+  };
+  const bool centroid = options.track == TrackSource::kCentroid ||
+                        (options.track == TrackSource::kAuto && !frames[e].mask.empty());
+  if (centroid)
+    return centroid_event(frames, window, before,
+                          side_frames(frames, s, +1, window.rests_after ? 1 : options.k + 1),
+                          options, sample_tau);
+
   cv::Rect roi = object_bbox(frames[e]);
   for (int j : before) roi |= object_bbox(frames[j]);
   for (int j : after) roi |= object_bbox(frames[j]);
@@ -181,13 +307,6 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
   std::vector<cv::Mat> flows(n);
   for (int j : others) flows[j] = flow.compute_roi(frames[e].bgr, frames[j].bgr, roi);
 
-  const double t_ref = frames[e].t_s;
-  const double period = frames[s].t_s - frames[e].t_s;
-  const double row_time_s = options.readout_s / frame_size.height;
-  // Sample time of a pixel seen at image row y in frame j.
-  auto sample_tau = [&](int j, double y) {
-    return frames[j].t_s - t_ref + 0.5 * options.exposure_s + row_time_s * y;
-  };
   auto position = [&](int j, const cv::Point& p) {
     cv::Point2d q(p.x + roi.x, p.y + roi.y);
     if (j != e) {
@@ -197,15 +316,15 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
     return q;
   };
 
-  // Each anchor pixel's samples on both sides and its fit before the contact.
-  struct Track {
-    std::vector<double> tb, ta;
-    std::vector<cv::Point2d> pb, pa;
+  // Each anchor pixel's samples on both sides, and a line through those
+  // before the contact for its speed and direction there.
+  struct Track : SplitSamples {
     Path path_b;
     double speed_b = 0;
   };
   std::vector<Track> tracks;
   tracks.reserve(pixels.size());
+  const int degree_b = options.fit == FitModel::kQuadratic ? 2 : 1;
   for (const cv::Point& p : pixels) {
     Track tr;
     for (int j : before) {
@@ -216,16 +335,13 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
       tr.pa.push_back(position(j, p));
       tr.ta.push_back(sample_tau(j, tr.pa.back().y));
     }
-    if (!fit_path(tr.tb, tr.pb, degree, &tr.path_b)) continue;
-    const double tau_e = tr.tb.front();
-    tr.speed_b = std::hypot(tr.path_b.x[1] + 2 * tr.path_b.x[2] * tau_e,
-                            tr.path_b.y[1] + 2 * tr.path_b.y[2] * tau_e);
+    if (!fit_path(tr.tb, tr.pb, degree_b, &tr.path_b)) continue;
+    tr.speed_b = cv::norm(tr.path_b.velocity(tr.tb.front()));
     // A pixel that does not move before the contact carries no timing.
     if (tr.speed_b * period < 0.3) continue;
     tracks.push_back(std::move(tr));
   }
   const int moving = static_cast<int>(tracks.size());
-
   // The contact side: anchor pixels farthest along the incoming motion. They
   // touch the surface first and stay on it while a soft body squashes.
   std::vector<char> front(tracks.size(), 1);
@@ -233,8 +349,9 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
   if (moving > 0) {
     std::vector<double> vx, vy, depth;
     for (const Track& tr : tracks) {
-      vx.push_back(tr.path_b.x[1] + 2 * tr.path_b.x[2] * tr.tb.front());
-      vy.push_back(tr.path_b.y[1] + 2 * tr.path_b.y[2] * tr.tb.front());
+      const cv::Point2d v = tr.path_b.velocity(tr.tb.front());
+      vx.push_back(v.x);
+      vy.push_back(v.y);
     }
     dir = cv::Point2d(median_of(vx), median_of(vy));
     dir *= 1.0 / std::max(cv::norm(dir), 1e-12);
@@ -285,24 +402,22 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
     const Track& tr = tracks[i];
     if (soft && !front[i]) continue;
     ++candidates;
-    const Path& path_b = tr.path_b;
-    const double speed_b = tr.speed_b;
     const double tau_e = tr.tb.front(), tau_s = tr.ta.front();
     const double lo = tau_e - 0.5 * period, hi = tau_s + 0.5 * period;
-    double miss = 0, tau = 0;
+    Meeting m;
     if (rest_rule) {
       // Where the incoming motion reaches the contact side's place in I_s.
       const cv::Point2d rest = tr.pa.front();
-      tau = minimise([&](double t) { return cv::norm(path_b.at(t) - rest); }, lo, tau_s, &miss);
+      m.tau = minimise_on([&](double t) { return cv::norm(tr.path_b.at(t) - rest); }, lo, tau_s,
+                       &m.miss_px);
+      m.ok = true;
     } else {
-      Path path_a;
-      if (!fit_path(tr.ta, tr.pa, degree, &path_a)) continue;
-      tau =
-          minimise([&](double t) { return cv::norm(path_b.at(t) - path_a.at(t)); }, lo, hi, &miss);
+      m = meet(tr, options.fit, lo, hi, period);
     }
-    if (tau <= lo + 1e-9 || tau >= hi - 1e-9) continue;  // the paths never meet here
-    if (miss > std::max(options.max_miss_px, 0.2 * speed_b * period)) continue;
-    times.push_back(tau);
+    if (!m.ok || m.tau <= lo + 1e-9 || m.tau >= hi - 1e-9) continue;  // the paths never meet here
+    if (m.miss_px > std::max(options.max_miss_px, 0.2 * tr.speed_b * period)) continue;
+    if (!rest_rule && m.speed_change_px_s < options.min_change_ratio * tr.speed_b) continue;
+    times.push_back(m.tau);
     tau_e_all.push_back(tau_e);
     tau_s_all.push_back(tau_s);
   }
@@ -326,9 +441,11 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
 
   // The contact must lie between the two frames of the window.
   const double tol = 0.1 * period;
-  if (med < median_of(tau_e_all) - tol || med > median_of(tau_s_all) + tol)
+  if (med < median_of(tau_e_all) - tol || med > median_of(tau_s_all) + tol) {
+    result.shift = med < median_of(tau_e_all) ? -1 : +1;
     return fail("the motions meet outside the frames " + std::to_string(e) + "-" +
                 std::to_string(s) + " (the window is not this contact)");
+  }
 
   VideoEvent& ev = result.event;
   ev.t_video_s = t_ref + med;
@@ -336,17 +453,13 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
   ev.frame_before = e;
   ev.frame_after = s;
   ev.flow_backend = flow.backend();
+  ev.track = TrackSource::kFlow;
+  ev.fit = options.fit;
   ev.pixels_used = static_cast<int>(inliers.size());
   ev.inlier_share = static_cast<double>(inliers.size()) / std::max(1, candidates);
   ev.rests_after = window.rests_after;
   ev.soft_contact = soft;
-  if (ev.pixels_used >= 30 && ev.inlier_share >= 0.5 && inlier_spread < 0.25 * period) {
-    ev.quality = EventQuality::kGood;
-  } else if (ev.pixels_used >= 10 && inlier_spread < 0.5 * period) {
-    ev.quality = EventQuality::kFair;
-  } else {
-    ev.quality = EventQuality::kPoor;
-  }
+  ev.quality = grade(ev.pixels_used, ev.inlier_share, inlier_spread, period);
   result.found = true;
   return result;
 }

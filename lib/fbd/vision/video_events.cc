@@ -77,8 +77,22 @@ VideoEventResult detect_video_events(const std::vector<ObjectFrame>& frames, Opt
     result.reason = coarse.reason;
     return result;
   }
-  for (const CollisionWindow& w : coarse.windows) {
+  const int n = static_cast<int>(frames.size());
+  for (const CollisionWindow& found : coarse.windows) {
+    // A split a frame off (jittery positions, or a rolling shutter that
+    // reads the object after the contact) shows as motions that meet outside
+    // the window: move it toward where they met, at most two frames.
+    CollisionWindow w = found;
     FineResult fine = intersect_motion(frames, w, flow, options.fine);
+    for (int moved = 0; !fine.found && fine.shift != 0 && !w.rests_after && moved < 2; ++moved) {
+      const int e = w.frame_before + fine.shift;
+      if (e < 0 || e + 1 >= n || std::abs(e - found.frame_before) > 2) break;
+      w.frame_before = e;
+      w.frame_after = e + 1;
+      FineResult next = intersect_motion(frames, w, flow, options.fine);
+      if (!next.found && next.shift == -fine.shift) break;  // no window holds the meeting
+      fine = std::move(next);
+    }
     if (fine.found) {
       result.events.push_back(fine.event);
     } else {

@@ -1,0 +1,69 @@
+#pragma once
+// A point's motion on each side of a contact and where the two motions meet:
+// the fit shared by the coarse stage (scoring frame splits) and the fine
+// stage (timing each followed point).
+#include <opencv2/core.hpp>
+
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace fbd::vision {
+
+// How a point's motion on each side of the contact is modelled:
+// - linear: a line per side (the study's choice);
+// - quadratic: a parabola per side;
+// - shared: parabolas with one acceleration for both sides. A contact is an
+//   impulse: it changes the velocity at once while gravity (or a swing's
+//   steady pull) acts the same before and after, so free flight is fitted
+//   exactly with one unknown fewer than two parabolas, and the two paths
+//   meet at a single time (their difference is linear in time).
+enum class FitModel { kLinear, kQuadratic, kShared };
+std::string to_string(FitModel model);
+FitModel parse_fit_model(const std::string& name);  // linear, quadratic, shared
+
+// x(τ), y(τ) as polynomials of degree ≤ 2 in τ (time from a reference).
+struct Path {
+  std::array<double, 3> x{}, y{};
+  cv::Point2d at(double tau) const {
+    return {x[0] + tau * (x[1] + tau * x[2]), y[0] + tau * (y[1] + tau * y[2])};
+  }
+  cv::Point2d velocity(double tau) const {
+    return {x[1] + 2 * x[2] * tau, y[1] + 2 * y[2] * tau};
+  }
+};
+
+// Least-squares path of `degree` (1 or 2) through (tau, p); false when singular.
+bool fit_path(const std::vector<double>& tau, const std::vector<cv::Point2d>& p, int degree,
+              Path* path);
+
+// One followed point: its samples before and after the contact.
+struct SplitSamples {
+  std::vector<double> tb, ta;  // sample times (s) from a reference near the contact
+  std::vector<cv::Point2d> pb, pa;
+};
+
+// Where the motion before the contact meets the motion after it.
+struct Meeting {
+  bool ok = false;
+  double tau = 0;                // from the samples' reference time
+  double miss_px = 0;            // how far apart the two fits pass there
+  double residual_px = 0;        // RMS of the fits' residuals
+  double speed_change_px_s = 0;  // |v_after − v_before| there
+  Path before, after;            // the fitted motions
+};
+
+// Fits both sides with `model` and meets them; separate fits search
+// [lo_s, hi_s] for the closest approach, the shared fit has one answer.
+// `unit_s` (about a frame period) scales time in the shared fit.
+Meeting meet(const SplitSamples& samples, FitModel model, double lo_s, double hi_s, double unit_s);
+
+// RMS distance (px) of the samples from the paths fitted to each side.
+double rms_residual(const SplitSamples& samples, const Path& before, const Path& after);
+
+// argmin over [lo, hi] of dist(τ): a coarse scan, then golden-section refinement.
+double minimise_on(const std::function<double(double)>& dist, double lo, double hi,
+                   double* best_dist);
+
+}  // namespace fbd::vision
