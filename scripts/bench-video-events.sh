@@ -1,16 +1,20 @@
 #!/usr/bin/env bash
 # Accuracy and speed of the video event stage on simulated clips.
 # Builds nothing: expects build/bin/fbd-simulate and build/tests/bench/*.
-#   scripts/bench-video-events.sh [clips=24] [flow=dis] [profile=quick]
+#   scripts/bench-video-events.sh [clips=48] [flow=dis] [profile=quick] [fit=… track=… k=… soft=0|1]
+# The key=value options after the third go to the accuracy tool (defaults:
+# the library's, i.e. track=auto (the mask centroid here), fit=shared, k=3,
+# soft=1).
 # quick (640×360) is the realistic case; tiny (320×180, ~24 px objects) is
 # the fast one the tests use.
-# Writes results/video-events/: errors.csv, protocol.csv, summary.md,
-# error_per_fps.png, bench.txt.
+# Writes results/video-events/: errors.csv, detections.csv, protocol.csv,
+# summary.md, error_per_fps.png, bench.txt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-clips="${1:-24}"
+clips="${1:-48}"
 flow="${2:-dis}"
 profile="${3:-quick}"
+shift $(( $# < 3 ? $# : 3 ))
 build="${FBD_BUILD_DIR:-build}"
 out=results/video-events
 data="$out/dataset"
@@ -23,7 +27,7 @@ rm -rf "$data"  # a fresh dataset each run (the simulator does not mix runs)
 # 240 fps capture; lower rates are every 2nd/4th/8th frame of it.
 "$build/bin/fbd-simulate" --profile "$profile" --out "$data" --clips "$clips" --seed 5 \
   --fps 240 --lidar=false --quiet || echo "some clips failed to simulate; measuring the rest" >&2
-"$build/tests/bench/video_events_accuracy" "$data" "$out" "$flow"
+"$build/tests/bench/video_events_accuracy" "$data" "$out" "$flow" medium "$@"
 "$build/tests/bench/bench_video_events" --benchmark_counters_tabular=true | tee "$out/bench.txt"
 /usr/bin/python3 scripts/plot-video-events.py "$out"
 sed -i "1a\\\n(simulated with fbd-simulate --profile $profile, seed 5)" "$out/summary.md"

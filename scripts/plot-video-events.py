@@ -23,20 +23,41 @@ def main(out):
     lines = ["# Video event accuracy (simulated clips)", ""]
     backend = rows[0]["flow_backend"] if rows else "?"
     clips = len({r["clip"] for r in rows})
-    lines.append(f"Flow backend `{backend}`, {clips} clips, contacts of every body in view.")
+    dets = list(csv.DictReader(open(out / "detections.csv"))) if (out / "detections.csv").exists() else []
+    found = [d for d in dets if d["t_video_s"]]
+    track = found[0]["track"] if found else "?"
+    fit = found[0]["fit"] if found else "?"
+    lines.append(f"{clips} clips; each body timed on its own truth mask; track `{track}`, fit `{fit}`"
+                 f" (flow backend `{backend}` where flow is used).")
     lines.append("Error = detected − true contact time; rates below 240 fps are decimated captures.")
+    lines.append("Timeable: contacts with at least 3 frames of the clip on each side (k = 3).")
+    lines.append("Spurious: detections farther than one frame period from every contact of their body.")
     lines.append("")
-    lines.append("| fps | rolling-shutter correction | contacts | detected | median abs error (ms) | p90 abs error (ms) | frame period (ms) |")
-    lines.append("|---|---|---|---|---|---|---|")
+    lines.append("| fps | rolling-shutter correction | contacts | timeable | detected | median abs error (ms) | p90 abs error (ms) | spurious | frame period (ms) |")
+    lines.append("|---|---|---|---|---|---|---|---|---|")
+    truth = {}
+    for r in rows:
+        truth.setdefault((r["clip"], r["body"]), set()).add(float(r["t_true_s"]))
     for fps in fps_list:
         for rs in ("1", "0"):
             sel = [r for r in rows if int(r["fps"]) == fps and r["rs_correction"] == rs]
             if not sel:
                 continue
+            timeable = sum(int(r["frames_around"]) >= 3 for r in sel)
             errs = sorted(abs(float(r["error_ms"])) for r in sel if r["detected"] == "1")
             p90 = errs[int(0.9 * (len(errs) - 1))] if errs else float("nan")
-            lines.append(f"| {fps} | {'on' if rs == '1' else 'off'} | {len(sel)} | {len(errs)} | "
-                         f"{median(errs):.3f} | {p90:.3f} | {1000 / fps:.2f} |")
+            spurious = sum(1 for d in found if int(d["fps"]) == fps and d["rs_correction"] == rs
+                           and min((abs(float(d["t_video_s"]) - t) for t in
+                                    truth.get((d["clip"], d["body"]), {1e9})), default=1e9) >= 1 / fps)
+            lines.append(f"| {fps} | {'on' if rs == '1' else 'off'} | {len(sel)} | {timeable} | {len(errs)} | "
+                         f"{median(errs):.3f} | {p90:.3f} | {spurious} | {1000 / fps:.2f} |")
+    lines += ["", "## By kind of contact (correction on)", "",
+              "| kind | fps | contacts | detected | median abs error (ms) |", "|---|---|---|---|---|"]
+    for kind in sorted({r["kind"] for r in rows}):
+        for fps in fps_list:
+            sel = [r for r in rows if r["kind"] == kind and int(r["fps"]) == fps and r["rs_correction"] == "1"]
+            errs = [abs(float(r["error_ms"])) for r in sel if r["detected"] == "1"]
+            lines.append(f"| {kind} | {fps} | {len(sel)} | {len(errs)} | {median(errs):.3f} |")
     lines += ["", "## By material and motion (240 and 30 fps, correction on)", "",
               "| group | fps | detected | median abs error (ms) |", "|---|---|---|---|"]
     for key in ("material", "motion"):
@@ -65,7 +86,7 @@ def main(out):
     ax.set_yscale("log")
     ax.set_xlabel("frame rate (fps)")
     ax.set_ylabel("|detected − true contact| (ms)")
-    ax.set_title(f"Video event error per frame rate ({backend})")
+    ax.set_title(f"Video event error per frame rate (simulated; {track}, {fit})")
     ax.axhline(0.25, ls="--", lw=0.8, color="g")
     ax.axhline(1.0, ls=":", lw=0.8, color="r")
     fig.tight_layout()

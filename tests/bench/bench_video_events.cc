@@ -1,6 +1,7 @@
-// Time per event of the fine stage (flow from the anchor to 2k frames, the
-// per-pixel fits and the robust intersection) at 240/120/60/30 fps, reported
-// besides a floor measured in the same run: one DIS flow on the same ROI.
+// Time per event of the fine stage at 240/120/60/30 fps, for both ways of
+// following the object: flow (from the anchor to 2k frames, per-pixel fits,
+// robust intersection) and the mask centroid (no flow). Reported besides a
+// floor measured in the same run: one DIS flow on the same ROI.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -32,6 +33,9 @@ void BM_FineStagePerEvent(benchmark::State& state) {
   const double fps = static_cast<double>(state.range(0));
   const auto frames = make_synthetic_clip(motion_at(fps));
   fbd::vision::VideoEventOptions options;
+  options.fine.track =
+      state.range(1) ? fbd::vision::TrackSource::kCentroid : fbd::vision::TrackSource::kFlow;
+  state.SetLabel(fbd::vision::to_string(options.fine.track));
   auto flow = fbd::vision::make_optical_flow(options.flow);
   std::vector<cv::Point2d> pos;
   std::vector<double> t;
@@ -75,7 +79,10 @@ void BM_FineStagePerEvent(benchmark::State& state) {
   state.counters["ratio_to_floor"] = total_ms / events / floor_ms;
   state.counters["roi_px"] = roi.area();
 }
-BENCHMARK(BM_FineStagePerEvent)->Arg(240)->Arg(120)->Arg(60)->Arg(30)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FineStagePerEvent)
+    ->ArgsProduct({{240, 120, 60, 30}, {0, 1}})
+    ->ArgNames({"fps", "centroid"})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -24,7 +24,7 @@ namespace {
 // frame period), and at rates below 240 fps a protocol.csv row against the
 // 240 fps estimate.
 void write_rows(const io::ManifestEntry& entry, const sim::TruthEvent& te, size_t ti, int fps,
-                bool rs, int step, double period, const vision::VideoEventResult& r,
+                bool rs, int step, double period, int frames_around, const vision::VideoEventResult& r,
                 vision::FlowBackend backend, std::ofstream& errors, std::ofstream& protocol,
                 std::map<int, double>& at_240) {
   const vision::VideoEvent* best = nullptr;
@@ -38,10 +38,10 @@ void write_rows(const io::ManifestEntry& entry, const sim::TruthEvent& te, size_
     if (ch == ',' || ch == '"') ch = ';';
   char line[1024];
   std::snprintf(line, sizeof line,
-                "%s,%d,%d,%s,%s,%s,%.3f,%zu,%d,%s,%.6f,%d,%.6f,%.4f,%.4f,%s,%d,%d,%s,%s\n",
+                "%s,%d,%d,%s,%s,%s,%.3f,%zu,%d,%s,%d,%.6f,%d,%.6f,%.4f,%.4f,%s,%d,%d,%s,%s\n",
                 entry.clip_id.c_str(), fps, rs ? 1 : 0, entry.material.c_str(),
                 entry.motion.c_str(), entry.object.c_str(), te.distance_m, ti, te.body,
-                te.kind.c_str(), te.t_contact_s, best ? 1 : 0, best ? best->t_video_s : NAN,
+                te.kind.c_str(), frames_around, te.t_contact_s, best ? 1 : 0, best ? best->t_video_s : NAN,
                 best ? 1e3 * (best->t_video_s - te.t_contact_s) : NAN,
                 best ? 1e3 * best->uncertainty_s : NAN,
                 best ? vision::to_string(best->quality).c_str() : "",
@@ -88,8 +88,9 @@ int main(int argc, char** argv) {
     const io::Manifest manifest = io::read_manifest(dataset / "manifest.csv");
     std::ofstream errors(out / "errors.csv"), protocol(out / "protocol.csv");
     std::ofstream detections(out / "detections.csv");  // every detection and skipped window
-    detections << "clip,fps,rs_correction,body,t_video_s,frame_before,frame_after,quality,note\n";
-    errors << "clip,fps,rs_correction,material,motion,object,distance_m,event,body,kind,t_true_s,"
+    detections << "clip,fps,rs_correction,body,t_video_s,frame_before,frame_after,quality,track,"
+                  "fit,soft_contact,note\n";
+    errors << "clip,fps,rs_correction,material,motion,object,distance_m,event,body,kind,frames_around,t_true_s,"
               "detected,t_video_s,error_ms,uncertainty_ms,quality,frame_before,frame_after,"
               "flow_backend,reason\n";
     protocol << "clip,fps,material,motion,event,t_240_s,t_fps_s,diff_ms,truth_error_ms\n";
@@ -119,21 +120,30 @@ int main(int argc, char** argv) {
             for (const auto& ev : r.events)
               detections << entry.clip_id << ',' << fps << ',' << rs << ',' << body << ','
                          << ev.t_video_s << ',' << ev.frame_before * step << ','
-                         << ev.frame_after * step << ',' << vision::to_string(ev.quality) << ",\n";
+                         << ev.frame_after * step << ',' << vision::to_string(ev.quality) << ','
+                         << vision::to_string(ev.track) << ',' << vision::to_string(ev.fit) << ','
+                         << ev.soft_contact << ",\n";
             for (std::string note : r.skipped) {
               for (char& ch : note)
                 if (ch == ',') ch = ';';
-              detections << entry.clip_id << ',' << fps << ',' << rs << ',' << body << ",,,,,"
+              detections << entry.clip_id << ',' << fps << ',' << rs << ',' << body << ",,,,,,,,"
                          << note << '\n';
             }
-            if (!r.found())
-              detections << entry.clip_id << ',' << fps << ',' << rs << ',' << body << ",,,,,"
-                         << r.reason << '\n';
+            if (!r.found()) {
+              std::string why = r.reason;
+              for (char& ch : why)
+                if (ch == ',') ch = ';';
+              detections << entry.clip_id << ',' << fps << ',' << rs << ',' << body << ",,,,,,,,"
+                         << why << '\n';
+            }
             for (size_t ti = 0; ti < truth.events.size(); ++ti) {
               const auto& te = truth.events[ti];
               if (te.body != body) continue;
-              write_rows(entry, te, ti, fps, rs, step, period, r, flow->backend(), errors, protocol,
-                         at_240);
+              // Frames of this rate on the shorter side of the contact (k = 3 needs 3).
+              int before = 0, after = 0;
+              for (const auto& f : frames) (f.t_s < te.t_contact_s ? before : after) += 1;
+              write_rows(entry, te, ti, fps, rs, step, period, std::min(before, after), r,
+                         flow->backend(), errors, protocol, at_240);
             }
           }
         }

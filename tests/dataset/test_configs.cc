@@ -10,24 +10,31 @@
 namespace fbd {
 namespace {
 
-template <typename Visit>
-void expect_all_keys(const std::string& file, Visit visit) {
+// Every field appears as "# key = <its default>" with its help text above it.
+template <typename Config, typename Visit>
+void expect_all_keys(const std::string& file, const Config& defaults, Visit visit) {
   const std::string text = read_text_file(std::string(FBD_SOURCE_DIR) + "/configs/" + file);
   int keys = 0;
-  visit([&](const char* name, auto, const char* help) {
+  visit([&](const char* name, auto member, const char* help) {
     ++keys;
-    EXPECT_NE(text.find("# " + ConfigText::flag_name(name) + " = "), std::string::npos) << file << ": " << name;
+    ConfigText line;
+    line.add(ConfigText::flag_name(name), defaults.*member);
+    std::string expected = "# " + line.str();
+    if (!expected.empty() && expected.back() == '\n') expected.pop_back();
+    EXPECT_NE(text.find(expected + "\n"), std::string::npos) << file << ": want '" << expected << "'";
     EXPECT_NE(text.find(help), std::string::npos) << file << ": help of " << name;
   });
   EXPECT_GT(keys, 10);
 }
 
 TEST(Configs, SimulateConfigDocumentsEveryOption) {
-  expect_all_keys("fbd-simulate.toml", [](auto v) { sim::visit_simulation_fields(v); });
+  expect_all_keys("fbd-simulate.toml", sim::simulation_profile("quick"),
+                  [](auto v) { sim::visit_simulation_fields(v); });
 }
 
 TEST(Configs, BuildDatasetConfigDocumentsEveryOption) {
-  expect_all_keys("fbd-build-dataset.toml", [](auto v) { dataset::visit_build_fields(v); });
+  expect_all_keys("fbd-build-dataset.toml", dataset::BuildConfig{},
+                  [](auto v) { dataset::visit_build_fields(v); });
 }
 
 }  // namespace

@@ -78,6 +78,14 @@ TEST(BuildConfig, RejectsImpossibleValues) {
   c.crop_size = 128;
   c.fps_variants = {240, 0};
   EXPECT_THROW(validate(c), Error);
+  c.fps_variants = {240};
+  for (auto set : {+[](BuildConfig& b) { b.event_track = "kalman"; },
+                   +[](BuildConfig& b) { b.event_fit = "cubic"; },
+                   +[](BuildConfig& b) { b.flow = "lucas"; }}) {
+    BuildConfig bad = c;
+    set(bad);
+    EXPECT_THROW(validate(bad), Error);
+  }
 }
 
 }  // namespace

@@ -17,6 +17,8 @@ TEST(Rig, RoundTripsCamerasExtrinsicAndClipMapping) {
   rig.temperature_c = 12.5;
   rig.cameras.push_back(default_intrinsics(1280, 720, 67.0, 1.0));
   rig.cameras.push_back(default_intrinsics(1280, 720, 67.0, 5.0));
+  rig.cameras[1].rolling_shutter_readout_s = 0.0081;
+  rig.cameras[1].exposure_s = 0.0005;
   rig.default_camera = rig.cameras[0].name;
   rig.clip_camera["far_clip"] = rig.cameras[1].name;
   rig.lidar_to_camera_translation_m = {0.01, -0.1, 0.05};
@@ -26,6 +28,9 @@ TEST(Rig, RoundTripsCamerasExtrinsicAndClipMapping) {
   ASSERT_EQ(back.cameras.size(), 2u);
   EXPECT_NEAR(back.camera_for("far_clip").fx_px, 5.0 * back.camera_for("near_clip").fx_px, 1e-6);
   EXPECT_EQ(back.camera_for("near_clip").width, 1280);
+  EXPECT_DOUBLE_EQ(back.camera_for("far_clip").rolling_shutter_readout_s, 0.0081);
+  EXPECT_DOUBLE_EQ(back.camera_for("far_clip").exposure_s, 0.0005);
+  EXPECT_DOUBLE_EQ(back.camera_for("near_clip").exposure_s, 0.0);
   EXPECT_DOUBLE_EQ(back.lidar_to_camera_rotation[2][0], 1.0);
   EXPECT_DOUBLE_EQ(back.lidar_to_camera_translation_m[1], -0.1);
   // A 67° phone camera at 1280 px: f = 640 / tan(33.5°).
@@ -39,6 +44,11 @@ TEST(Rig, HandWrittenMinimalRigAndErrors) {
   const Rig rig = read_rig(dir / "rig.toml");
   EXPECT_EQ(rig.default_camera, "main");
   EXPECT_EQ(rig.camera_for("anything").height, 1080);
+  EXPECT_EQ(rig.camera_for("anything").exposure_s, 0.0);  // optional: unknown
+  std::ofstream(dir / "negative.toml")
+      << "[[camera]]\nname = \"main\"\nwidth = 1920\nheight = 1080\nfx_px = 1500.0\n"
+         "fy_px = 1500.0\ncx_px = 960.0\ncy_px = 540.0\nexposure_s = -0.001\n";
+  EXPECT_THROW(read_rig(dir / "negative.toml"), Error);
   std::ofstream(dir / "bad.toml") << "[[camera]]\nname = \"main\"\nwidth = 1920\n";
   try {
     read_rig(dir / "bad.toml");

@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "fbd/core/error.h"
+#include "fbd/vision/motion_intersection.h"
+#include "fbd/vision/optical_flow.h"
 
 namespace fbd::dataset {
 
@@ -44,6 +46,10 @@ void validate(const BuildConfig& c) {
           "needs 0 <= depth-lead-s < depth-clip-s");
   require(c.hfov_deg > 5 && c.hfov_deg < 150, "hfov-deg", "must lie in (5, 150)");
   require(c.max_distance_disagreement_m > 0, "max-distance-disagreement-m", "must be positive");
+  // Names are checked here so a typo fails before any clip is read.
+  vision::parse_flow_backend(c.flow);
+  vision::parse_track_source(c.event_track);
+  vision::parse_fit_model(c.event_fit);
 }
 
 }  // namespace fbd::dataset

@@ -246,6 +246,9 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, const std::
   vision::VideoEventOptions vo;
   vo.flow.backend = vision::parse_flow_backend(c.flow);
   vo.fine.readout_s = camera.rolling_shutter_readout_s;
+  vo.fine.exposure_s = camera.exposure_s;
+  vo.fine.track = vision::parse_track_source(c.event_track);
+  vo.fine.fit = vision::parse_fit_model(c.event_fit);
   auto flow = vision::make_optical_flow(vo.flow);
   double iou_sum = 0;
   int iou_n = 0;

@@ -58,7 +58,8 @@ void write_rig(const std::filesystem::path& path, const Rig& rig) {
     o << "[[camera]]\nname = " << quoted(c.name) << "\nwidth = " << c.width << "\nheight = " << c.height
       << "\nzoom = " << num(c.zoom) << "\nfx_px = " << num(c.fx_px) << "\nfy_px = " << num(c.fy_px)
       << "\ncx_px = " << num(c.cx_px) << "\ncy_px = " << num(c.cy_px)
-      << "\nrolling_shutter_readout_s = " << num(c.rolling_shutter_readout_s) << "\n\n";
+      << "\nrolling_shutter_readout_s = " << num(c.rolling_shutter_readout_s)
+      << "\nexposure_s = " << num(c.exposure_s) << "\n\n";
   }
   o << "[lidar]\nmodel = " << quoted(rig.lidar_model) << "\n"
     << "# p_camera = rotation * p_lidar + translation_m (Livox axes: x forward, y left, z up)\n"
@@ -102,6 +103,9 @@ Rig read_rig(const std::filesystem::path& path) {
         k.cx_px = toml::find<double>(c, "cx_px");
         k.cy_px = toml::find<double>(c, "cy_px");
         k.rolling_shutter_readout_s = toml::find_or<double>(c, "rolling_shutter_readout_s", 0.0);
+        k.exposure_s = toml::find_or<double>(c, "exposure_s", 0.0);
+        if (k.rolling_shutter_readout_s < 0 || k.exposure_s < 0)
+          throw_input_error(where, "camera '" + k.name + "': rolling_shutter_readout_s and exposure_s must be >= 0");
         if (k.width <= 0 || k.height <= 0 || k.fx_px <= 0 || k.fy_px <= 0)
           throw_input_error(where, "camera '" + k.name + "' needs positive width, height, fx_px and fy_px");
         rig.cameras.push_back(k);

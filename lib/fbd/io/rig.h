@@ -16,6 +16,7 @@ struct CameraIntrinsics {
   double zoom = 1.0;
   double fx_px = 0, fy_px = 0, cx_px = 0, cy_px = 0;
   double rolling_shutter_readout_s = 0;  // top-to-bottom row readout; 0 unknown or global
+  double exposure_s = 0;  // per-row exposure; rows are timed at its middle (0 unknown)
 };
 
 struct Rig {

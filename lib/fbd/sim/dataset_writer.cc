@@ -61,6 +61,7 @@ io::Rig make_rig(const SimulationConfig& c, const std::vector<ClipPlan>& plans) 
     k.cx_px = cam.cx_px();
     k.cy_px = cam.cy_px();
     k.rolling_shutter_readout_s = c.readout_ms * 1e-3;
+    k.exposure_s = c.exposure_ms * 1e-3;
     names[p.zoom] = k.name;
     rig.cameras.push_back(k);
   }

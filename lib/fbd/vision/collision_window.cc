@@ -128,14 +128,15 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
   // The split score: how much the velocity of a line through the three frames
   // before a split differs from that of the frames after it, in px per frame.
   // It is δa summed over the split and far less sensitive to box jitter.
-  auto slope = [&](int a, int b) {
+  auto line_slope = [&](const std::vector<cv::Point2d>& p, int a, int b) {
     const int m = b - a + 1;
     double st = 0, stt = 0;
     cv::Point2d sp(0, 0), stp(0, 0);
-    for (int j = a; j <= b; ++j) st += t_s[j], stt += t_s[j] * t_s[j], sp += level[j],
-                                  stp += t_s[j] * level[j];
+    for (int j = a; j <= b; ++j) st += t_s[j], stt += t_s[j] * t_s[j], sp += p[j],
+                                  stp += t_s[j] * p[j];
     return (m * stp - st * sp) / (m * stt - st * st);
   };
+  auto slope = [&](int a, int b) { return line_slope(level, a, b); };
   const int side = 3;
   std::vector<double> change(n, 0.0);
   std::vector<double> changes;
@@ -165,8 +166,10 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
       ++i;
       continue;
     }
-    const cv::Point2d v_in = slope(i - side, i - 1);
-    const double step_in = cv::norm(v_in) * (t_s[i] - t_s[i - 1]);
+    const cv::Point2d v_in = slope(i - side, i - 1);  // on the levelled positions
+    // The object's own mean speed over the frames entering the split.
+    const double speed_in = cv::norm(line_slope(positions, i - side, i - 1));
+    const double step_in = speed_in * (t_s[i] - t_s[i - 1]);
     if (i + 1 >= n || !valid[i + 1]) {
       // One frame after: a contact here cannot be timed, but say so.
       const cv::Point2d pred = level[i - 1] + v_in * (t_s[i] - t_s[i - 1]);
@@ -209,7 +212,7 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
     w.frame_before = i - 1;
     w.frame_after = i;
     w.delta_a_px = change[i];
-    w.speed_in_px_s = cv::norm(slope(i - side, i - 1));
+    w.speed_in_px_s = speed_in;
     // Rest frames: the object barely moves from one to the next.
     const double rest_step = options.rest_ratio * w.speed_in_px_s;
     int last_rest = i - 1;
@@ -230,8 +233,11 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
       }
     }
     result.windows.push_back(w);
-    // The next contact needs clean frames after this one's end.
-    i = std::max(i, last_rest + 1) + side;
+    // The next contact needs clean frames after this one. A rest run is not
+    // skipped: "rest" is relative to the incoming speed, so a low hop after a
+    // bounce looks like rest and its landing (the settle) would be lost; real
+    // rest has no change of motion to find anyway.
+    i += side + (last_rest >= i ? 1 : 0);
   }
   if (result.windows.empty()) result.reason = last_reason;
   return result;

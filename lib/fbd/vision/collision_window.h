@@ -21,7 +21,7 @@ struct CollisionWindow {
 };
 
 struct CoarseOptions {
-  double min_delta_a_px = 1.0;      // below this a change of motion is tracking noise
+  double min_delta_a_px = 0.5;      // px per frame: below this a change of motion is tracking noise
   double noise_factor = 4.0;        // threshold also ≥ this × the median |δa| (noise)
   double min_speed_px_per_frame = 0.3;  // slower objects are "not moving"
   // The velocity jump must be this share of the incoming step: a bounce

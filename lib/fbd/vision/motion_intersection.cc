@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <opencv2/imgproc.hpp>
 
 #include "fbd/core/error.h"
@@ -74,17 +75,44 @@ EventQuality grade(int pixels, double inlier_share, double spread_s, double peri
   return EventQuality::kPoor;
 }
 
-// The object's edge that leads along `dir` (unit), from the mask's moments:
-// the centroid plus two standard deviations along dir (an ellipse's
-// semi-axis). Sub-pixel, unlike the outermost mask pixel. Returns the point.
-cv::Point2d leading_edge(const ObjectFrame& f, const cv::Point2d& dir) {
-  const cv::Mat mask = object_mask(f);
-  const cv::Moments mo = cv::moments(mask, true);
-  if (mo.m00 <= 0) return object_centroid(f);
-  const cv::Point2d c(mo.m10 / mo.m00, mo.m01 / mo.m00);
-  const double var = (mo.mu20 * dir.x * dir.x + 2 * mo.mu11 * dir.x * dir.y + mo.mu02 * dir.y * dir.y) / mo.m00;
-  return c + 2.0 * std::sqrt(std::max(var, 0.0)) * dir;
-}
+// Moments of the object's mask per frame, computed once: the centroid path
+// asks for the same frames several times (fit, dwell check, leading edge).
+class MaskMoments {
+ public:
+  explicit MaskMoments(const std::vector<ObjectFrame>& frames) : frames_(frames), m_(frames.size()) {}
+  const cv::Moments& at(int j) {
+    if (!m_[j]) {
+      const ObjectFrame& f = frames_[j];
+      // Only the object's box: a full-frame scan per call dominated the cost.
+      const cv::Rect box = object_bbox(f) & cv::Rect(cv::Point(0, 0), f.mask.empty() ? f.bgr.size() : f.mask.size());
+      cv::Moments mo = box.empty() ? cv::Moments() : cv::moments(object_mask(f)(box), true);
+      if (!box.empty()) {  // back to frame coordinates
+        const double x = box.x, y = box.y;
+        mo.m10 += x * mo.m00, mo.m01 += y * mo.m00;
+      }
+      m_[j] = mo;
+    }
+    return *m_[j];
+  }
+  cv::Point2d centroid(int j) {
+    const cv::Moments& mo = at(j);
+    return mo.m00 > 0 ? cv::Point2d(mo.m10 / mo.m00, mo.m01 / mo.m00) : object_centroid(frames_[j]);
+  }
+  // The edge that leads along `dir` (unit): the centroid plus two standard
+  // deviations along dir (an ellipse's semi-axis). Sub-pixel, unlike the
+  // outermost mask pixel.
+  cv::Point2d leading_edge(int j, const cv::Point2d& dir) {
+    const cv::Moments& mo = at(j);
+    if (mo.m00 <= 0) return centroid(j);
+    const double var =
+        (mo.mu20 * dir.x * dir.x + 2 * mo.mu11 * dir.x * dir.y + mo.mu02 * dir.y * dir.y) / mo.m00;
+    return centroid(j) + 2.0 * std::sqrt(std::max(var, 0.0)) * dir;
+  }
+
+ private:
+  const std::vector<ObjectFrame>& frames_;
+  std::vector<std::optional<cv::Moments>> m_;
+};
 
 // A soft body still on the surface in frame `mid`: it lies off both the
 // motion before (frames `before`, nearest first) and the motion after
@@ -92,7 +120,7 @@ cv::Point2d leading_edge(const ObjectFrame& f, const cv::Point2d& dir) {
 // would lie on one of them. The contact then began when the leading edge of
 // the motion before reached where it sits in `mid`. Returns that time (from
 // the anchor frame) or NaN when `mid` is not in contact.
-double dwell_contact_tau(const std::vector<ObjectFrame>& frames, int mid,
+double dwell_contact_tau(MaskMoments& moments, int mid,
                          const std::vector<int>& before, const std::vector<int>& after,
                          const FineOptions& options, double period,
                          const std::function<double(int, double)>& sample_tau) {
@@ -102,16 +130,16 @@ double dwell_contact_tau(const std::vector<ObjectFrame>& frames, int mid,
     return nan;
   SplitSamples pts;
   for (int j : before) {
-    pts.pb.push_back(object_centroid(frames[j]));
+    pts.pb.push_back(moments.centroid(j));
     pts.tb.push_back(sample_tau(j, pts.pb.back().y));
   }
   for (int j : after) {
-    pts.pa.push_back(object_centroid(frames[j]));
+    pts.pa.push_back(moments.centroid(j));
     pts.ta.push_back(sample_tau(j, pts.pa.back().y));
   }
   const Meeting m = meet(pts, options.fit, 0, 0, period);
   if (!m.ok) return nan;
-  const cv::Point2d p_mid = object_centroid(frames[mid]);
+  const cv::Point2d p_mid = moments.centroid(mid);
   const double tau_mid = sample_tau(mid, p_mid.y);
   cv::Point2d out = m.after.velocity(tau_mid) - m.before.velocity(tau_mid);  // off the surface
   if (cv::norm(out) <= 0) return nan;
@@ -128,13 +156,13 @@ double dwell_contact_tau(const std::vector<ObjectFrame>& frames, int mid,
   std::vector<double> tau;
   std::vector<cv::Point2d> u;  // (leading-edge depth less the acceleration term, 0)
   for (int j : before) {
-    const cv::Point2d q = leading_edge(frames[j], into);
+    const cv::Point2d q = moments.leading_edge(j, into);
     tau.push_back(sample_tau(j, q.y));
     u.emplace_back(q.dot(into) - 0.5 * accel * tau.back() * tau.back(), 0.0);
   }
   Path line;
   if (!fit_path(tau, u, 1, &line)) return nan;
-  const cv::Point2d q_mid = leading_edge(frames[mid], into);
+  const cv::Point2d q_mid = moments.leading_edge(mid, into);
   const double u_mid = q_mid.dot(into);
   double miss = 0;
   const double t0 = minimise_on(
@@ -151,15 +179,16 @@ FineResult centroid_event(const std::vector<ObjectFrame>& frames, const Collisio
   FineResult result;
   const int e = window.frame_before, s = window.frame_after;
   const double period = frames[s].t_s - frames[e].t_s;
+  MaskMoments moments(frames);
   SplitSamples pts;
   for (int j : before) {
-    pts.pb.push_back(object_centroid(frames[j]));
+    pts.pb.push_back(moments.centroid(j));
     pts.tb.push_back(sample_tau(j, pts.pb.back().y));
   }
   // `after` holds one frame more than the fit uses, for the dwell check.
   const size_t used = std::min<size_t>(after.size(), options.k);
   for (size_t i = 0; i < used; ++i) {
-    pts.pa.push_back(object_centroid(frames[after[i]]));
+    pts.pa.push_back(moments.centroid(after[i]));
     pts.ta.push_back(sample_tau(after[i], pts.pa.back().y));
   }
   const double lo = pts.tb.front() - 0.5 * period, hi = pts.ta.front() + 0.5 * period;
@@ -200,12 +229,12 @@ FineResult centroid_event(const std::vector<ObjectFrame>& frames, const Collisio
   if (!window.rests_after && options.find_dwell) {
     // Is I_s, or else I_e (a split one frame late), still on the surface?
     const std::vector<int> after_s(after.begin() + 1, after.end());
-    double t0 = dwell_contact_tau(frames, s, before, after_s, options, period, sample_tau);
+    double t0 = dwell_contact_tau(moments, s, before, after_s, options, period, sample_tau);
     bool at_e = false;
     if (!std::isfinite(t0) && e >= 1) {
       const std::vector<int> before_e = side_frames(frames, e - 1, -1, options.k);
       const std::vector<int> after_e(after.begin(), after.begin() + std::min<size_t>(after.size(), options.k));
-      t0 = dwell_contact_tau(frames, e, before_e, after_e, options, period, sample_tau);
+      t0 = dwell_contact_tau(moments, e, before_e, after_e, options, period, sample_tau);
       at_e = std::isfinite(t0);
     }
     if (std::isfinite(t0) && t0 < m.tau) {
