@@ -8,7 +8,8 @@
 # quick (640×360) is the realistic case; tiny (320×180, ~24 px objects) is
 # the fast one the tests use.
 # Writes results/video-events/: errors.csv, detections.csv, protocol.csv,
-# summary.md, error_per_fps.png, bench.txt.
+# summary.md, error_per_fps.png, bench.txt, store/ (the builder's report and
+# events.csv on the same clips).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 clips="${1:-48}"
@@ -17,8 +18,11 @@ profile="${3:-quick}"
 shift $(( $# < 3 ? $# : 3 ))
 build="${FBD_BUILD_DIR:-build}"
 out=results/video-events
+# Runs with options of their own write beside the default one, e.g.
+# results/video-events-track=flow-fit=linear.
+[[ $# -gt 0 ]] && out="$out-$(IFS=-; echo "$*")"
 data="$out/dataset"
-for exe in "$build/bin/fbd-simulate" "$build/tests/bench/video_events_accuracy" \
+for exe in "$build/bin/fbd-simulate" "$build/bin/fbd-build-dataset" "$build/tests/bench/video_events_accuracy" \
            "$build/tests/bench/bench_video_events"; do
   [[ -x "$exe" ]] || { echo "error: $exe not built (run scripts/build.sh first)" >&2; exit 2; }
 done
@@ -28,6 +32,12 @@ rm -rf "$data"  # a fresh dataset each run (the simulator does not mix runs)
 "$build/bin/fbd-simulate" --profile "$profile" --out "$data" --clips "$clips" --seed 5 \
   --fps 240 --lidar=false --quiet || echo "some clips failed to simulate; measuring the rest" >&2
 "$build/tests/bench/video_events_accuracy" "$data" "$out" "$flow" medium "$@"
+# The same clips through fbd-build-dataset: its automatic masks instead of the
+# truth ones (default options; the distances come from the manifest).
+rm -rf "$out/store"
+"$build/bin/fbd-build-dataset" --manifest "$data/manifest.csv" --rig "$data/rig.toml" \
+  --out "$out/store" --flow "$flow" --keep-going --quiet || true
+rm -rf "$out/store/parts" "$out/store/store.h5"  # only events.csv and the report are read
 "$build/tests/bench/bench_video_events" --benchmark_counters_tabular=true | tee "$out/bench.txt"
 /usr/bin/python3 scripts/plot-video-events.py "$out"
 sed -i "1a\\\n(simulated with fbd-simulate --profile $profile, seed 5)" "$out/summary.md"

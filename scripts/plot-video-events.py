@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Summary table and plot of the video event accuracy run (bench-video-events.sh)."""
 import csv
+import json
 import statistics
 import sys
 from pathlib import Path
@@ -13,6 +14,31 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 def median(xs):
     return statistics.median(xs) if xs else float("nan")
+
+
+def builder_section(out):
+    """fbd-build-dataset's events.csv (automatic masks) against the truth."""
+    events = out / "store" / "events.csv"
+    if not events.exists():
+        return []
+    truth_dir = out / "dataset" / "truth"
+    lines = ["", "## Through fbd-build-dataset (automatic masks)", "",
+             "The builder's own masks (no truth), one event per sequence: the detection",
+             "nearest the contact time estimated from the sound. Error against the",
+             "nearest true contact of any body.", "",
+             "| fps | events | within a frame period of a contact | median abs error (ms) | p90 abs error (ms) |",
+             "|---|---|---|---|---|"]
+    by_fps = {}
+    for r in csv.DictReader(open(events)):
+        contacts = json.load(open(truth_dir / f"{r['clip_id']}.json"))["events"]
+        err = min((float(r["t_video_s"]) - c["t_contact_s"] for c in contacts), key=abs)
+        by_fps.setdefault(int(r["fps"]), []).append(abs(err) * 1e3)
+    for fps in sorted(by_fps, reverse=True):
+        errs = by_fps[fps]
+        near = sorted(e for e in errs if e < 1000 / fps)
+        p90 = near[int(0.9 * (len(near) - 1))] if near else float("nan")
+        lines.append(f"| {fps} | {len(errs)} | {len(near)} | {median(near):.3f} | {p90:.3f} |")
+    return lines
 
 
 def main(out):
@@ -76,6 +102,7 @@ def main(out):
         m = median(d)
         ratio = (1000 / fps) / m if d and m > 0 else float("nan")
         lines.append(f"| {fps} | {len(d)} | {m:.3f} | {ratio:.1f} | {study[fps]} |")
+    lines += builder_section(out)
     (out / "summary.md").write_text("\n".join(lines) + "\n")
 
     fig, ax = plt.subplots(figsize=(6, 4))

@@ -59,8 +59,8 @@ void BM_FineStagePerEvent(benchmark::State& state) {
   const int reps = 50;
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < reps; ++i)
-    benchmark::DoNotOptimize(flow->compute_roi(frames[w.frame_before].bgr,
-                                               frames[w.frame_after].bgr, roi));
+    benchmark::DoNotOptimize(
+        flow->compute_roi(frames[w.frame_before].bgr, frames[w.frame_after].bgr, roi));
   const double floor_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
       reps;

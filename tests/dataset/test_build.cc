@@ -172,7 +172,14 @@ TEST_F(BuildTest, StoreHoldsSequencesPairsAndDepthSamplesByTheRules) {
     EXPECT_FALSE(rep.cell(r, "anchor_range_m").empty());
     EXPECT_FALSE(rep.cell(r, "mask_iou").empty());
   }
-  EXPECT_GT(io::CsvTable::read(*root_ / "store" / "events.csv").rows(), 0u);
+  const io::CsvTable events = io::CsvTable::read(*root_ / "store" / "events.csv");
+  EXPECT_GT(events.rows(), 0u);
+  for (size_t r = 0; r < events.rows(); ++r) {
+    const std::string track = events.cell(r, "track");
+    EXPECT_TRUE(track == "centroid" || track == "flow") << track;
+    EXPECT_FALSE(events.cell(r, "fit").empty());
+    EXPECT_EQ(events.cell(r, "flow_backend") == "none", track == "centroid");
+  }
 }
 
 TEST_F(BuildTest, RerunSkipsCompleteClips) {

@@ -17,19 +17,19 @@ struct SyntheticMotion {
   double fps = 240.0;
   int frames = 24;
   double t0_s = 0.0;
-  double t_contact_s = 0.05;  // exact, never on a frame time
-  cv::Point2d contact_px{80, 80};  // disc centre at the contact
-  cv::Point2d v_in_px_s{60, 900};  // velocity reaching the contact
+  double t_contact_s = 0.05;         // exact, never on a frame time
+  cv::Point2d contact_px{80, 80};    // disc centre at the contact
+  cv::Point2d v_in_px_s{60, 900};    // velocity reaching the contact
   cv::Point2d v_out_px_s{60, -650};  // leaving it (ignored when rests)
-  double g_px_s2 = 0.0;       // downward acceleration on both sides (parabola)
-  bool rests = false;          // the disc stops on contact
-  double dwell_s = 0.0;        // soft contact: the disc stays on the surface this long, then leaves
-  bool moves = true;           // false: the disc sits still all clip
+  double g_px_s2 = 0.0;              // downward acceleration on both sides (parabola)
+  bool rests = false;                // the disc stops on contact
+  double dwell_s = 0.0;  // soft contact: the disc stays on the surface this long, then leaves
+  bool moves = true;     // false: the disc sits still all clip
   double spin_rad_s = 6.0;
   double radius_px = 14.0;
-  double noise_dn = 0.0;      // Gaussian sensor noise
-  double readout_s = 0.0;     // rolling shutter: row r at t + readout·r/H
-  double jitter_s = 0.0;      // variable frame rate: uniform jitter of frame times
+  double noise_dn = 0.0;   // Gaussian sensor noise
+  double readout_s = 0.0;  // rolling shutter: row r at t + readout·r/H
+  double jitter_s = 0.0;   // variable frame rate: uniform jitter of frame times
   int width = 192, height = 144;
   uint32_t seed = 7;
 };

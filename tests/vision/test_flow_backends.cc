@@ -72,7 +72,6 @@ TEST(FlowBackendsTest, FarnebackTimesTheContactWithinAFrameQuarter) {
   VideoEventOptions o;
   o.flow.backend = FlowBackend::kFarneback;
   o.fine.track = TrackSource::kFlow;
-  o.fine.fit = FitModel::kLinear;  // the shared fit's extra parameter amplifies Farneback's noise
   const VideoEventResult r = detect_video_events(frames, o);
   ASSERT_TRUE(r.found()) << r.reason;
   EXPECT_EQ(r.events[0].flow_backend, FlowBackend::kFarneback);

@@ -77,7 +77,8 @@ TEST(MotionFitTest, TooFewSamplesAreNotFitted) {
 }
 
 TEST(MotionFitTest, ModelNamesRoundTrip) {
-  for (FitModel model : {FitModel::kLinear, FitModel::kQuadratic, FitModel::kShared})
+  for (FitModel model :
+       {FitModel::kAuto, FitModel::kLinear, FitModel::kQuadratic, FitModel::kShared})
     EXPECT_EQ(parse_fit_model(to_string(model)), model);
   EXPECT_THROW(parse_fit_model("cubic"), Error);
 }

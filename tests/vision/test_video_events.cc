@@ -29,7 +29,6 @@ std::vector<std::pair<std::string, VideoEventOptions>> trackers() {
   VideoEventOptions centroid, flow;
   centroid.fine.track = TrackSource::kCentroid;
   flow.fine.track = TrackSource::kFlow;
-  flow.fine.fit = FitModel::kLinear;
   return {{"centroid", centroid}, {"flow", flow}};
 }
 
@@ -70,7 +69,8 @@ TEST(VideoEventsTest, ParabolicPathsWithEveryFitModel) {
   m.t_contact_s = 0.0521;
   const auto frames = make_synthetic_clip(m);
   for (TrackSource track : {TrackSource::kFlow, TrackSource::kCentroid})
-    for (FitModel fit : {FitModel::kLinear, FitModel::kQuadratic, FitModel::kShared}) {
+    for (FitModel fit :
+         {FitModel::kAuto, FitModel::kLinear, FitModel::kQuadratic, FitModel::kShared}) {
       VideoEventOptions o;
       o.fine.track = track;
       o.fine.fit = fit;
@@ -199,6 +199,8 @@ TEST(VideoEventsTest, SoftContactIsTimedFromItsStart) {
     m.t_contact_s = (12 + phase) / m.fps;
     const auto frames = make_synthetic_clip(m);
     VideoEventOptions plain, dwell;
+    dwell.fine.track = TrackSource::kCentroid;
+    plain = dwell;
     plain.fine.find_dwell = false;
     const double err_plain = error_ms(detect_video_events(frames, plain), m.t_contact_s);
     const VideoEventResult r = detect_video_events(frames, dwell);
@@ -214,25 +216,44 @@ TEST(VideoEventsTest, HardContactIsNotTakenForSoft) {
   SyntheticMotion m;
   m.t_contact_s = 0.0513;
   m.noise_dn = 3.0;
-  const VideoEventResult r = detect_video_events(make_synthetic_clip(m));
+  VideoEventOptions o;
+  o.fine.track = TrackSource::kCentroid;
+  const VideoEventResult r = detect_video_events(make_synthetic_clip(m), o);
   ASSERT_TRUE(r.found()) << r.reason;
   EXPECT_FALSE(r.events[0].soft_contact);
 }
 
-TEST(VideoEventsTest, MasksAreFollowedByCentroidAndBoxesByFlow) {
+TEST(VideoEventsTest, AutoPicksTheTrackFromMasksAndMotion) {
   SyntheticMotion m;
   m.t_contact_s = 0.0513;
   auto frames = make_synthetic_clip(m);
-  const VideoEventResult with_masks = detect_video_events(frames);
-  ASSERT_TRUE(with_masks.found()) << with_masks.reason;
-  EXPECT_EQ(with_masks.events[0].track, TrackSource::kCentroid);
+  auto track_of = [](const std::vector<ObjectFrame>& f, const VideoEventOptions& o) {
+    const VideoEventResult r = detect_video_events(f, o);
+    EXPECT_TRUE(r.found()) << r.reason;
+    return r.found() ? r.events[0].track : TrackSource::kAuto;
+  };
+  VideoEventOptions automatic, exact;
+  exact.fine.masks_exact = true;
+  // ~4 px per frame against a 28 px disc: flow can follow it three frames out.
+  EXPECT_EQ(track_of(frames, automatic), TrackSource::kFlow);
+  EXPECT_EQ(track_of(frames, exact), TrackSource::kCentroid);
+  const VideoEventResult r = detect_video_events(frames, exact);
+  ASSERT_TRUE(r.found());
+  EXPECT_EQ(r.events[0].fit, FitModel::kShared);  // auto fit: shared on centroids
+  // At 30 fps the disc moves more than its radius from the anchor: centroid.
+  SyntheticMotion slow = m;
+  slow.fps = 30;
+  slow.frames = 12;
+  slow.t_contact_s = 5.37 / 30;
+  slow.v_in_px_s = {30, 240};
+  slow.v_out_px_s = {30, -170};
+  slow.contact_px = {90, 100};
+  EXPECT_EQ(track_of(make_synthetic_clip(slow), automatic), TrackSource::kCentroid);
   for (auto& f : frames) {
     f.bbox = cv::boundingRect(f.mask);
     f.mask.release();
   }
-  const VideoEventResult with_boxes = detect_video_events(frames);
-  ASSERT_TRUE(with_boxes.found()) << with_boxes.reason;
-  EXPECT_EQ(with_boxes.events[0].track, TrackSource::kFlow);
+  EXPECT_EQ(track_of(frames, exact), TrackSource::kFlow);  // boxes: always flow
   EXPECT_EQ(parse_track_source("centroid"), TrackSource::kCentroid);
   EXPECT_THROW(parse_track_source("kalman"), Error);
 }

@@ -37,7 +37,7 @@ struct BuildConfig {
   bool oracle_video_time = false;     // take video times from truth/<id>.json (simulated data)
   std::string flow = "dis";           // optical flow backend for pairs and events
   std::string event_track = "auto";   // video events: auto, centroid or flow (vision/motion_intersection.h)
-  std::string event_fit = "shared";   // video events: shared, linear or quadratic
+  std::string event_fit = "auto";     // video events: auto, shared, linear or quadratic
 
   // LiDAR.
   double hfov_deg = 67.0;          // phone camera FOV when the rig does not describe a clip
@@ -72,9 +72,9 @@ void visit_build_fields(Visitor&& v) {
   v("oracle_video_time", &BuildConfig::oracle_video_time, "Take video collision times from truth files (marked as oracle)");
   v("flow", &BuildConfig::flow, "Optical flow backend");
   v("event_track", &BuildConfig::event_track,
-    "What the video event stage follows: auto (mask centroid; flow for boxes), centroid or flow");
+    "What the video event stage follows: auto (flow; the mask centroid when the object moves more than half its size), centroid or flow");
   v("event_fit", &BuildConfig::event_fit,
-    "Motion model on each side of a contact: shared (one acceleration), linear or quadratic");
+    "Motion model on each side of a contact: auto (shared for centroids, linear for flow), shared (one acceleration), linear or quadratic");
   v("hfov_deg", &BuildConfig::hfov_deg, "Camera field of view used when the rig does not describe a clip");
   v("max_distance_disagreement_m", &BuildConfig::max_distance_disagreement_m, "Warn when manifest and LiDAR distances differ by more");
   v("keep_going", &BuildConfig::keep_going, "Exit 0 even when some clips failed");

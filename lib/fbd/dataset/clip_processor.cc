@@ -338,7 +338,10 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, const std::
         row.quality = vision::to_string(best->quality);
         row.frame_before = best->frame_before;
         row.frame_after = best->frame_after;
-        row.flow_backend = vision::to_string(best->flow_backend);
+        row.track = vision::to_string(best->track);
+        row.fit = vision::to_string(best->fit);
+        row.flow_backend =
+            best->track == vision::TrackSource::kFlow ? vision::to_string(best->flow_backend) : "none";
         s.events.push_back(row);
         if (!c.oracle_video_time) s.video_time_s[fps] = best->t_video_s;
       } else {

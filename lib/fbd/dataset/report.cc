@@ -62,14 +62,15 @@ ClipReport report_from_cells(const std::vector<std::string>& header, const std::
 
 const std::vector<std::string>& event_columns() {
   static const std::vector<std::string> k = {"clip_id", "fps", "event", "t_video_s", "uncertainty_s",
-                                             "quality", "frame_before", "frame_after", "flow_backend"};
+                                             "quality", "frame_before", "frame_after", "flow_backend",
+                                             "track", "fit"};
   return k;
 }
 
 std::vector<std::string> event_cells(const EventRow& e) {
   return {e.clip_id, std::to_string(e.fps), std::to_string(e.event), num(e.t_video_s, "%.7f"),
           num(e.uncertainty_s, "%.7f"), e.quality, std::to_string(e.frame_before),
-          std::to_string(e.frame_after), e.flow_backend};
+          std::to_string(e.frame_after), e.flow_backend, e.track, e.fit};
 }
 
 EventRow event_from_cells(const std::vector<std::string>& c) {
@@ -83,6 +84,7 @@ EventRow event_from_cells(const std::vector<std::string>& c) {
   e.frame_before = std::stoi(c.at(6));
   e.frame_after = std::stoi(c.at(7));
   e.flow_backend = c.at(8);
+  if (c.size() > 10) e.track = c[9], e.fit = c[10];  // part files written before these columns lack them
   return e;
 }
 

@@ -23,7 +23,9 @@ struct EventRow {
   std::string quality;      // good, fair, poor
   int frame_before = -1;    // indices into the fps variant's frames
   int frame_after = -1;
-  std::string flow_backend;
+  std::string flow_backend;  // "none" when the centroid was followed
+  std::string track;         // centroid or flow (docs/video-events.md)
+  std::string fit;           // shared, linear or quadratic
 };
 
 struct Sequence {

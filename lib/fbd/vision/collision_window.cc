@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "fbd/core/error.h"
+#include "fbd/core/stats.h"
 
 namespace fbd::vision {
 
@@ -61,18 +62,13 @@ cv::Point2d steady_acceleration(const std::vector<cv::Point2d>& p, const std::ve
     ay.push_back(a.y);
   }
   if (ax.size() < 3) return {0, 0};
-  auto median = [](std::vector<double> v) {
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  };
   return {median(ax), median(ay)};
 }
 
 }  // namespace
 
 CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
-                                    const std::vector<double>& t_s,
-                                    const std::vector<bool>& valid,
+                                    const std::vector<double>& t_s, const std::vector<bool>& valid,
                                     const CoarseOptions& options) {
   const int n = static_cast<int>(positions.size());
   if (t_s.size() != positions.size() || valid.size() != positions.size())
@@ -95,9 +91,9 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
   std::vector<double> defined;
   for (int i = 3; i < n; ++i) {
     if (!all_valid(i - 3, i)) continue;
-    const cv::Point2d pred = extrapolate({t_s[i - 3], t_s[i - 2], t_s[i - 1]},
-                                         {positions[i - 3], positions[i - 2], positions[i - 1]},
-                                         t_s[i]);
+    const cv::Point2d pred =
+        extrapolate({t_s[i - 3], t_s[i - 2], t_s[i - 1]},
+                    {positions[i - 3], positions[i - 2], positions[i - 1]}, t_s[i]);
     result.delta_a_px[i] = cv::norm(positions[i] - pred);
     defined.push_back(result.delta_a_px[i]);
   }
@@ -121,7 +117,8 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
   // so they do not move the median. The split scores below work on positions
   // with it taken out; otherwise free fall alone bends the lines at 30 fps
   // (a velocity change of g·3T over three frames) as much as a contact.
-  const cv::Point2d accel = steady_acceleration(positions, t_s, valid, options.min_speed_px_per_frame);
+  const cv::Point2d accel =
+      steady_acceleration(positions, t_s, valid, options.min_speed_px_per_frame);
   const double t_mid = t_s[n / 2];
   std::vector<cv::Point2d> level(positions);
   for (int k = 0; k < n; ++k) level[k] -= 0.5 * (t_s[k] - t_mid) * (t_s[k] - t_mid) * accel;
@@ -132,21 +129,23 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
     const int m = b - a + 1;
     double st = 0, stt = 0;
     cv::Point2d sp(0, 0), stp(0, 0);
-    for (int j = a; j <= b; ++j) st += t_s[j], stt += t_s[j] * t_s[j], sp += p[j],
-                                  stp += t_s[j] * p[j];
+    for (int j = a; j <= b; ++j)
+      st += t_s[j], stt += t_s[j] * t_s[j], sp += p[j], stp += t_s[j] * p[j];
     return (m * stp - st * sp) / (m * stt - st * st);
   };
   auto slope = [&](int a, int b) { return line_slope(level, a, b); };
   const int side = 3;
+  auto split_end = [&](int j) {  // last frame after the split used by the line after it
+    int b = j + 1;
+    while (b < std::min(n - 1, j + side - 1) && valid[b + 1]) ++b;
+    return b;
+  };
   std::vector<double> change(n, 0.0);
   std::vector<double> changes;
   for (int j = side; j + 1 < n; ++j) {
     if (!all_valid(j - side, j + 1)) continue;
-    const int last = std::min(n - 1, j + side - 1);
-    int b = j + 1;
-    while (b < last && valid[b + 1]) ++b;
     const double period = t_s[j] - t_s[j - 1];
-    change[j] = cv::norm(slope(j, b) - slope(j - side, j - 1)) * period;
+    change[j] = cv::norm(slope(j, split_end(j)) - slope(j - side, j - 1)) * period;
     changes.push_back(change[j]);
   }
   // Splits near a contact score high, so the noise level is a low quantile.
@@ -173,25 +172,42 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
     if (i + 1 >= n || !valid[i + 1]) {
       // One frame after: a contact here cannot be timed, but say so.
       const cv::Point2d pred = level[i - 1] + v_in * (t_s[i] - t_s[i - 1]);
-      if (cv::norm(level[i] - pred) > change_threshold &&
-          step_in >= options.min_speed_px_per_frame)
+      if (cv::norm(level[i] - pred) > change_threshold && step_in >= options.min_speed_px_per_frame)
         last_reason = "too few frames after the contact between frames " + std::to_string(i - 1) +
-                      " and " + std::to_string(i) + " (the object leaves the view or the clip ends)";
+                      " and " + std::to_string(i) +
+                      " (the object leaves the view or the clip ends)";
       ++i;
       continue;
     }
     const double c = change[i];
-    const bool peak = c >= change_threshold && c >= change[i - 1] && (i + 1 >= n || c >= change[i + 1]);
-    if (!peak || step_in < options.min_speed_px_per_frame || c < options.min_change_ratio * step_in) {
+    const bool peak =
+        c >= change_threshold && c >= change[i - 1] && (i + 1 >= n || c >= change[i + 1]);
+    if (!peak || step_in < options.min_speed_px_per_frame ||
+        c < options.min_change_ratio * step_in) {
       ++i;  // smooth motion, a lift-off or the jitter of a slow object
       continue;
     }
     // Of the neighbouring splits keep the one whose sides are straightest.
     auto split_residual = [&](int j) {
       if (!all_valid(j - side, j + 1)) return std::numeric_limits<double>::infinity();
-      int b = j + 1;
-      while (b < std::min(n - 1, j + side - 1) && valid[b + 1]) ++b;
-      return line_residual(level, t_s, j - side, j - 1) + line_residual(level, t_s, j, b);
+      return line_residual(level, t_s, j - side, j - 1) +
+             line_residual(level, t_s, j, split_end(j));
+    };
+    // A passive contact sends the body off no faster than it came along the
+    // impulse (restitution ≤ 1): a body that leaves a rest (the end of a long
+    // soft contact, a toe-off) gains speed instead. Mean velocities over the
+    // frames on each side, so gravity at low frame rates blurs but does not
+    // reverse the comparison.
+    auto passive_contact = [&](int j) {
+      if (!all_valid(j - side, j + 1)) return true;
+      const cv::Point2d v_before = line_slope(positions, j - side, j - 1);
+      const cv::Point2d v_after = line_slope(positions, j, split_end(j));
+      cv::Point2d out = v_after - v_before;
+      const double jump = cv::norm(out);
+      if (jump <= 0) return true;
+      out *= 1.0 / jump;
+      const double in_speed = -v_before.dot(out), out_speed = v_after.dot(out);
+      return out_speed <= options.max_restitution * std::max(in_speed, 0.0);
     };
     int best = i;
     for (int j : {i - 1, i + 1})
@@ -206,6 +222,12 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
         i += 1;
         continue;
       }
+    }
+    if (!passive_contact(best)) {
+      last_reason = "only a lift-off or push near frame " + std::to_string(best) +
+                    " (the body leaves faster than it arrived)";
+      i += 1;
+      continue;
     }
     i = best;
     CollisionWindow w;
@@ -224,9 +246,9 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
       w.rests_after = true;
     } else if (all_valid(i + 1, i + 3)) {
       // A soft contact seen in I_s only: I_s lies off the motion that follows.
-      const cv::Point2d back = extrapolate({t_s[i + 1], t_s[i + 2], t_s[i + 3]},
-                                           {positions[i + 1], positions[i + 2], positions[i + 3]},
-                                           t_s[i]);
+      const cv::Point2d back =
+          extrapolate({t_s[i + 1], t_s[i + 2], t_s[i + 3]},
+                      {positions[i + 1], positions[i + 2], positions[i + 3]}, t_s[i]);
       if (cv::norm(positions[i] - back) > std::max(change_threshold, 0.5 * change[i])) {
         w.rests_after = true;
         last_rest = i;

@@ -13,7 +13,8 @@ namespace fbd::vision {
 struct CollisionWindow {
   int frame_before = -1;  // I_e: last frame before the contact
   int frame_after = -1;   // I_s: first frame after it
-  double delta_a_px = 0;  // |δa| at I_s, as the miss (px) of a quadratic through the three frames before
+  double delta_a_px =
+      0;  // |δa| at I_s, as the miss (px) of a quadratic through the three frames before
   double speed_in_px_s = 0;  // object speed entering the contact
   // The object rests at I_s (it stopped on contact, or I_s lies within a soft
   // contact): the event is where the motion before reaches I_s's position.
@@ -21,28 +22,31 @@ struct CollisionWindow {
 };
 
 struct CoarseOptions {
-  double min_delta_a_px = 0.5;      // px per frame: below this a change of motion is tracking noise
-  double noise_factor = 4.0;        // threshold also ≥ this × the median |δa| (noise)
+  double min_delta_a_px = 0.5;  // px per frame: below this a change of motion is tracking noise
+  double noise_factor = 4.0;    // threshold also ≥ this × the median |δa| (noise)
   double min_speed_px_per_frame = 0.3;  // slower objects are "not moving"
   // The velocity jump must be this share of the incoming step: a bounce
   // gives (1 + e)·v_n, a stop v_n, while a spinning body's centroid wobbles
   // by far less.
   double min_change_ratio = 0.25;
-  double rest_ratio = 0.25;         // a step below this share of the incoming one is rest
-  int min_frames_before = 3;        // consistent frames needed before a contact
-  int min_frames_after = 2;         // frames needed after it
+  double rest_ratio = 0.25;  // a step below this share of the incoming one is rest
+  // Apparent restitution above this (leaving faster than arriving, along the
+  // impulse) is a lift-off or a push, not a passive contact. Raise it to time
+  // struck bodies (a kicked ball leaves faster than it came).
+  double max_restitution = 1.2;
+  int min_frames_before = 3;  // consistent frames needed before a contact
+  int min_frames_after = 2;   // frames needed after it
 };
 
 struct CoarseResult {
   std::vector<CollisionWindow> windows;
-  std::string reason;  // why there is none, when windows is empty
+  std::string reason;              // why there is none, when windows is empty
   std::vector<double> delta_a_px;  // per frame (0 where undefined), for plots and checks
 };
 
 // positions[i] at t_s[i]; valid[i] false where the object is not (fully) seen.
 CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
-                                    const std::vector<double>& t_s,
-                                    const std::vector<bool>& valid,
+                                    const std::vector<double>& t_s, const std::vector<bool>& valid,
                                     const CoarseOptions& options = {});
 
 }  // namespace fbd::vision

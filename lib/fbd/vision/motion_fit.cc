@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fbd/core/enum_names.h"
 #include "fbd/core/error.h"
 
 namespace fbd::vision {
@@ -69,8 +70,6 @@ bool fit_shared(const std::vector<double>& tb, const std::vector<double>& vb,
   return true;
 }
 
-
-
 // The shared model: the paths' difference Δb·τ + Δc is linear, so the time of
 // closest approach is −(Δb·Δc)/|Δb|².
 Meeting meet_shared(const SplitSamples& s, double unit) {
@@ -132,8 +131,8 @@ Meeting meet_separate(const SplitSamples& s, int degree, double lo, double hi) {
   if (static_cast<int>(s.tb.size()) < degree + 1 || static_cast<int>(s.ta.size()) < degree + 1 ||
       !fit_path(s.tb, s.pb, degree, &before) || !fit_path(s.ta, s.pa, degree, &after))
     return m;
-  m.tau = minimise([&](double t) { return cv::norm(before.at(t) - after.at(t)); }, lo, hi,
-                   &m.miss_px);
+  m.tau =
+      minimise([&](double t) { return cv::norm(before.at(t) - after.at(t)); }, lo, hi, &m.miss_px);
   m.speed_change_px_s = cv::norm(after.velocity(m.tau) - before.velocity(m.tau));
   m.residual_px = rms_residual(s, before, after);
   m.ok = true;
@@ -144,8 +143,10 @@ Meeting meet_separate(const SplitSamples& s, int degree, double lo, double hi) {
 
 double rms_residual(const SplitSamples& s, const Path& before, const Path& after) {
   double sum = 0;
-  for (size_t i = 0; i < s.tb.size(); ++i) sum += std::pow(cv::norm(s.pb[i] - before.at(s.tb[i])), 2);
-  for (size_t i = 0; i < s.ta.size(); ++i) sum += std::pow(cv::norm(s.pa[i] - after.at(s.ta[i])), 2);
+  for (size_t i = 0; i < s.tb.size(); ++i)
+    sum += std::pow(cv::norm(s.pb[i] - before.at(s.tb[i])), 2);
+  for (size_t i = 0; i < s.ta.size(); ++i)
+    sum += std::pow(cv::norm(s.pa[i] - after.at(s.ta[i])), 2);
   return std::sqrt(sum / std::max<size_t>(1, s.tb.size() + s.ta.size()));
 }
 
@@ -155,27 +156,21 @@ double minimise_on(const std::function<double(double)>& dist, double lo, double 
 }
 
 Meeting meet(const SplitSamples& s, FitModel model, double lo_s, double hi_s, double unit_s) {
-  if (model == FitModel::kShared) return meet_shared(s, unit_s);
+  if (model == FitModel::kShared || model == FitModel::kAuto) return meet_shared(s, unit_s);
   return meet_separate(s, model == FitModel::kLinear ? 1 : 2, lo_s, hi_s);
 }
 
+constexpr EnumNames<FitModel, 4> kFitModelNames{{{FitModel::kAuto, "auto"},
+                                                 {FitModel::kLinear, "linear"},
+                                                 {FitModel::kQuadratic, "quadratic"},
+                                                 {FitModel::kShared, "shared"}}};
+
 std::string to_string(FitModel model) {
-  switch (model) {
-    case FitModel::kLinear:
-      return "linear";
-    case FitModel::kQuadratic:
-      return "quadratic";
-    case FitModel::kShared:
-      return "shared";
-  }
-  return "shared";
+  return enum_name(kFitModelNames, model);
 }
 
 FitModel parse_fit_model(const std::string& name) {
-  if (name == "linear") return FitModel::kLinear;
-  if (name == "quadratic") return FitModel::kQuadratic;
-  if (name == "shared") return FitModel::kShared;
-  throw_input_error(name, "unknown fit model (valid: linear, quadratic, shared)", "fit");
+  return parse_enum(kFitModelNames, name, "fit model", "fit");
 }
 
 }  // namespace fbd::vision

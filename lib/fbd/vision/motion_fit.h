@@ -19,9 +19,11 @@ namespace fbd::vision {
 //   steady pull) acts the same before and after, so free flight is fitted
 //   exactly with one unknown fewer than two parabolas, and the two paths
 //   meet at a single time (their difference is linear in time).
-enum class FitModel { kLinear, kQuadratic, kShared };
+// - auto: shared on the centroid track, linear on the flow track, where the
+//   shared fit's extra parameter amplifies per-pixel flow noise.
+enum class FitModel { kAuto, kLinear, kQuadratic, kShared };
 std::string to_string(FitModel model);
-FitModel parse_fit_model(const std::string& name);  // linear, quadratic, shared
+FitModel parse_fit_model(const std::string& name);  // auto, linear, quadratic, shared
 
 // x(τ), y(τ) as polynomials of degree ≤ 2 in τ (time from a reference).
 struct Path {
@@ -29,9 +31,7 @@ struct Path {
   cv::Point2d at(double tau) const {
     return {x[0] + tau * (x[1] + tau * x[2]), y[0] + tau * (y[1] + tau * y[2])};
   }
-  cv::Point2d velocity(double tau) const {
-    return {x[1] + 2 * x[2] * tau, y[1] + 2 * y[2] * tau};
-  }
+  cv::Point2d velocity(double tau) const { return {x[1] + 2 * x[2] * tau, y[1] + 2 * y[2] * tau}; }
 };
 
 // Least-squares path of `degree` (1 or 2) through (tau, p); false when singular.

@@ -5,22 +5,16 @@
 #include <cmath>
 #include <functional>
 #include <limits>
-#include <optional>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
+#include "fbd/core/enum_names.h"
 #include "fbd/core/error.h"
+#include "fbd/core/stats.h"
 
 namespace fbd::vision {
 
 namespace {
-
-double median_of(std::vector<double> v) {
-  const size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + mid, v.end());
-  if (v.size() % 2 == 1) return v[mid];
-  const double hi = v[mid];
-  return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + mid));
-}
 
 // Contiguous frames around the contact where the object is seen.
 std::vector<int> side_frames(const std::vector<ObjectFrame>& frames, int from, int step, int k) {
@@ -36,35 +30,22 @@ std::vector<int> side_frames(const std::vector<ObjectFrame>& frames, int from, i
 
 }  // namespace
 
+constexpr EnumNames<TrackSource, 3> kTrackNames{{{TrackSource::kAuto, "auto"},
+                                                 {TrackSource::kFlow, "flow"},
+                                                 {TrackSource::kCentroid, "centroid"}}};
+constexpr EnumNames<EventQuality, 3> kQualityNames{
+    {{EventQuality::kGood, "good"}, {EventQuality::kFair, "fair"}, {EventQuality::kPoor, "poor"}}};
+
 std::string to_string(TrackSource source) {
-  switch (source) {
-    case TrackSource::kAuto:
-      return "auto";
-    case TrackSource::kFlow:
-      return "flow";
-    case TrackSource::kCentroid:
-      return "centroid";
-  }
-  return "auto";
+  return enum_name(kTrackNames, source);
 }
 
 TrackSource parse_track_source(const std::string& name) {
-  if (name == "auto") return TrackSource::kAuto;
-  if (name == "flow") return TrackSource::kFlow;
-  if (name == "centroid") return TrackSource::kCentroid;
-  throw_input_error(name, "unknown track source (valid: auto, flow, centroid)", "track");
+  return parse_enum(kTrackNames, name, "track source", "track");
 }
 
 std::string to_string(EventQuality quality) {
-  switch (quality) {
-    case EventQuality::kGood:
-      return "good";
-    case EventQuality::kFair:
-      return "fair";
-    case EventQuality::kPoor:
-      return "poor";
-  }
-  return "poor";
+  return enum_name(kQualityNames, quality);
 }
 
 namespace {
@@ -79,12 +60,14 @@ EventQuality grade(int pixels, double inlier_share, double spread_s, double peri
 // asks for the same frames several times (fit, dwell check, leading edge).
 class MaskMoments {
  public:
-  explicit MaskMoments(const std::vector<ObjectFrame>& frames) : frames_(frames), m_(frames.size()) {}
+  explicit MaskMoments(const std::vector<ObjectFrame>& frames)
+      : frames_(frames), m_(frames.size()) {}
   const cv::Moments& at(int j) {
     if (!m_[j]) {
       const ObjectFrame& f = frames_[j];
       // Only the object's box: a full-frame scan per call dominated the cost.
-      const cv::Rect box = object_bbox(f) & cv::Rect(cv::Point(0, 0), f.mask.empty() ? f.bgr.size() : f.mask.size());
+      const cv::Rect box =
+          object_bbox(f) & cv::Rect(cv::Point(0, 0), f.mask.empty() ? f.bgr.size() : f.mask.size());
       cv::Moments mo = box.empty() ? cv::Moments() : cv::moments(object_mask(f)(box), true);
       if (!box.empty()) {  // back to frame coordinates
         const double x = box.x, y = box.y;
@@ -120,9 +103,8 @@ class MaskMoments {
 // would lie on one of them. The contact then began when the leading edge of
 // the motion before reached where it sits in `mid`. Returns that time (from
 // the anchor frame) or NaN when `mid` is not in contact.
-double dwell_contact_tau(MaskMoments& moments, int mid,
-                         const std::vector<int>& before, const std::vector<int>& after,
-                         const FineOptions& options, double period,
+double dwell_contact_tau(MaskMoments& moments, int mid, const std::vector<int>& before,
+                         const std::vector<int>& after, const FineOptions& options, double period,
                          const std::function<double(int, double)>& sample_tau) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (options.fit != FitModel::kShared || before.size() < 2 || after.size() < 2 ||
@@ -173,13 +155,13 @@ double dwell_contact_tau(MaskMoments& moments, int mid,
 }
 
 // The mask centroid as the one followed point (TrackSource::kCentroid).
-FineResult centroid_event(const std::vector<ObjectFrame>& frames, const CollisionWindow& window,
-                          const std::vector<int>& before, const std::vector<int>& after,
-                          const FineOptions& options, const std::function<double(int, double)>& sample_tau) {
+FineResult centroid_event(const std::vector<ObjectFrame>& frames, MaskMoments& moments,
+                          const CollisionWindow& window, const std::vector<int>& before,
+                          const std::vector<int>& after, const FineOptions& options,
+                          const std::function<double(int, double)>& sample_tau) {
   FineResult result;
   const int e = window.frame_before, s = window.frame_after;
   const double period = frames[s].t_s - frames[e].t_s;
-  MaskMoments moments(frames);
   SplitSamples pts;
   for (int j : before) {
     pts.pb.push_back(moments.centroid(j));
@@ -198,7 +180,7 @@ FineResult centroid_event(const std::vector<ObjectFrame>& frames, const Collisio
     if (fit_path(pts.tb, pts.pb, before.size() >= 4 ? 2 : 1, &path_b)) {
       const cv::Point2d rest = pts.pa.front();
       m.tau = minimise_on([&](double t) { return cv::norm(path_b.at(t) - rest); }, lo,
-                       pts.ta.front(), &m.miss_px);
+                          pts.ta.front(), &m.miss_px);
       m.speed_change_px_s = cv::norm(path_b.velocity(m.tau));
       m.residual_px = rms_residual(pts, path_b, path_b);
       m.ok = true;
@@ -207,8 +189,8 @@ FineResult centroid_event(const std::vector<ObjectFrame>& frames, const Collisio
     m = meet(pts, options.fit, lo, hi, period);
   }
   if (!m.ok) return result.reason = "the centroid's motion cannot be fitted", result;
-  const double speed_b = cv::norm(pts.pb.front() - pts.pb.back()) /
-                         std::max(1e-9, pts.tb.front() - pts.tb.back());
+  const double speed_b =
+      cv::norm(pts.pb.front() - pts.pb.back()) / std::max(1e-9, pts.tb.front() - pts.tb.back());
   if (m.tau < lo || m.tau > hi ||
       m.miss_px > std::max(options.max_miss_px, 0.2 * speed_b * period) ||
       (!window.rests_after && m.speed_change_px_s < options.min_change_ratio * speed_b))
@@ -233,7 +215,8 @@ FineResult centroid_event(const std::vector<ObjectFrame>& frames, const Collisio
     bool at_e = false;
     if (!std::isfinite(t0) && e >= 1) {
       const std::vector<int> before_e = side_frames(frames, e - 1, -1, options.k);
-      const std::vector<int> after_e(after.begin(), after.begin() + std::min<size_t>(after.size(), options.k));
+      const std::vector<int> after_e(after.begin(),
+                                     after.begin() + std::min<size_t>(after.size(), options.k));
       t0 = dwell_contact_tau(moments, e, before_e, after_e, options, period, sample_tau);
       at_e = std::isfinite(t0);
     }
@@ -261,33 +244,59 @@ FineResult centroid_event(const std::vector<ObjectFrame>& frames, const Collisio
   return result;
 }
 
+// The track auto picks: the centroid for exact masks, or when the object
+// moves farther from the anchor than half its size (flow, anchored to I_e,
+// must follow it k frames out); flow otherwise, and always for boxes.
+TrackSource auto_track(const std::vector<ObjectFrame>& frames, MaskMoments& moments, int e,
+                       const std::vector<int>& before, const std::vector<int>& after,
+                       const FineOptions& options) {
+  if (frames[e].mask.empty()) return TrackSource::kFlow;
+  if (options.masks_exact) return TrackSource::kCentroid;
+  const cv::Rect box = object_bbox(frames[e]);
+  const double half_size = 0.5 * std::min(box.width, box.height);
+  const cv::Point2d anchor = moments.centroid(e);
+  double farthest = 0;
+  for (const auto* side : {&before, &after})
+    for (int j : *side) farthest = std::max(farthest, cv::norm(moments.centroid(j) - anchor));
+  return farthest > half_size ? TrackSource::kCentroid : TrackSource::kFlow;
+}
+
 }  // namespace
 
 FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const CollisionWindow& window,
-                            OpticalFlow& flow, const FineOptions& options) {
+                            OpticalFlow& flow, const FineOptions& requested) {
   FineResult result;
   const int n = static_cast<int>(frames.size());
   const int e = window.frame_before, s = window.frame_after;
   if (e < 0 || s <= e || s >= n) throw_input_error("intersect_motion", "window outside the frames");
-  if (options.k < 2) throw_input_error("intersect_motion", "k must be at least 2", "k");
-  // Frames each side needs: a line needs 2, a parabola 3; the shared model
-  // needs 5 samples in all, at least 2 on each side.
-  const int need = options.fit == FitModel::kQuadratic ? 3 : 2;
+  if (requested.k < 2) throw_input_error("intersect_motion", "k must be at least 2", "k");
   auto fail = [&](const std::string& reason) {
     result.found = false;
     result.reason = reason;
     return result;
   };
 
-  const std::vector<int> before = side_frames(frames, e, -1, options.k);
-  const std::vector<int> after = side_frames(frames, s, +1, window.rests_after ? 1 : options.k);
+  const std::vector<int> before = side_frames(frames, e, -1, requested.k);
+  const std::vector<int> after = side_frames(frames, s, +1, window.rests_after ? 1 : requested.k);
+  if (after.empty()) return fail("the object is not seen after the contact");
+  // Resolve auto: each track with the model it does best with (the shared
+  // fit's extra parameter amplifies per-pixel flow noise).
+  FineOptions options = requested;
+  MaskMoments moments(frames);
+  if (options.track == TrackSource::kAuto)
+    options.track = auto_track(frames, moments, e, before, after, options);
+  if (options.fit == FitModel::kAuto)
+    options.fit = options.track == TrackSource::kCentroid ? FitModel::kShared : FitModel::kLinear;
+
+  // Frames each side needs: a line needs 2, a parabola 3; the shared model
+  // needs 5 samples in all, at least 2 on each side.
+  const int need = options.fit == FitModel::kQuadratic ? 3 : 2;
   if (static_cast<int>(before.size()) < need)
     return fail("too few frames before the contact seen in full");
   if (!window.rests_after && static_cast<int>(after.size()) < need)
     return fail("too few frames after the contact seen in full");
   if (options.fit == FitModel::kShared && !window.rests_after && before.size() + after.size() < 5)
     return fail("too few frames around the contact seen in full (the shared fit needs 5)");
-  if (after.empty()) return fail("the object is not seen after the contact");
 
   const cv::Size frame_size = frames[e].bgr.size();
   const double t_ref = frames[e].t_s;
@@ -297,10 +306,8 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
   auto sample_tau = [&](int j, double y) {
     return frames[j].t_s - t_ref + 0.5 * options.exposure_s + row_time_s * y;
   };
-  const bool centroid = options.track == TrackSource::kCentroid ||
-                        (options.track == TrackSource::kAuto && !frames[e].mask.empty());
-  if (centroid)
-    return centroid_event(frames, window, before,
+  if (options.track == TrackSource::kCentroid)
+    return centroid_event(frames, moments, window, before,
                           side_frames(frames, s, +1, window.rests_after ? 1 : options.k + 1),
                           options, sample_tau);
 
@@ -382,7 +389,7 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
       vx.push_back(v.x);
       vy.push_back(v.y);
     }
-    dir = cv::Point2d(median_of(vx), median_of(vy));
+    dir = cv::Point2d(median(vx), median(vy));
     dir *= 1.0 / std::max(cv::norm(dir), 1e-12);
     for (const Track& tr : tracks) depth.push_back(tr.pb.front().dot(dir));
     std::vector<double> sorted = depth;
@@ -419,8 +426,8 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
       steps.push_back(tr.speed_b * period);
     }
     if (excess.size() >= 5)
-      soft = median_of(excess) >
-             std::max(options.max_miss_px, options.soft_excess_ratio * median_of(steps));
+      soft =
+          median(excess) > std::max(options.max_miss_px, options.soft_excess_ratio * median(steps));
   }
   const bool rest_rule = window.rests_after || soft;
 
@@ -438,7 +445,7 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
       // Where the incoming motion reaches the contact side's place in I_s.
       const cv::Point2d rest = tr.pa.front();
       m.tau = minimise_on([&](double t) { return cv::norm(tr.path_b.at(t) - rest); }, lo, tau_s,
-                       &m.miss_px);
+                          &m.miss_px);
       m.ok = true;
     } else {
       m = meet(tr, options.fit, lo, hi, period);
@@ -456,22 +463,22 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
                 " of " + std::to_string(candidates) + " moving pixels)");
 
   // argmin_t Σ|t − I_p| is the median; reject outliers by robust spread and redo.
-  double med = median_of(times);
+  double med = median(times);
   std::vector<double> dev(times.size());
   for (size_t i = 0; i < times.size(); ++i) dev[i] = std::abs(times[i] - med);
-  const double spread = std::max(1.4826 * median_of(dev), 1e-6);
+  const double spread = std::max(1.4826 * median(dev), 1e-6);
   std::vector<double> inliers;
   for (double t : times)
     if (std::abs(t - med) <= options.outlier_mads * spread) inliers.push_back(t);
-  med = median_of(inliers);
+  med = median(inliers);
   for (size_t i = 0; i < inliers.size(); ++i) dev[i] = std::abs(inliers[i] - med);
   dev.resize(inliers.size());
-  const double inlier_spread = 1.4826 * median_of(dev);
+  const double inlier_spread = 1.4826 * median(dev);
 
   // The contact must lie between the two frames of the window.
   const double tol = 0.1 * period;
-  if (med < median_of(tau_e_all) - tol || med > median_of(tau_s_all) + tol) {
-    result.shift = med < median_of(tau_e_all) ? -1 : +1;
+  if (med < median(tau_e_all) - tol || med > median(tau_s_all) + tol) {
+    result.shift = med < median(tau_e_all) ? -1 : +1;
     return fail("the motions meet outside the frames " + std::to_string(e) + "-" +
                 std::to_string(s) + " (the window is not this contact)");
   }

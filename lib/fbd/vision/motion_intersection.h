@@ -18,9 +18,9 @@ namespace fbd::vision {
 // What is followed through the frames around the contact: the object's pixels
 // by optical flow from the anchor frame (the study's way), or the centroid of
 // its mask (one point; no flow, so it holds at low frame rates where the
-// object moves farther between frames than flow can follow). Auto takes the
-// centroid where the frames carry masks and flow where they carry only boxes
-// (a box's centre moves in whole pixels).
+// object moves farther between frames than flow can follow). Auto: see
+// FineOptions::masks_exact; boxes alone always get flow (a box's centre
+// moves in whole pixels).
 enum class TrackSource { kAuto, kFlow, kCentroid };
 std::string to_string(TrackSource source);
 TrackSource parse_track_source(const std::string& name);  // auto, flow, centroid
@@ -30,8 +30,13 @@ std::string to_string(EventQuality quality);
 
 struct FineOptions {
   int k = 3;  // frames on each side (the study's best)
-  FitModel fit = FitModel::kShared;
+  FitModel fit = FitModel::kAuto;
   TrackSource track = TrackSource::kAuto;
+  // The masks are exact (hand-drawn, simulated): auto then takes the centroid
+  // at every frame rate. Automatic masks wobble at their edges, and per-pixel
+  // flow, which follows the object's texture, times them better while the
+  // object stays within half its size of the anchor frame.
+  bool masks_exact = false;
   double readout_s = 0.0;     // rolling shutter: row r is read readout·r/H after row 0
   double exposure_s = 0.0;    // a row's sample time is the middle of its exposure
   int roi_margin_px = 16;     // around the union of the object's boxes
@@ -57,17 +62,17 @@ struct FineOptions {
 };
 
 struct VideoEvent {
-  double t_video_s = 0;      // contact time on the clip's timeline
+  double t_video_s = 0;  // contact time on the clip's timeline
   // Flow: robust spread (1.4826·MAD) of the per-pixel times. Centroid: the
   // fit residual over the change of velocity (how far the time can slide).
   double uncertainty_s = 0;
   EventQuality quality = EventQuality::kPoor;
-  int frame_before = -1;  // I_e
-  int frame_after = -1;   // I_s
+  int frame_before = -1;                         // I_e
+  int frame_after = -1;                          // I_s
   FlowBackend flow_backend = FlowBackend::kDis;  // meaningful when track is flow
-  TrackSource track = TrackSource::kCentroid;  // the one used (never auto)
-  FitModel fit = FitModel::kShared;
-  int pixels_used = 0;      // inliers behind the median
+  TrackSource track = TrackSource::kCentroid;    // the one used (never auto)
+  FitModel fit = FitModel::kShared;              // the one used (never auto)
+  int pixels_used = 0;                           // inliers behind the median
   double inlier_share = 0;  // of the moving pixels asked (the contact side under the rest rule)
   bool rests_after = false;
   bool soft_contact = false;  // I_s lay within the contact (timed from the contact side)

@@ -102,6 +102,19 @@ VideoEventResult detect_video_events(const std::vector<ObjectFrame>& frames, Opt
       result.skipped.push_back(note);
     }
   }
+  // Two windows moved onto one contact give it twice: keep the surer one.
+  std::sort(result.events.begin(), result.events.end(),
+            [](const VideoEvent& a, const VideoEvent& b) { return a.t_video_s < b.t_video_s; });
+  std::vector<VideoEvent> kept;
+  for (const VideoEvent& ev : result.events) {
+    if (!kept.empty() && ev.frame_before <= kept.back().frame_after &&
+        ev.frame_after >= kept.back().frame_before) {
+      if (ev.uncertainty_s < kept.back().uncertainty_s) kept.back() = ev;
+      continue;
+    }
+    kept.push_back(ev);
+  }
+  result.events.swap(kept);
   if (result.events.empty())
     result.reason = result.skipped.empty() ? "no event" : result.skipped.front();
   return result;
