@@ -79,7 +79,8 @@ TEST(VideoEventsTest, ParabolicPathsWithEveryFitModel) {
     }
 }
 
-TEST(VideoEventsTest, NoisyRotatingDiscAt30Fps) {
+// A bounce filmed at 30 fps: the disc moves ~8 px per frame, a third of its size.
+SyntheticMotion bounce_at_30fps() {
   SyntheticMotion m;
   m.fps = 30;
   m.frames = 12;
@@ -87,6 +88,11 @@ TEST(VideoEventsTest, NoisyRotatingDiscAt30Fps) {
   m.v_in_px_s = {30, 240};
   m.v_out_px_s = {30, -170};
   m.contact_px = {90, 100};
+  return m;
+}
+
+TEST(VideoEventsTest, NoisyRotatingDiscAt30Fps) {
+  SyntheticMotion m = bounce_at_30fps();
   m.spin_rad_s = 3.0;
   m.noise_dn = 3.0;
   const auto frames = make_synthetic_clip(m);
@@ -241,14 +247,7 @@ TEST(VideoEventsTest, AutoPicksTheTrackFromMasksAndMotion) {
   ASSERT_TRUE(r.found());
   EXPECT_EQ(r.events[0].fit, FitModel::kShared);  // auto fit: shared on centroids
   // At 30 fps the disc moves more than its radius from the anchor: centroid.
-  SyntheticMotion slow = m;
-  slow.fps = 30;
-  slow.frames = 12;
-  slow.t_contact_s = 5.37 / 30;
-  slow.v_in_px_s = {30, 240};
-  slow.v_out_px_s = {30, -170};
-  slow.contact_px = {90, 100};
-  EXPECT_EQ(track_of(make_synthetic_clip(slow), automatic), TrackSource::kCentroid);
+  EXPECT_EQ(track_of(make_synthetic_clip(bounce_at_30fps()), automatic), TrackSource::kCentroid);
   for (auto& f : frames) {
     f.bbox = cv::boundingRect(f.mask);
     f.mask.release();
