@@ -3,8 +3,8 @@
 # Builds nothing: expects build/bin/fbd-simulate and build/tests/bench/*.
 #   scripts/bench-video-events.sh [clips=48] [flow=dis] [profile=quick] [fit=… track=… k=… soft=0|1]
 # The key=value options after the third go to the accuracy tool (defaults:
-# the library's, i.e. track=auto (the mask centroid here), fit=shared, k=3,
-# soft=1).
+# the library's with the truth masks marked exact, i.e. track=auto (the mask
+# centroid here), fit=auto (shared on centroids), k=3, soft=1, exact=1).
 # quick (640×360) is the realistic case; tiny (320×180, ~24 px objects) is
 # the fast one the tests use.
 # Writes results/video-events/: errors.csv, detections.csv, protocol.csv,
