@@ -210,14 +210,16 @@ FineResult centroid_event(const std::vector<ObjectFrame>& frames, MaskMoments& m
   ev.frame_after = s;
   if (!window.rests_after && options.find_dwell) {
     // Is I_s, or else I_e (a split one frame late), still on the surface?
-    const std::vector<int> after_s(after.begin() + 1, after.end());
-    double t0 = dwell_contact_tau(moments, s, before, after_s, options, period, sample_tau);
+    // Two frames more on each side than the fit needs, so that its residual
+    // measures the centroid's noise (3 + 3 frames leave the shared fit one
+    // degree of freedom, and a noisy thin body then looks soft).
+    const int wide = options.k + 2;
+    double t0 = dwell_contact_tau(moments, s, side_frames(frames, e, -1, wide),
+                                  side_frames(frames, s + 1, +1, wide), options, period, sample_tau);
     bool at_e = false;
     if (!std::isfinite(t0) && e >= 1) {
-      const std::vector<int> before_e = side_frames(frames, e - 1, -1, options.k);
-      const std::vector<int> after_e(after.begin(),
-                                     after.begin() + std::min<size_t>(after.size(), options.k));
-      t0 = dwell_contact_tau(moments, e, before_e, after_e, options, period, sample_tau);
+      t0 = dwell_contact_tau(moments, e, side_frames(frames, e - 1, -1, wide),
+                             side_frames(frames, s, +1, wide), options, period, sample_tau);
       at_e = std::isfinite(t0);
     }
     if (std::isfinite(t0) && t0 < m.tau) {
