@@ -167,11 +167,9 @@ FineResult centroid_event(const std::vector<ObjectFrame>& frames, MaskMoments& m
     pts.pb.push_back(moments.centroid(j));
     pts.tb.push_back(sample_tau(j, pts.pb.back().y));
   }
-  // `after` holds one frame more than the fit uses, for the dwell check.
-  const size_t used = std::min<size_t>(after.size(), options.k);
-  for (size_t i = 0; i < used; ++i) {
-    pts.pa.push_back(moments.centroid(after[i]));
-    pts.ta.push_back(sample_tau(after[i], pts.pa.back().y));
+  for (int j : after) {
+    pts.pa.push_back(moments.centroid(j));
+    pts.ta.push_back(sample_tau(j, pts.pa.back().y));
   }
   const double lo = pts.tb.front() - 0.5 * period, hi = pts.ta.front() + 0.5 * period;
   Meeting m;
@@ -214,8 +212,9 @@ FineResult centroid_event(const std::vector<ObjectFrame>& frames, MaskMoments& m
     // measures the centroid's noise (3 + 3 frames leave the shared fit one
     // degree of freedom, and a noisy thin body then looks soft).
     const int wide = options.k + 2;
-    double t0 = dwell_contact_tau(moments, s, side_frames(frames, e, -1, wide),
-                                  side_frames(frames, s + 1, +1, wide), options, period, sample_tau);
+    double t0 =
+        dwell_contact_tau(moments, s, side_frames(frames, e, -1, wide),
+                          side_frames(frames, s + 1, +1, wide), options, period, sample_tau);
     bool at_e = false;
     if (!std::isfinite(t0) && e >= 1) {
       t0 = dwell_contact_tau(moments, e, side_frames(frames, e - 1, -1, wide),
@@ -309,9 +308,7 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
     return frames[j].t_s - t_ref + 0.5 * options.exposure_s + row_time_s * y;
   };
   if (options.track == TrackSource::kCentroid)
-    return centroid_event(frames, moments, window, before,
-                          side_frames(frames, s, +1, window.rests_after ? 1 : options.k + 1),
-                          options, sample_tau);
+    return centroid_event(frames, moments, window, before, after, options, sample_tau);
 
   cv::Rect roi = object_bbox(frames[e]);
   for (int j : before) roi |= object_bbox(frames[j]);
