@@ -14,6 +14,7 @@
 #include "../vision/sim_clip.h"
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
+#include "fbd/io/csv.h"
 #include "fbd/vision/video_events.h"
 
 namespace fs = std::filesystem;
@@ -34,9 +35,8 @@ void write_rows(const io::ManifestEntry& entry, const sim::TruthEvent& te, size_
         (!best ||
          std::abs(ev.t_video_s - te.t_contact_s) < std::abs(best->t_video_s - te.t_contact_s)))
       best = &ev;
-  std::string reason = best ? "" : (r.found() ? "no detection near it" : r.reason);
-  for (char& ch : reason)
-    if (ch == ',' || ch == '"') ch = ';';
+  const std::string reason =
+      io::CsvWriter::quote(best ? "" : (r.found() ? "no detection near it" : r.reason));
   char line[1024];
   std::snprintf(
       line, sizeof line,
@@ -132,19 +132,13 @@ int main(int argc, char** argv) {
                          << ev.frame_after * step << ',' << vision::to_string(ev.quality) << ','
                          << vision::to_string(ev.track) << ',' << vision::to_string(ev.fit) << ','
                          << ev.soft_contact << ",\n";
-            for (std::string note : r.skipped) {
-              for (char& ch : note)
-                if (ch == ',') ch = ';';
+            for (const std::string& note : r.skipped) {
               detections << entry.clip_id << ',' << fps << ',' << rs << ',' << body << ",,,,,,,,"
-                         << note << '\n';
+                         << io::CsvWriter::quote(note) << '\n';
             }
-            if (!r.found()) {
-              std::string why = r.reason;
-              for (char& ch : why)
-                if (ch == ',') ch = ';';
+            if (!r.found())
               detections << entry.clip_id << ',' << fps << ',' << rs << ',' << body << ",,,,,,,,"
-                         << why << '\n';
-            }
+                         << io::CsvWriter::quote(r.reason) << '\n';
             for (size_t ti = 0; ti < truth.events.size(); ++ti) {
               const auto& te = truth.events[ti];
               if (te.body != body) continue;
