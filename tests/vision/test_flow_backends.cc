@@ -58,8 +58,8 @@ TEST(FlowBackendsTest, RlofRunsOnARoi) {
   const auto frames = make_synthetic_clip(m);
   FlowOptions o;
   o.backend = FlowBackend::kRlof;
-  const cv::Mat f = make_optical_flow(o)->compute_roi(frames[5].bgr, frames[6].bgr,
-                                                       cv::Rect(40, 30, 112, 100));
+  const cv::Mat f =
+      make_optical_flow(o)->compute_roi(frames[5].bgr, frames[6].bgr, cv::Rect(40, 30, 112, 100));
   EXPECT_EQ(f.type(), CV_32FC2);
   EXPECT_EQ(f.size(), cv::Size(112, 100));
 }

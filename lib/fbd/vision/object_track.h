@@ -7,10 +7,10 @@
 namespace fbd::vision {
 
 struct ObjectFrame {
-  cv::Mat bgr;      // CV_8UC3
-  double t_s = 0;   // real presentation time (row 0 starts exposing)
-  cv::Mat mask;     // CV_8UC1, non-zero on the object; may be empty when bbox is set
-  cv::Rect bbox;    // used when mask is empty; empty when the object is not seen
+  cv::Mat bgr;     // CV_8UC3
+  double t_s = 0;  // real presentation time (row 0 starts exposing)
+  cv::Mat mask;    // CV_8UC1, non-zero on the object; may be empty when bbox is set
+  cv::Rect bbox;   // used when mask is empty; empty when the object is not seen
 };
 
 // The object's pixels in frame `f`: its mask, else a filled ellipse inscribed

@@ -69,9 +69,8 @@ std::string to_string(FlowBackend backend) {
 FlowBackend parse_flow_backend(const std::string& name) {
   for (const auto& b : kBackendNames)
     if (name == b.name) return b.backend;
-  throw_input_error(name,
-                    "unknown flow backend (valid: dis, farneback, deepflow, rlof, dualtvl1, raft)",
-                    "flow");
+  throw_input_error(
+      name, "unknown flow backend (valid: dis, farneback, deepflow, rlof, dualtvl1, raft)", "flow");
 }
 
 std::vector<std::string> flow_backend_names() {

@@ -28,9 +28,10 @@ class RaftFlow : public OpticalFlow {
     try {
       module_ = torch::jit::load(path_.string());
     } catch (const c10::Error& e) {
-      throw_input_error(path_.string(),
-                        std::string("not a loadable TorchScript module: ") + e.what_without_backtrace(),
-                        "flow-model");
+      throw_input_error(
+          path_.string(),
+          std::string("not a loadable TorchScript module: ") + e.what_without_backtrace(),
+          "flow-model");
     }
     module_.eval();
     if (options.use_cuda && torch::cuda::is_available()) device_ = torch::Device(torch::kCUDA);
