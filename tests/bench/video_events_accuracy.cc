@@ -3,13 +3,14 @@
 // detected contact times against the truth. Writes errors.csv and
 // protocol.csv (the study's check: lower rates against the 240 fps estimate).
 //   video_events_accuracy <dataset> <out_dir> [flow_backend] [dis_preset] [fit=…] [track=…] [k=…]
-//   [soft=0|1] [exact=0|1]
+//   [soft=0|1] [exact=0|1] [fps=30,240]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 #include "../vision/sim_clip.h"
 #include "fbd/core/error.h"
@@ -61,6 +62,19 @@ void write_rows(const io::ManifestEntry& entry, const sim::TruthEvent& te, size_
   }
 }
 
+// "30,240" → {30, 240}: rates of the 240 fps capture to measure.
+std::vector<int> parse_rates(const std::string& list) {
+  std::vector<int> rates;
+  std::stringstream in(list);
+  for (std::string item; std::getline(in, item, ',');) {
+    const int fps = std::atoi(item.c_str());
+    if (fps != 240 && fps != 120 && fps != 60 && fps != 30)
+      throw_input_error("fps=" + list, "rates must be among 240, 120, 60, 30");
+    rates.push_back(fps);
+  }
+  return rates;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -72,6 +86,7 @@ int main(int argc, char** argv) {
     const fs::path dataset = argv[1], out = argv[2];
     fs::create_directories(out);
     vision::VideoEventOptions base;
+    std::vector<int> rates = {240, 120, 60, 30};
     base.fine.masks_exact = true;  // the simulator's truth masks
     if (argc > 3) base.flow.backend = vision::parse_flow_backend(argv[3]);
     if (argc > 4) base.flow.dis_preset = argv[4];
@@ -90,15 +105,17 @@ int main(int argc, char** argv) {
         base.fine.find_dwell = value == "1";
       else if (key == "exact")
         base.fine.masks_exact = value == "1";
+      else if (key == "fps")  // a subset of the rates, for quick checks
+        rates = parse_rates(value);
       else
-        throw_input_error(arg, "unknown option (fit=, track=, k=, soft=, exact=)");
+        throw_input_error(arg, "unknown option (fit=, track=, k=, soft=, exact=, fps=)");
     }
     auto flow = vision::make_optical_flow(base.flow);
     const io::Manifest manifest = io::read_manifest(dataset / "manifest.csv");
     std::ofstream errors(out / "errors.csv"), protocol(out / "protocol.csv");
     std::ofstream detections(out / "detections.csv");  // every detection and skipped window
     detections << "clip,fps,rs_correction,body,t_video_s,frame_before,frame_after,quality,track,"
-                  "fit,soft_contact,note\n";
+                  "fit,soft_contact,rests_after,note\n";
     errors << "clip,fps,rs_correction,material,motion,object,distance_m,event,body,kind,frames_"
               "around,t_true_s,"
               "detected,t_video_s,error_ms,uncertainty_ms,quality,frame_before,frame_after,"
@@ -112,7 +129,7 @@ int main(int argc, char** argv) {
       for (const auto& te : truth.events)
         if (std::find(bodies.begin(), bodies.end(), te.body) == bodies.end())
           bodies.push_back(te.body);
-      for (int fps : {240, 120, 60, 30}) {
+      for (int fps : rates) {
         const int step = std::max(1, static_cast<int>(std::lround(truth.fps / fps)));
         const double period = static_cast<double>(step) / truth.fps;
         for (int body : bodies) {
@@ -131,13 +148,13 @@ int main(int argc, char** argv) {
                          << ev.t_video_s << ',' << ev.frame_before * step << ','
                          << ev.frame_after * step << ',' << vision::to_string(ev.quality) << ','
                          << vision::to_string(ev.track) << ',' << vision::to_string(ev.fit) << ','
-                         << ev.soft_contact << ",\n";
+                         << ev.soft_contact << ',' << ev.rests_after << ",\n";
             for (const std::string& note : r.skipped) {
-              detections << entry.clip_id << ',' << fps << ',' << rs << ',' << body << ",,,,,,,,"
+              detections << entry.clip_id << ',' << fps << ',' << rs << ',' << body << ",,,,,,,,,"
                          << io::CsvWriter::quote(note) << '\n';
             }
             if (!r.found())
-              detections << entry.clip_id << ',' << fps << ',' << rs << ',' << body << ",,,,,,,,"
+              detections << entry.clip_id << ',' << fps << ',' << rs << ',' << body << ",,,,,,,,,"
                          << io::CsvWriter::quote(r.reason) << '\n';
             for (size_t ti = 0; ti < truth.events.size(); ++ti) {
               const auto& te = truth.events[ti];

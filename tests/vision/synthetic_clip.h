@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <functional>
 #include <random>
 #include <vector>
 
@@ -32,9 +33,12 @@ struct SyntheticMotion {
   double jitter_s = 0.0;   // variable frame rate: uniform jitter of frame times
   int width = 192, height = 144;
   uint32_t seed = 7;
+  // Overrides the single-contact path above (several contacts, a rest).
+  std::function<cv::Point2d(double t_s)> centre;
 };
 
 inline cv::Point2d disc_centre(const SyntheticMotion& m, double t) {
+  if (m.centre) return m.centre(t);
   if (!m.moves) return m.contact_px;
   const double s = t - m.t_contact_s;
   const cv::Point2d g(0, 0.5 * m.g_px_s2 * s * s);

@@ -71,6 +71,9 @@ TEST(CollisionWindowTest, GravityAt30FpsIsNotAContact) {
     for (double c : contacts) brackets |= tr.t[w.frame_before] <= c && tr.t[w.frame_after] > c;
     EXPECT_TRUE(brackets) << "window " << w.frame_before << "-" << w.frame_after
                           << " holds no contact";
+    // The fine stage's model of the flight where a side has too few frames.
+    EXPECT_NEAR(w.steady_accel_px_s2.y, 4000.0, 40.0);
+    EXPECT_NEAR(w.steady_accel_px_s2.x, 0.0, 1.0);
   }
 }
 

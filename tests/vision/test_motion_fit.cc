@@ -45,6 +45,31 @@ TEST(MotionFitTest, SharedAccelerationMeetsExactlyUnderGravityAt30Fps) {
   EXPECT_GT(std::abs(linear.tau - t_c), 0.5e-3);
 }
 
+TEST(MotionFitTest, IncomingPathNearTheTopOfAHopUsesTheSteadyAcceleration) {
+  // Three frames at 30 fps around the top of a low hop: far from a line, and
+  // too few for a free parabola to average out noise. With the acceleration
+  // known the path is exact; without it the fit falls back to the line.
+  const double period = 1.0 / 30, g = 3000;
+  std::vector<double> tau;
+  std::vector<cv::Point2d> p;
+  auto at = [&](double t) { return cv::Point2d(50 + 20 * t, 80 - 100 * t + 0.5 * g * t * t); };
+  for (int i = 0; i < 3; ++i) tau.push_back(-i * period), p.push_back(at(tau.back()));
+  Path known, guessed, line;
+  ASSERT_TRUE(fit_path_with_acceleration(tau, p, {0, g}, &known));
+  for (double t : {0.0, 0.02, 0.04}) EXPECT_LT(cv::norm(known.at(t) - at(t)), 1e-6) << t;
+  ASSERT_TRUE(fit_incoming_path(tau, p, {0, g}, &guessed));
+  EXPECT_NEAR(guessed.y[2], 0.5 * g, 1e-9);
+  ASSERT_TRUE(fit_incoming_path(tau, p, {0, 0}, &line));
+  EXPECT_EQ(line.y[2], 0.0);
+  EXPECT_GT(cv::norm(line.at(0.04) - at(0.04)), 1.0);
+  // A wrong acceleration loses to the line on a straight path.
+  std::vector<cv::Point2d> straight;
+  for (double t : tau) straight.emplace_back(50 + 20 * t, 80 + 300 * t);
+  ASSERT_TRUE(fit_incoming_path(tau, straight, {0, g}, &guessed));
+  EXPECT_EQ(guessed.y[2], 0.0);
+  EXPECT_FALSE(fit_path_with_acceleration({0.0}, {cv::Point2d(1, 1)}, {0, g}, &known));
+}
+
 TEST(MotionFitTest, AllModelsAgreeOnStraightPaths) {
   const double period = 1.0 / 240, t_c = 0.0513;
   const SplitSamples s = bounce_samples(t_c, period, 3, {60, 900}, {60, -650}, 0.0);

@@ -111,6 +111,62 @@ TEST(VideoEventsTest, StopOnContact) {
   EXPECT_LT(std::abs(error_ms(r, m.t_contact_s)), 0.2);
 }
 
+// Dropped at 30 fps: a bounce with little restitution, a low hop, and a
+// landing to stay (the settle). The last frames before the settle lie around
+// the top of the hop, where three frames are far from a straight line.
+struct DropAndSettle {
+  double g = 3000, floor_y = 110, v_floor = 700, e = 0.3;
+  double t_bounce = 0.3141;
+  double t_settle() const { return t_bounce + 2 * e * v_floor / g; }
+  cv::Point2d at(double t) const {
+    const double x = 60 + 25 * std::min(t, t_settle());
+    if (t < t_bounce) {  // falling onto the floor at v_floor
+      const double s = t - t_bounce;
+      return {x, floor_y + v_floor * s + 0.5 * g * s * s};
+    }
+    if (t < t_settle()) {
+      const double s = t - t_bounce;
+      return {x, floor_y - e * v_floor * s + 0.5 * g * s * s};
+    }
+    return {x, floor_y};
+  }
+};
+
+SyntheticMotion settle_at_30fps(const DropAndSettle& drop) {
+  SyntheticMotion m;
+  m.fps = 30;
+  m.frames = 20;
+  m.centre = [drop](double t) { return drop.at(t); };
+  return m;
+}
+
+TEST(VideoEventsTest, SettleAfterALowHopAt30Fps) {
+  const DropAndSettle drop;
+  const auto frames = make_synthetic_clip(settle_at_30fps(drop));
+  VideoEventOptions o;
+  o.fine.masks_exact = true;
+  const VideoEventResult r = detect_video_events(frames, o);
+  ASSERT_EQ(r.events.size(), 2u) << r.reason;
+  EXPECT_FALSE(r.events[0].rests_after);
+  EXPECT_LT(std::abs(1e3 * (r.events[0].t_video_s - drop.t_bounce)), 1.0);
+  EXPECT_TRUE(r.events[1].rests_after);
+  EXPECT_LT(std::abs(1e3 * (r.events[1].t_video_s - drop.t_settle())), 1.0);
+}
+
+TEST(VideoEventsTest, LowHopAt30FpsIsTimedAsABounce) {
+  SyntheticMotion m = bounce_at_30fps();
+  m.g_px_s2 = 3000;
+  m.frames = 14;
+  m.v_in_px_s = {30, 500};
+  m.v_out_px_s = {30, -110};  // restitution about 0.2
+  VideoEventOptions o;
+  o.fine.masks_exact = true;
+  const VideoEventResult r = detect_video_events(make_synthetic_clip(m), o);
+  ASSERT_EQ(r.events.size(), 1u) << r.reason;
+  EXPECT_FALSE(r.events[0].rests_after);
+  EXPECT_LT(std::abs(error_ms(r, m.t_contact_s)), 1.0);
+}
+
 TEST(VideoEventsTest, RollingShutterCorrectionRemovesTheRowDelay) {
   SyntheticMotion m;
   m.readout_s = 0.004;

@@ -144,6 +144,13 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
   std::vector<double> changes;
   for (int j = side; j + 1 < n; ++j) {
     if (!all_valid(j - side, j + 1)) continue;
+    // A body at rest before the split has no contact there, and levelling
+    // its still frames by the flight's acceleration would bend them: a rest
+    // at the end of a clip must not raise the noise level.
+    if (cv::norm(line_slope(positions, j - side, j - 1)) * (t_s[j - 1] - t_s[j - side]) /
+            (side - 1) <
+        options.min_speed_px_per_frame)
+      continue;
     const double period = t_s[j] - t_s[j - 1];
     change[j] = cv::norm(slope(j, split_end(j)) - slope(j - side, j - 1)) * period;
     changes.push_back(change[j]);
@@ -235,6 +242,7 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
     w.frame_after = i;
     w.delta_a_px = change[i];
     w.speed_in_px_s = speed_in;
+    w.steady_accel_px_s2 = accel;
     // Rest frames: the object barely moves from one to the next.
     const double rest_step = options.rest_ratio * w.speed_in_px_s;
     int last_rest = i - 1;

@@ -16,9 +16,14 @@ struct CollisionWindow {
   double delta_a_px =
       0;  // |δa| at I_s, as the miss (px) of a quadratic through the three frames before
   double speed_in_px_s = 0;  // object speed entering the contact
-  // The object rests at I_s (it stopped on contact, or I_s lies within a soft
-  // contact): the event is where the motion before reaches I_s's position.
+  // The object seems to rest from I_s on (slow steps after the contact), or
+  // I_s lies within a soft contact. A guess: a low hop steps slowly too, and
+  // the fine stage weighs both readings where it has the frames.
   bool rests_after = false;
+  // The clip's steady acceleration (gravity in the image; px/s², zero when
+  // unknown): the fine stage's model of free flight where one side of the
+  // contact has too few frames to measure it (a rest after a low hop).
+  cv::Point2d steady_accel_px_s2{0, 0};
 };
 
 struct CoarseOptions {

@@ -45,6 +45,30 @@ bool fit_path(const std::vector<double>& tau, const std::vector<cv::Point2d>& p,
   return fit_poly(tau, xs, degree, &path->x) && fit_poly(tau, ys, degree, &path->y);
 }
 
+bool fit_path_with_acceleration(const std::vector<double>& tau, const std::vector<cv::Point2d>& p,
+                                const cv::Point2d& accel, Path* path) {
+  std::vector<cv::Point2d> level(p.size());
+  for (size_t i = 0; i < p.size(); ++i) level[i] = p[i] - 0.5 * tau[i] * tau[i] * accel;
+  if (p.size() < 2 || !fit_path(tau, level, 1, path)) return false;
+  path->x[2] = 0.5 * accel.x;
+  path->y[2] = 0.5 * accel.y;
+  return true;
+}
+
+bool fit_incoming_path(const std::vector<double>& tau, const std::vector<cv::Point2d>& p,
+                       const cv::Point2d& accel, Path* path) {
+  if (p.size() >= 4) return fit_path(tau, p, 2, path);
+  Path line, curved;
+  if (!fit_path(tau, p, 1, &line)) return false;
+  *path = line;
+  if (accel.dot(accel) > 0 && fit_path_with_acceleration(tau, p, accel, &curved)) {
+    SplitSamples s;
+    s.tb = tau, s.pb = p;
+    if (rms_residual(s, curved, curved) < rms_residual(s, line, line)) *path = curved;
+  }
+  return true;
+}
+
 namespace {
 
 // Least squares of one coordinate with a shared τ² term: before-samples

@@ -38,6 +38,18 @@ struct Path {
 bool fit_path(const std::vector<double>& tau, const std::vector<cv::Point2d>& p, int degree,
               Path* path);
 
+// Least-squares path with a known acceleration (px/s²): only the position
+// and velocity are fitted. Needs two samples; false when singular.
+bool fit_path_with_acceleration(const std::vector<double>& tau, const std::vector<cv::Point2d>& p,
+                                const cv::Point2d& accel, Path* path);
+
+// The incoming motion of a contact the body rests after: a parabola when the
+// frames allow one (4 or more), else whichever of a line and a parabola with
+// the steady acceleration `accel` fits the samples better. Two or three
+// frames near the top of a low hop are far from straight.
+bool fit_incoming_path(const std::vector<double>& tau, const std::vector<cv::Point2d>& p,
+                       const cv::Point2d& accel, Path* path);
+
 // One followed point: its samples before and after the contact.
 struct SplitSamples {
   std::vector<double> tb, ta;  // sample times (s) from a reference near the contact

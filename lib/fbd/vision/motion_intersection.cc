@@ -154,6 +154,24 @@ double dwell_contact_tau(MaskMoments& moments, int mid, const std::vector<int>& 
   return t0;
 }
 
+// A landing: the body arrives in flight and stays on the surface, at rest
+// or sliding along it. The motion before is the incoming path (with the
+// steady acceleration), the motion after a line (a point with one sample);
+// the contact is where they meet.
+Meeting landing_meeting(const SplitSamples& pts, const cv::Point2d& steady_accel_px_s2, double lo,
+                        double hi) {
+  Meeting m;
+  if (pts.pa.empty() || !fit_incoming_path(pts.tb, pts.pb, steady_accel_px_s2, &m.before)) return m;
+  if (pts.pa.size() < 2 || !fit_path(pts.ta, pts.pa, 1, &m.after))
+    m.after = Path{{pts.pa[0].x, 0, 0}, {pts.pa[0].y, 0, 0}};
+  m.tau = minimise_on([&](double t) { return cv::norm(m.before.at(t) - m.after.at(t)); }, lo, hi,
+                      &m.miss_px);
+  m.speed_change_px_s = cv::norm(m.after.velocity(m.tau) - m.before.velocity(m.tau));
+  m.residual_px = rms_residual(pts, m.before, m.after);
+  m.ok = true;
+  return m;
+}
+
 // The mask centroid as the one followed point (TrackSource::kCentroid).
 FineResult centroid_event(const std::vector<ObjectFrame>& frames, MaskMoments& moments,
                           const CollisionWindow& window, const std::vector<int>& before,
@@ -172,26 +190,33 @@ FineResult centroid_event(const std::vector<ObjectFrame>& frames, MaskMoments& m
     pts.ta.push_back(sample_tau(j, pts.pa.back().y));
   }
   const double lo = pts.tb.front() - 0.5 * period, hi = pts.ta.front() + 0.5 * period;
+  // Two readings of the frames after I_s: flight again (the shared fit; a
+  // bounce, or a low hop whose slow steps the coarse stage took for rest) or
+  // a landing (the body stays on the surface, still or sliding). The coarse
+  // stage's guess stands unless the other explains the frames far better.
+  bool rests = window.rests_after;
   Meeting m;
-  if (window.rests_after) {
-    Path path_b;
-    if (fit_path(pts.tb, pts.pb, before.size() >= 4 ? 2 : 1, &path_b)) {
-      const cv::Point2d rest = pts.pa.front();
-      m.tau = minimise_on([&](double t) { return cv::norm(path_b.at(t) - rest); }, lo,
-                          pts.ta.front(), &m.miss_px);
-      m.speed_change_px_s = cv::norm(path_b.velocity(m.tau));
-      m.residual_px = rms_residual(pts, path_b, path_b);
-      m.ok = true;
-    }
+  const bool choose =
+      options.fit == FitModel::kShared && pts.ta.size() >= 2 && pts.tb.size() + pts.ta.size() >= 5;
+  const Meeting flight = !rests || choose ? meet(pts, options.fit, lo, hi, period) : Meeting{};
+  const Meeting landing = rests || choose
+                              ? landing_meeting(pts, window.steady_accel_px_s2, lo, pts.ta.front())
+                              : Meeting{};
+  if (rests) {
+    m = landing;
+    if (choose && flight.ok && (!m.ok || flight.residual_px < 0.5 * m.residual_px))
+      m = flight, rests = false;
   } else {
-    m = meet(pts, options.fit, lo, hi, period);
+    m = flight;
+    if (choose && landing.ok && (!m.ok || landing.residual_px < 0.5 * m.residual_px))
+      m = landing, rests = true;
   }
   if (!m.ok) return result.reason = "the centroid's motion cannot be fitted", result;
   const double speed_b =
       cv::norm(pts.pb.front() - pts.pb.back()) / std::max(1e-9, pts.tb.front() - pts.tb.back());
   if (m.tau < lo || m.tau > hi ||
       m.miss_px > std::max(options.max_miss_px, 0.2 * speed_b * period) ||
-      (!window.rests_after && m.speed_change_px_s < options.min_change_ratio * speed_b))
+      (!rests && m.speed_change_px_s < options.min_change_ratio * speed_b))
     return result.reason = "the centroid's motions before and after do not meet near frames " +
                            std::to_string(e) + "-" + std::to_string(s),
            result;
@@ -206,7 +231,7 @@ FineResult centroid_event(const std::vector<ObjectFrame>& frames, MaskMoments& m
   ev.t_video_s = frames[e].t_s + m.tau;
   ev.frame_before = e;
   ev.frame_after = s;
-  if (!window.rests_after && options.find_dwell) {
+  if (!rests && options.find_dwell) {
     // Is I_s, or else I_e (a split one frame late), still on the surface?
     // Two frames more on each side than the fit needs, so that its residual
     // measures the centroid's noise (3 + 3 frames leave the shared fit one
@@ -233,7 +258,7 @@ FineResult centroid_event(const std::vector<ObjectFrame>& frames, MaskMoments& m
   ev.fit = options.fit;
   ev.pixels_used = 1;
   ev.inlier_share = 1.0;
-  ev.rests_after = window.rests_after;
+  ev.rests_after = rests;
   if (ev.uncertainty_s < 0.1 * period) {
     ev.quality = EventQuality::kGood;
   } else if (ev.uncertainty_s < 0.25 * period) {
@@ -278,7 +303,7 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
   };
 
   const std::vector<int> before = side_frames(frames, e, -1, requested.k);
-  const std::vector<int> after = side_frames(frames, s, +1, window.rests_after ? 1 : requested.k);
+  std::vector<int> after = side_frames(frames, s, +1, requested.k);
   if (after.empty()) return fail("the object is not seen after the contact");
   // Resolve auto: each track with the model it does best with (the shared
   // fit's extra parameter amplifies per-pixel flow noise).
@@ -310,6 +335,7 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
   if (options.track == TrackSource::kCentroid)
     return centroid_event(frames, moments, window, before, after, options, sample_tau);
 
+  if (window.rests_after) after.resize(1);  // the flow track takes the rest as given
   cv::Rect roi = object_bbox(frames[e]);
   for (int j : before) roi |= object_bbox(frames[j]);
   for (int j : after) roi |= object_bbox(frames[j]);
@@ -443,7 +469,9 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
     if (rest_rule) {
       // Where the incoming motion reaches the contact side's place in I_s.
       const cv::Point2d rest = tr.pa.front();
-      m.tau = minimise_on([&](double t) { return cv::norm(tr.path_b.at(t) - rest); }, lo, tau_s,
+      Path path_b;
+      if (!fit_incoming_path(tr.tb, tr.pb, window.steady_accel_px_s2, &path_b)) continue;
+      m.tau = minimise_on([&](double t) { return cv::norm(path_b.at(t) - rest); }, lo, tau_s,
                           &m.miss_px);
       m.ok = true;
     } else {

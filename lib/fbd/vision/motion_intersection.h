@@ -73,8 +73,8 @@ struct VideoEvent {
   TrackSource track = TrackSource::kCentroid;    // the one used (never auto)
   FitModel fit = FitModel::kShared;              // the one used (never auto)
   int pixels_used = 0;                           // inliers behind the median
-  double inlier_share = 0;  // of the moving pixels asked (the contact side under the rest rule)
-  bool rests_after = false;
+  double inlier_share = 0;    // of the moving pixels asked (the contact side under the rest rule)
+  bool rests_after = false;   // timed as a landing (the body stays on the surface after)
   bool soft_contact = false;  // I_s lay within the contact (timed from the contact side)
 };
 
