@@ -93,6 +93,20 @@ def main(out):
                        if r[key] == val and int(r["fps"]) == fps and r["rs_correction"] == "1"
                        and r["detected"] == "1"]
                 lines.append(f"| {key}={val} | {fps} | {len(sel)} | {median(sel):.3f} |")
+    # Distance changes the object's size in the image (the simulated rig
+    # zooms with distance, so the bands also differ in zoom).
+    bands = [(0, 5), (5, 10), (10, 20), (20, 1e9)]
+    lines += ["", "## By distance to the camera (correction on)", "",
+              "| distance (m) | fps | contacts | detected | median abs error (ms) |", "|---|---|---|---|---|"]
+    for lo, hi in bands:
+        label = f"{lo}–{hi}" if hi < 1e9 else f"≥ {lo}"
+        for fps in (240, 30):
+            sel = [r for r in rows if lo <= float(r["distance_m"]) < hi and int(r["fps"]) == fps
+                   and r["rs_correction"] == "1"]
+            if not sel:
+                continue
+            errs = [abs(float(r["error_ms"])) for r in sel if r["detected"] == "1"]
+            lines.append(f"| {label} | {fps} | {len(sel)} | {len(errs)} | {median(errs):.3f} |")
     lines += ["", "## Study protocol: lower rates against the 240 fps estimate", "",
               "| fps | pairs | median abs diff vs 240 (ms) | improvement ratio (frame / diff) | study (ms) |",
               "|---|---|---|---|---|"]
