@@ -47,7 +47,8 @@ class BuildTest : public ::testing::Test {
     delete root_;
     delete summary_;
   }
-  static BuildConfig config(const std::string& out, const std::string& manifest = "day/manifest.csv") {
+  static BuildConfig config(const std::string& out,
+                            const std::string& manifest = "day/manifest.csv") {
     BuildConfig c;
     c.manifest = *root_ / manifest;
     c.rig = *root_ / "day" / "rig.toml";
@@ -72,7 +73,8 @@ TEST_F(BuildTest, StoreHoldsSequencesPairsAndDepthSamplesByTheRules) {
   for (const auto& id : ids) {
     const std::string g = "/sequences/" + id;
     split_of_clip[s.attr_string(g, "clip_id")].insert(s.attr_string(g, "split"));
-    const sim::ClipTruth t = sim::read_truth(*root_ / "day" / "truth" / (s.attr_string(g, "clip_id") + ".json"));
+    const sim::ClipTruth t =
+        sim::read_truth(*root_ / "day" / "truth" / (s.attr_string(g, "clip_id") + ".json"));
     // Distance from the LiDAR anchor within 5 cm of the simulated one.
     EXPECT_EQ(s.attr_string(g, "distance_source"), "lidar");
     EXPECT_NEAR(s.attr_double(g, "distance_m"), t.distance_m, 0.05) << id;
@@ -113,7 +115,8 @@ TEST_F(BuildTest, StoreHoldsSequencesPairsAndDepthSamplesByTheRules) {
     EXPECT_TRUE(s.exists(g + "/depth_map"));
     pairs_expected += 40;
   }
-  for (const auto& [clip, splits] : split_of_clip) EXPECT_EQ(splits.size(), 1u) << clip << " on both sides";
+  for (const auto& [clip, splits] : split_of_clip)
+    EXPECT_EQ(splits.size(), 1u) << clip << " on both sides";
   // 20 valid + 20 invalid pairs per sequence, labels and masks consistent.
   int total = 0, valid = 0;
   for (const char* split : {"train", "test"}) {
@@ -122,13 +125,15 @@ TEST_F(BuildTest, StoreHoldsSequencesPairsAndDepthSamplesByTheRules) {
     const auto label = s.read<uint8_t>(g + "/label");
     const auto kind = s.read<int32_t>(g + "/kind");
     const auto mask = s.read<uint8_t>(g + "/mask");
-    const auto seq = s.read<int32_t>(g + "/sequence"), audio_seq = s.read<int32_t>(g + "/audio_sequence");
+    const auto seq = s.read<int32_t>(g + "/sequence"),
+               audio_seq = s.read<int32_t>(g + "/audio_sequence");
     EXPECT_EQ(s.dims(g + "/flow"), (io::Dims{label.size(), 128, 128, 2}));
     EXPECT_EQ(s.dims(g + "/audio").at(1), 3200u);  // 66.7 ms at 48 kHz
     for (size_t i = 0; i < label.size(); ++i) {
       EXPECT_EQ(label[i] == 1, kind[i] == 0);
       const size_t px = 128 * 128;
-      const bool any = std::any_of(mask.begin() + i * px, mask.begin() + (i + 1) * px, [](uint8_t m) { return m; });
+      const bool any = std::any_of(mask.begin() + i * px, mask.begin() + (i + 1) * px,
+                                   [](uint8_t m) { return m; });
       if (label[i] == 0) {
         EXPECT_FALSE(any);
       }
@@ -153,16 +158,18 @@ TEST_F(BuildTest, StoreHoldsSequencesPairsAndDepthSamplesByTheRules) {
   for (int32_t n : s.read<int32_t>("/multi/train/seq_collisions")) EXPECT_TRUE(n == 2 || n == 3);
   // Readable with h5py, as docs/formats.md promises.
   if (fbd::testing::run_quiet("/usr/bin/python3 -c 'import h5py'") == 0) {
-    std::ofstream(*root_ / "check.py") << "import h5py, sys\n"
-                                          "f = h5py.File(sys.argv[1], 'r')\n"
-                                          "assert f.attrs['schema_version'] == 1\n"
-                                          "ids = [i.decode() if isinstance(i, bytes) else i for i in f['index/sequences'][:]]\n"
-                                          "g = f['sequences/' + ids[0]]\n"
-                                          "assert g['frames_crop'].shape[1:] == (128, 128, 3)\n"
-                                          "assert f['pairs/train/flow'].shape[-1] == 2\n"
-                                          "assert f['depth/train/audio'].shape[0] == f['depth/train/distance_m'].shape[0]\n";
+    std::ofstream(*root_ / "check.py")
+        << "import h5py, sys\n"
+           "f = h5py.File(sys.argv[1], 'r')\n"
+           "assert f.attrs['schema_version'] == 1\n"
+           "ids = [i.decode() if isinstance(i, bytes) else i for i in f['index/sequences'][:]]\n"
+           "g = f['sequences/' + ids[0]]\n"
+           "assert g['frames_crop'].shape[1:] == (128, 128, 3)\n"
+           "assert f['pairs/train/flow'].shape[-1] == 2\n"
+           "assert f['depth/train/audio'].shape[0] == f['depth/train/distance_m'].shape[0]\n";
     EXPECT_EQ(fbd::testing::run_quiet("/usr/bin/python3 " + (*root_ / "check.py").string() + " " +
-                                      (*root_ / "store" / "store.h5").string()), 0);
+                                      (*root_ / "store" / "store.h5").string()),
+              0);
   }
   // Report and events are written beside the store.
   const io::CsvTable rep = io::CsvTable::read(*root_ / "store" / "report.csv");
@@ -182,11 +189,45 @@ TEST_F(BuildTest, StoreHoldsSequencesPairsAndDepthSamplesByTheRules) {
   }
 }
 
+TEST_F(BuildTest, LowRatesFindTheirEventsInAWiderWindow) {
+  // ±0.15 s holds 9 frames at 30 fps, too few for the coarse stage; the
+  // event search widens to 8 periods a side. Its frames outside the stored
+  // sequence are reported as -1, the rest index the stored variant.
+  const io::CsvTable events = io::CsvTable::read(*root_ / "store" / "events.csv");
+  io::H5Store s = io::H5Store::open_read(*root_ / "store" / "store.h5");
+  std::set<std::string> timed_at_30;
+  for (size_t r = 0; r < events.rows(); ++r) {
+    const std::string clip = events.cell(r, "clip_id"), fps = events.cell(r, "fps");
+    const std::string id = events.cell(r, "event") == "0" && s.exists("/sequences/" + clip)
+                               ? clip
+                               : clip + "_" + events.cell(r, "event");
+    ASSERT_TRUE(s.exists("/sequences/" + id)) << id;
+    const size_t stored = s.read<int32_t>("/sequences/" + id + "/fps/" + fps).size();
+    for (const char* col : {"frame_before", "frame_after"}) {
+      const int f = std::stoi(events.cell(r, col));
+      EXPECT_TRUE(f == -1 || (f >= 0 && static_cast<size_t>(f) < stored))
+          << id << " " << col << " " << f;
+    }
+    if (fps == "30") {
+      timed_at_30.insert(clip);
+      const sim::ClipTruth t = sim::read_truth(*root_ / "day" / "truth" / (clip + ".json"));
+      double nearest = 1e9;
+      for (const auto& e : t.events)
+        nearest =
+            std::min(nearest, std::abs(std::stod(events.cell(r, "t_video_s")) - e.t_contact_s));
+      EXPECT_LT(nearest, 1.0 / 30) << clip << " at 30 fps";
+    }
+  }
+  EXPECT_GE(timed_at_30.size(), 3u) << "of 6 clips timed at 30 fps";
+}
+
 TEST_F(BuildTest, RerunSkipsCompleteClips) {
   const BuildSummary again = build_dataset(config("store"));
   EXPECT_EQ(again.skipped, 6);
   EXPECT_EQ(again.built, 0);
-  EXPECT_EQ(io::H5Store::open_read(*root_ / "store" / "store.h5").read_strings("/index/sequences").size(), 6u);
+  EXPECT_EQ(
+      io::H5Store::open_read(*root_ / "store" / "store.h5").read_strings("/index/sequences").size(),
+      6u);
 }
 
 TEST_F(BuildTest, ShardsMergeIntoTheSameStore) {
@@ -200,8 +241,9 @@ TEST_F(BuildTest, ShardsMergeIntoTheSameStore) {
   EXPECT_FALSE(fs::exists(*root_ / "sharded" / "store.h5"));
   const BuildSummary merged = build_dataset(config("sharded"), /*merge_only=*/true);
   EXPECT_TRUE(merged.failed.empty());
-  EXPECT_EQ(io::H5Store::open_read(*root_ / "sharded" / "store.h5").read_strings("/index/sequences"),
-            io::H5Store::open_read(*root_ / "store" / "store.h5").read_strings("/index/sequences"));
+  EXPECT_EQ(
+      io::H5Store::open_read(*root_ / "sharded" / "store.h5").read_strings("/index/sequences"),
+      io::H5Store::open_read(*root_ / "store" / "store.h5").read_strings("/index/sequences"));
 }
 
 void corrupt(const fs::path& p, size_t offset, const std::string& bytes) {
@@ -216,7 +258,8 @@ TEST_F(BuildTest, BadClipsFailOneByOneWithClearReasons) {
   fs::create_directories(bad);
   const io::Manifest m = io::read_manifest(day / "manifest.csv");
   std::vector<io::ManifestEntry> rows = {m.entries[0], m.entries[1]};
-  auto add = [&](const std::string& id, const fs::path& video, const fs::path& lidar, const std::string& material = "wood") {
+  auto add = [&](const std::string& id, const fs::path& video, const fs::path& lidar,
+                 const std::string& material = "wood") {
     io::ManifestEntry e = m.entries[2];
     e.clip_id = id;
     e.video = video;
@@ -235,7 +278,9 @@ TEST_F(BuildTest, BadClipsFailOneByOneWithClearReasons) {
   fs::resize_file(bad / "truncated.mov", fs::file_size(good_video) / 3);
   add("truncated_mov", bad / "truncated.mov", good_lidar);
   ASSERT_EQ(std::system(("ffmpeg -nostdin -v error -y -i " + good_video.string() + " -an -c copy " +
-                         (bad / "silent.mov").string()).c_str()), 0);
+                         (bad / "silent.mov").string())
+                            .c_str()),
+            0);
   add("no_audio", bad / "silent.mov", good_lidar);
   fs::copy_file(good_lidar, bad / "signature.lvx");
   corrupt(bad / "signature.lvx", 0, "not_livox");
@@ -246,8 +291,9 @@ TEST_F(BuildTest, BadClipsFailOneByOneWithClearReasons) {
   fs::copy_file(good_lidar, bad / "truncated.lvx");
   fs::resize_file(bad / "truncated.lvx", fs::file_size(good_lidar) / 2 + 7);
   add("truncated_lvx", good_video, bad / "truncated.lvx");
-  std::ofstream(bad / "empty.pcd") << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
-                                      "COUNT 1 1 1\nWIDTH 0\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA ascii\n";
+  std::ofstream(bad / "empty.pcd")
+      << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+         "COUNT 1 1 1\nWIDTH 0\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA ascii\n";
   add("empty_pcd", good_video, bad / "empty.pcd");
   std::ofstream(bad / "nan.csv") << "x,y,z\nnan,nan,nan\nnan,1,2\n";
   add("nan_points", good_video, bad / "nan.csv");
@@ -325,8 +371,9 @@ TEST_F(BuildTest, HandLabelsReplaceTheAutomaticOnesAndTimes) {
   boxes << "clip_id,t_video_s,x,y,width,height\n";
   for (size_t k = 0; k < t.frames.size(); k += 6)
     if (t.frames[k].visible)
-      boxes << e.clip_id << "," << t.frames[k].t_s << "," << t.frames[k].bbox[0] << "," << t.frames[k].bbox[1] << ","
-            << t.frames[k].bbox[2] << "," << t.frames[k].bbox[3] << "\n";
+      boxes << e.clip_id << "," << t.frames[k].t_s << "," << t.frames[k].bbox[0] << ","
+            << t.frames[k].bbox[1] << "," << t.frames[k].bbox[2] << "," << t.frames[k].bbox[3]
+            << "\n";
   boxes.close();
   BuildConfig c = config("labelled", "day/one.csv");
   c.rig.clear();
@@ -358,7 +405,8 @@ TEST_F(BuildTest, HandLabelsReplaceTheAutomaticOnesAndTimes) {
     build_dataset(c);
     FAIL() << "accepted a collision seen after it was heard";
   } catch (const Error& err) {
-    EXPECT_NE(std::string(err.what()).find("bad_labels.csv: line 2, column 't_video_s'"), std::string::npos)
+    EXPECT_NE(std::string(err.what()).find("bad_labels.csv: line 2, column 't_video_s'"),
+              std::string::npos)
         << err.what();
   }
 }

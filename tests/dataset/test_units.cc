@@ -25,11 +25,13 @@ TEST(Decimation, ThinsConstantAndVariableRates) {
   ASSERT_EQ(k30.size(), 6u);
   EXPECT_EQ(k30[1], 8u);
   EXPECT_EQ(decimate_frames(t, 480).size(), t.size());
-  // A dropped source frame: the next kept frame is the nearest later one, and the grid does not slip.
+  // A dropped source frame: the next kept frame is the nearest later one, and the grid does not
+  // slip.
   std::vector<double> vfr = t;
   vfr.erase(vfr.begin() + 8);
   const auto k = decimate_frames(vfr, 30);
-  for (size_t i = 1; i < k.size(); ++i) EXPECT_NEAR(vfr[k[i]] - vfr[k[0]], i / 30.0, 1.0 / 240.0 + 1e-9);
+  for (size_t i = 1; i < k.size(); ++i)
+    EXPECT_NEAR(vfr[k[i]] - vfr[k[0]], i / 30.0, 1.0 / 240.0 + 1e-9);
 }
 
 TEST(Splits, ByRecordingDeterministicAndManifestWins) {
@@ -79,9 +81,11 @@ TEST(BuildConfig, RejectsImpossibleValues) {
   c.fps_variants = {240, 0};
   EXPECT_THROW(validate(c), Error);
   c.fps_variants = {240};
-  for (auto set : {+[](BuildConfig& b) { b.event_track = "kalman"; },
-                   +[](BuildConfig& b) { b.event_fit = "cubic"; },
-                   +[](BuildConfig& b) { b.flow = "lucas"; }}) {
+  for (auto set :
+       {+[](BuildConfig& b) { b.event_track = "kalman"; },
+        +[](BuildConfig& b) { b.event_fit = "cubic"; }, +[](BuildConfig& b) { b.flow = "lucas"; },
+        +[](BuildConfig& b) { b.event_side_frames = -1; },
+        +[](BuildConfig& b) { b.event_max_offset_s = 0; }}) {
     BuildConfig bad = c;
     set(bad);
     EXPECT_THROW(validate(bad), Error);

@@ -28,19 +28,27 @@ struct BuildConfig {
   int audio_rate_hz = 48000;
 
   // Pairs and depth samples.
-  int pairs_per_sequence = 20;  // valid pairs; as many invalid ones
-  double multi_pair_share = 0.25;  // multi-collision pairs per single pair (the study: ~¼)
+  int pairs_per_sequence = 20;        // valid pairs; as many invalid ones
+  double multi_pair_share = 0.25;     // multi-collision pairs per single pair (the study: ~¼)
   double impact_clip_s = 2.0 / 30.0;  // A_impact: two 30 fps frame periods
   double impact_lead_s = 0.010;       // of A_impact before the onset
   double depth_clip_s = 0.25;         // audio per depth sample
   double depth_lead_s = 0.02;         // of the depth clip before the video collision time
   bool oracle_video_time = false;     // take video times from truth/<id>.json (simulated data)
   std::string flow = "dis";           // optical flow backend for pairs and events
-  std::string event_track = "auto";   // video events: auto, centroid or flow (vision/motion_intersection.h)
-  std::string event_fit = "auto";     // video events: auto, shared, linear or quadratic
+  std::string event_track =
+      "auto";  // video events: auto, centroid or flow (vision/motion_intersection.h)
+  std::string event_fit = "auto";  // video events: auto, shared, linear or quadratic
+  // Low rates see few frames in the sequence window (±0.15 s holds 9 at
+  // 30 fps); their event search reads at least this many frame periods on
+  // each side of the contact estimate. 0 keeps the sequence window.
+  int event_side_frames = 8;
+  // A video event farther than this from the collision time the sound and
+  // the distance give is another motion (20 ms: about 7 m of depth).
+  double event_max_offset_s = 0.02;
 
   // LiDAR.
-  double hfov_deg = 67.0;          // phone camera FOV when the rig does not describe a clip
+  double hfov_deg = 67.0;  // phone camera FOV when the rig does not describe a clip
   double max_distance_disagreement_m = 0.5;  // manifest vs LiDAR: warn above this
 
   bool keep_going = false;  // exit 0 even when some clips failed
@@ -49,34 +57,52 @@ struct BuildConfig {
 template <typename Visitor>
 void visit_build_fields(Visitor&& v) {
   v("manifest", &BuildConfig::manifest, "Manifest CSV of the recordings (docs/formats.md)");
-  v("rig", &BuildConfig::rig, "rig.toml (intrinsics, LiDAR extrinsic); needed when clips have scans");
+  v("rig", &BuildConfig::rig,
+    "rig.toml (intrinsics, LiDAR extrinsic); needed when clips have scans");
   v("out", &BuildConfig::out, "Output folder (store.h5, report.md, report.csv, events.csv)");
-  v("labels", &BuildConfig::labels, "CSV of hand labels (clip_id, t_onset_s[, t_video_s]) replacing automatic ones");
-  v("boxes", &BuildConfig::boxes, "CSV of hand-drawn object boxes (clip_id, t_video_s, x, y, width, height) for the masks");
+  v("labels", &BuildConfig::labels,
+    "CSV of hand labels (clip_id, t_onset_s[, t_video_s]) replacing automatic ones");
+  v("boxes", &BuildConfig::boxes,
+    "CSV of hand-drawn object boxes (clip_id, t_video_s, x, y, width, height) for the masks");
   v("seed", &BuildConfig::seed, "Seed for splits and pair sampling");
   v("train_share", &BuildConfig::train_share, "Share of recordings in the training split");
   v("shard", &BuildConfig::shard, "Build one shard i/N of the clips (join shards with 'merge')");
   v("window_before_s", &BuildConfig::window_before_s, "Sequence start before each collision");
   v("window_after_s", &BuildConfig::window_after_s, "Sequence end after each collision");
-  v("min_window_gap_s", &BuildConfig::min_window_gap_s, "Collisions closer than this share a sequence");
+  v("min_window_gap_s", &BuildConfig::min_window_gap_s,
+    "Collisions closer than this share a sequence");
   v("full_width", &BuildConfig::full_width, "Width of the full-frame downscale");
   v("crop_size", &BuildConfig::crop_size, "Side of the square crop around the moving object");
   v("fps_variants", &BuildConfig::fps_variants, "Frame rates derived by decimation");
   v("audio_rate_hz", &BuildConfig::audio_rate_hz, "Audio sample rate in the store");
-  v("pairs_per_sequence", &BuildConfig::pairs_per_sequence, "Valid audio-visual pairs per sequence (as many invalid)");
-  v("multi_pair_share", &BuildConfig::multi_pair_share, "Multi-collision pairs per single-collision pair");
+  v("pairs_per_sequence", &BuildConfig::pairs_per_sequence,
+    "Valid audio-visual pairs per sequence (as many invalid)");
+  v("multi_pair_share", &BuildConfig::multi_pair_share,
+    "Multi-collision pairs per single-collision pair");
   v("impact_clip_s", &BuildConfig::impact_clip_s, "Length of the impact clip A_impact");
   v("impact_lead_s", &BuildConfig::impact_lead_s, "Part of A_impact before the sound onset");
   v("depth_clip_s", &BuildConfig::depth_clip_s, "Audio length of a depth sample");
-  v("depth_lead_s", &BuildConfig::depth_lead_s, "Part of the depth clip before the video collision time");
-  v("oracle_video_time", &BuildConfig::oracle_video_time, "Take video collision times from truth files (marked as oracle)");
+  v("depth_lead_s", &BuildConfig::depth_lead_s,
+    "Part of the depth clip before the video collision time");
+  v("oracle_video_time", &BuildConfig::oracle_video_time,
+    "Take video collision times from truth files (marked as oracle)");
   v("flow", &BuildConfig::flow, "Optical flow backend");
   v("event_track", &BuildConfig::event_track,
-    "What the video event stage follows: auto (flow; the mask centroid when the object moves more than half its size), centroid or flow");
+    "What the video event stage follows: auto (flow; the mask centroid when the object moves more "
+    "than half its size), centroid or flow");
   v("event_fit", &BuildConfig::event_fit,
-    "Motion model on each side of a contact: auto (shared for centroids, linear for flow), shared (one acceleration), linear or quadratic");
-  v("hfov_deg", &BuildConfig::hfov_deg, "Camera field of view used when the rig does not describe a clip");
-  v("max_distance_disagreement_m", &BuildConfig::max_distance_disagreement_m, "Warn when manifest and LiDAR distances differ by more");
+    "Motion model on each side of a contact: auto (shared for centroids, linear for flow), shared "
+    "(one acceleration), linear or quadratic");
+  v("event_side_frames", &BuildConfig::event_side_frames,
+    "Frame periods the video event search sees on each side of a collision at least (widens the "
+    "window at low rates; 0: the sequence window)");
+  v("event_max_offset_s", &BuildConfig::event_max_offset_s,
+    "Ignore video events farther than this from the collision time given by the sound and the "
+    "distance");
+  v("hfov_deg", &BuildConfig::hfov_deg,
+    "Camera field of view used when the rig does not describe a clip");
+  v("max_distance_disagreement_m", &BuildConfig::max_distance_disagreement_m,
+    "Warn when manifest and LiDAR distances differ by more");
   v("keep_going", &BuildConfig::keep_going, "Exit 0 even when some clips failed");
 }
 

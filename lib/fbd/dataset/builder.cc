@@ -62,11 +62,11 @@ BuildSummary build_dataset(const BuildConfig& c, bool merge_only) {
   std::vector<bool> ok(manifest.entries.size(), false);
   std::mutex mutex;
   if (!merge_only) {
-    const ClipProcessor processor(c, manifest, rig,
-                                  c.labels.empty() ? LabelOverrides{} : read_label_overrides(c.labels),
-                                  c.boxes.empty() ? BoxOverrides{} : read_box_overrides(c.boxes));
-    log::info("building ", mine.size(), " clips from ", c.manifest.string(), " into ", c.out.string(),
-              shard_n > 1 ? " (shard " + c.shard + ")" : "");
+    const ClipProcessor processor(
+        c, manifest, rig, c.labels.empty() ? LabelOverrides{} : read_label_overrides(c.labels),
+        c.boxes.empty() ? BoxOverrides{} : read_box_overrides(c.boxes));
+    log::info("building ", mine.size(), " clips from ", c.manifest.string(), " into ",
+              c.out.string(), shard_n > 1 ? " (shard " + c.shard + ")" : "");
     Progress progress("build", static_cast<int64_t>(mine.size()), "clips");
     const auto errors = parallel_for(static_cast<int64_t>(mine.size()), [&](int64_t k) {
       const size_t i = mine[static_cast<size_t>(k)];
@@ -75,7 +75,8 @@ BuildSummary build_dataset(const BuildConfig& c, bool merge_only) {
         std::lock_guard<std::mutex> lock(mutex);
         ++summary.skipped;
       } else {
-        if (!e.material.empty()) sim::parse_material(e.material);  // unknown material: this clip fails
+        if (!e.material.empty())
+          sim::parse_material(e.material);  // unknown material: this clip fails
         const ProcessedClip clip = processor.process(e, splits[i]);
         write_clip_part(part_of(i), clip);
         std::lock_guard<std::mutex> lock(mutex);
@@ -110,7 +111,8 @@ BuildSummary build_dataset(const BuildConfig& c, bool merge_only) {
     } else if (reports[i].clip_id.empty()) {
       reports[i].clip_id = manifest.entries[i].clip_id;
       reports[i].status = "failed";
-      reports[i].reason = merge_only ? "no complete part file (build its shard first)" : "not built";
+      reports[i].reason =
+          merge_only ? "no complete part file (build its shard first)" : "not built";
       if (merge_only) summary.failed.push_back(reports[i].clip_id + ": " + reports[i].reason);
     }
   }
@@ -132,8 +134,8 @@ BuildSummary build_dataset(const BuildConfig& c, bool merge_only) {
   totals.video_time_source = c.oracle_video_time ? "oracle" : "detected";
   write_report(c.out, reports, all_events, totals);
   log::info("store: ", (c.out / "store.h5").string(), " (", a.sequences, " sequences, ",
-            a.pairs_train + a.pairs_test, " pairs, ", a.depth_train + a.depth_test, " depth samples); report: ",
-            (c.out / "report.md").string());
+            a.pairs_train + a.pairs_test, " pairs, ", a.depth_train + a.depth_test,
+            " depth samples); report: ", (c.out / "report.md").string());
   return summary;
 }
 

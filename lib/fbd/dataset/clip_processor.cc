@@ -51,7 +51,8 @@ std::vector<std::vector<audio::ImpactOnset>> group_onsets(std::vector<audio::Imp
   onsets.erase(std::remove_if(onsets.begin(), onsets.end(),
                               [&](const auto& o) { return o.strength_db < strongest - 12.0; }),
                onsets.end());
-  std::sort(onsets.begin(), onsets.end(), [](auto& a, auto& b) { return a.t_onset_s < b.t_onset_s; });
+  std::sort(onsets.begin(), onsets.end(),
+            [](auto& a, auto& b) { return a.t_onset_s < b.t_onset_s; });
   for (const auto& o : onsets) {
     if (!groups.empty() && o.t_onset_s - groups.back().back().t_onset_s < min_gap_s)
       groups.back().push_back(o);
@@ -59,25 +60,28 @@ std::vector<std::vector<audio::ImpactOnset>> group_onsets(std::vector<audio::Imp
       groups.push_back({o});
   }
   // Loudest groups first, at most max_groups, then back in time order.
-  std::stable_sort(groups.begin(), groups.end(), [](auto& a, auto& b) {
-    return a.front().strength_db > b.front().strength_db;
-  });
+  std::stable_sort(groups.begin(), groups.end(),
+                   [](auto& a, auto& b) { return a.front().strength_db > b.front().strength_db; });
   if (static_cast<int>(groups.size()) > max_groups) groups.resize(static_cast<size_t>(max_groups));
-  std::sort(groups.begin(), groups.end(), [](auto& a, auto& b) { return a.front().t_onset_s < b.front().t_onset_s; });
+  std::sort(groups.begin(), groups.end(),
+            [](auto& a, auto& b) { return a.front().t_onset_s < b.front().t_onset_s; });
   return groups;
 }
 
 cv::Rect square_crop(const cv::Rect& object, cv::Size frame, int min_side) {
-  int side = std::max(min_side, static_cast<int>(std::ceil(1.25 * std::max(object.width, object.height))));
+  int side =
+      std::max(min_side, static_cast<int>(std::ceil(1.25 * std::max(object.width, object.height))));
   side = std::min({side, frame.width, frame.height});
-  cv::Point c = object.area() > 0 ? (object.tl() + object.br()) / 2 : cv::Point(frame.width / 2, frame.height / 2);
+  cv::Point c = object.area() > 0 ? (object.tl() + object.br()) / 2
+                                  : cv::Point(frame.width / 2, frame.height / 2);
   int x = std::clamp(c.x - side / 2, 0, frame.width - side);
   int y = std::clamp(c.y - side / 2, 0, frame.height - side);
   return {x, y, side, side};
 }
 
 // Mean IoU of our masks against the simulator's truth masks at the same frame times.
-double truth_mask_iou(const fs::path& mask_file, const std::vector<double>& t, const std::vector<cv::Mat>& masks) {
+double truth_mask_iou(const fs::path& mask_file, const std::vector<double>& t,
+                      const std::vector<cv::Mat>& masks) {
   io::H5Store store = io::H5Store::open_read(mask_file);
   io::Dims dims;
   const std::vector<double> truth_t = store.read<double>("/t_s");
@@ -87,8 +91,9 @@ double truth_mask_iou(const fs::path& mask_file, const std::vector<double>& t, c
   double sum = 0;
   int n = 0;
   for (size_t i = 0; i < t.size(); ++i) {
-    const auto it = std::min_element(truth_t.begin(), truth_t.end(),
-                                     [&](double a, double b) { return std::abs(a - t[i]) < std::abs(b - t[i]); });
+    const auto it = std::min_element(truth_t.begin(), truth_t.end(), [&](double a, double b) {
+      return std::abs(a - t[i]) < std::abs(b - t[i]);
+    });
     if (it == truth_t.end() || std::abs(*it - t[i]) > 1e-4) continue;
     const size_t k = static_cast<size_t>(it - truth_t.begin());
     cv::Mat truth(h, w, CV_8UC1, const_cast<uint8_t*>(all.data() + k * static_cast<size_t>(w) * h));
@@ -103,13 +108,14 @@ double truth_mask_iou(const fs::path& mask_file, const std::vector<double>& t, c
 
 // Hand-drawn boxes win over the automatic masks: the foreground inside each
 // frame's box, or the whole box where the automatic mask found nothing there.
-void confine_to_boxes(MovingRegion& region, const std::vector<ObjectBox>& boxes, const std::vector<double>& t,
-                      cv::Size frame) {
+void confine_to_boxes(MovingRegion& region, const std::vector<ObjectBox>& boxes,
+                      const std::vector<double>& t, cv::Size frame) {
   region.found_frames = 0;
   region.union_box = cv::Rect();
   for (size_t k = 0; k < t.size(); ++k) {
     const ObjectBox b = box_at(boxes, t[k]);
-    const cv::Rect box = cv::Rect(b.x, b.y, b.width, b.height) & cv::Rect(0, 0, frame.width, frame.height);
+    const cv::Rect box =
+        cv::Rect(b.x, b.y, b.width, b.height) & cv::Rect(0, 0, frame.width, frame.height);
     cv::Mat mask = cv::Mat::zeros(frame, CV_8UC1);
     if (box.area() > 0) {
       if (!region.masks[k].empty() && cv::countNonZero(region.masks[k](box)) > 0)
@@ -126,6 +132,52 @@ void confine_to_boxes(MovingRegion& region, const std::vector<ObjectBox>& boxes,
   }
 }
 
+// The frames a frame-rate variant's event search sees, and for each its
+// index among the variant's stored frames (−1: outside the sequence window).
+struct EventFrames {
+  std::vector<vision::ObjectFrame> frames;
+  std::vector<int> stored;
+};
+
+// A wider window [t0_s, t1_s] for a low rate's event search: decoded again,
+// thinned to `fps` in step with the stored variant (so the frames they share
+// are the same frames) and segmented on its own.
+EventFrames wide_event_frames(io::MediaReader& reader, double t0_s, double t1_s, int fps,
+                              const std::vector<vision::ObjectFrame>& stored,
+                              double t_contact_est_s, const std::vector<ObjectBox>* hand_boxes) {
+  EventFrames out;
+  std::vector<io::VideoFrame> frames = reader.read_video(t0_s, t1_s);
+  if (frames.empty()) return out;
+  std::vector<double> t;
+  for (const auto& f : frames) t.push_back(f.t_s);
+  // Start on the frame a whole number of periods before the first stored one.
+  const double period = 1.0 / fps;
+  const double first = stored.front().t_s;
+  const double start = first - std::floor((first - t.front()) / period + 1e-6) * period;
+  const size_t phase = static_cast<size_t>(FrameTimeline(t).nearest_frame(start));
+  std::vector<cv::Mat> bgr;
+  std::vector<double> t_kept;
+  for (size_t i : decimate_frames(t, fps, phase)) {
+    bgr.push_back(frames[i].bgr);
+    t_kept.push_back(t[i]);
+  }
+  const size_t key = static_cast<size_t>(FrameTimeline(t_kept).nearest_frame(t_contact_est_s));
+  MovingRegion region = segment_moving_region(bgr, key);
+  if (hand_boxes) confine_to_boxes(region, *hand_boxes, t_kept, bgr[0].size());
+  for (size_t k = 0; k < bgr.size(); ++k) {
+    vision::ObjectFrame f;
+    f.bgr = bgr[k];
+    f.t_s = t_kept[k];
+    f.mask = region.masks[k];
+    out.frames.push_back(f);
+    int at = -1;
+    for (size_t j = 0; j < stored.size(); ++j)
+      if (std::abs(stored[j].t_s - f.t_s) < 1e-6) at = static_cast<int>(j);
+    out.stored.push_back(at);
+  }
+  return out;
+}
+
 cv::Mat to_rgb(const cv::Mat& bgr) {
   cv::Mat rgb;
   cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
@@ -134,50 +186,59 @@ cv::Mat to_rgb(const cv::Mat& bgr) {
 
 }  // namespace
 
-ClipProcessor::ClipProcessor(const BuildConfig& config, const io::Manifest& manifest, std::optional<io::Rig> rig,
-                             LabelOverrides labels, BoxOverrides boxes)
+ClipProcessor::ClipProcessor(const BuildConfig& config, const io::Manifest& manifest,
+                             std::optional<io::Rig> rig, LabelOverrides labels, BoxOverrides boxes)
     : config_(config),
       manifest_(manifest),
       rig_(std::move(rig)),
       labels_(std::move(labels)),
       boxes_(std::move(boxes)) {}
 
-ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, const std::string& split) const {
+ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry,
+                                     const std::string& split) const {
   const BuildConfig& c = config_;
   ProcessedClip out;
   ClipReport& rep = out.report;
   rep.clip_id = entry.clip_id;
   const fs::path video = manifest_.resolve(entry.video);
   io::MediaReader reader(video);
-  if (!reader.has_audio()) throw_input_error(video.string(), "has no audio stream (the collision sound is needed)");
+  if (!reader.has_audio())
+    throw_input_error(video.string(), "has no audio stream (the collision sound is needed)");
   const io::MediaInfo& info = reader.info();
   const io::AudioTrack track = reader.read_audio(c.audio_rate_hz);
   const int width = info.video->width, height = info.video->height;
 
   // Camera: the rig's description of this clip, or a phone default.
-  io::CameraIntrinsics camera = io::default_intrinsics(width, height, rig_ ? rig_->hfov_deg : c.hfov_deg);
+  io::CameraIntrinsics camera =
+      io::default_intrinsics(width, height, rig_ ? rig_->hfov_deg : c.hfov_deg);
   rep.camera = "default";
   if (rig_ && !rig_->cameras.empty()) {
     camera = rig_->camera_for(entry.clip_id);
     rep.camera = camera.name;
     if (camera.width != width || camera.height != height)
-      throw_input_error(video.string(), "is " + std::to_string(width) + "x" + std::to_string(height) +
-                                            " but the rig's camera '" + camera.name + "' is " +
-                                            std::to_string(camera.width) + "x" + std::to_string(camera.height));
+      throw_input_error(video.string(), "is " + std::to_string(width) + "x" +
+                                            std::to_string(height) + " but the rig's camera '" +
+                                            camera.name + "' is " + std::to_string(camera.width) +
+                                            "x" + std::to_string(camera.height));
   }
 
   // Distance: the LiDAR anchor when scanned, else the manifest.
   double distance_m = 0;
   cv::Mat depth_map;
   const double full_scale = static_cast<double>(c.full_width) / width;
-  const cv::Size full_size(c.full_width, std::max(2, static_cast<int>(std::lround(height * full_scale / 2)) * 2));
+  const cv::Size full_size(c.full_width,
+                           std::max(2, static_cast<int>(std::lround(height * full_scale / 2)) * 2));
   if (!entry.lidar.empty()) {
-    if (!rig_) throw_input_error(entry.clip_id, "has a LiDAR scan but no --rig was given (the LiDAR-to-camera extrinsic is needed)");
+    if (!rig_)
+      throw_input_error(
+          entry.clip_id,
+          "has a LiDAR scan but no --rig was given (the LiDAR-to-camera extrinsic is needed)");
     const fs::path scan_path = manifest_.resolve(entry.lidar);
     lidar::AnchorRangeOptions ao;
     ao.hint_azimuth_deg = entry.anchor_azimuth_deg;
     ao.hint_elevation_deg = entry.anchor_elevation_deg;
-    if (entry.anchor_azimuth_deg && entry.anchor_elevation_deg) ao.selection = lidar::AnchorSelection::kHint;
+    if (entry.anchor_azimuth_deg && entry.anchor_elevation_deg)
+      ao.selection = lidar::AnchorSelection::kHint;
     const io::PointCloud cloud = io::read_point_cloud(scan_path);
     lidar::AnchorRange ar;
     try {
@@ -210,7 +271,8 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, const std::
     small.cy_px = (camera.cy_px + 0.5) * full_scale - 0.5;
     depth_map = lidar::project_depth_map(cloud, *rig_, small).depth_m;
   } else {
-    if (!entry.distance_m) throw_input_error(entry.clip_id, "has neither distance_m nor a LiDAR scan");
+    if (!entry.distance_m)
+      throw_input_error(entry.clip_id, "has neither distance_m nor a LiDAR scan");
     distance_m = *entry.distance_m;
     rep.distance_source = "manifest";
     if (entry.distance_m) rep.manifest_distance_m = *entry.distance_m;
@@ -241,7 +303,8 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, const std::
   std::optional<sim::ClipTruth> truth;
   if (fs::exists(truth_path)) truth = sim::read_truth(truth_path);
   if (c.oracle_video_time && !truth)
-    throw_input_error(truth_path.string(), "no truth file for --oracle-video-time (only simulated datasets have one)");
+    throw_input_error(truth_path.string(),
+                      "no truth file for --oracle-video-time (only simulated datasets have one)");
 
   vision::VideoEventOptions vo;
   vo.flow.backend = vision::parse_flow_backend(c.flow);
@@ -262,7 +325,8 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, const std::
     const double t0 = t_contact_est - c.window_before_s, t1 = t_contact_est + c.window_after_s;
     std::vector<io::VideoFrame> frames = reader.read_video(t0, t1);
     if (frames.size() < 8) {
-      rep.reason += "window at " + std::to_string(onset) + " s has only " + std::to_string(frames.size()) + " frames; ";
+      rep.reason += "window at " + std::to_string(onset) + " s has only " +
+                    std::to_string(frames.size()) + " frames; ";
       continue;
     }
     Sequence s;
@@ -300,7 +364,8 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, const std::
       if (region.masks[k].empty()) {
         mask = cv::Mat::zeros(c.crop_size, c.crop_size, CV_8UC1);
       } else {
-        cv::resize(region.masks[k](s.crop_box), mask, {c.crop_size, c.crop_size}, 0, 0, cv::INTER_NEAREST);
+        cv::resize(region.masks[k](s.crop_box), mask, {c.crop_size, c.crop_size}, 0, 0,
+                   cv::INTER_NEAREST);
         mask = mask > 0;
         mask /= 255;
       }
@@ -315,19 +380,34 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, const std::
     for (int fps : c.fps_variants) {
       const auto idx = decimate_frames(s.t_video_s, fps);
       std::vector<int>& kept = s.fps_frames[fps];
-      std::vector<vision::ObjectFrame> of;
+      EventFrames ef;
       for (size_t i : idx) {
         kept.push_back(static_cast<int>(i));
         vision::ObjectFrame f;
         f.bgr = bgr[i];
         f.t_s = s.t_video_s[i];
         f.mask = region.masks[i];
-        of.push_back(f);
+        ef.frames.push_back(f);
+        ef.stored.push_back(static_cast<int>(ef.stored.size()));
       }
+      const double side_s = c.event_side_frames / static_cast<double>(fps);
+      if (side_s > std::min(c.window_before_s, c.window_after_s) && !ef.frames.empty()) {
+        const double w0 = t_contact_est - std::max(c.window_before_s, side_s);
+        const double w1 = t_contact_est + std::max(c.window_after_s, side_s);
+        const auto hand = boxes_.find(entry.clip_id);
+        ef = wide_event_frames(reader, w0, w1, fps, ef.frames, t_contact_est,
+                               hand != boxes_.end() ? &hand->second : nullptr);
+      }
+      const std::vector<vision::ObjectFrame>& of = ef.frames;
       const vision::VideoEventResult r = vision::detect_video_events(of, *flow, vo);
+      // The detection nearest where the sound and the distance put the
+      // collision; one farther than event_max_offset_s is another motion.
       const vision::VideoEvent* best = nullptr;
       for (const auto& e : r.events)
-        if (!best || std::abs(e.t_video_s - t_contact_est) < std::abs(best->t_video_s - t_contact_est)) best = &e;
+        if (std::abs(e.t_video_s - t_contact_est) <= c.event_max_offset_s &&
+            (!best ||
+             std::abs(e.t_video_s - t_contact_est) < std::abs(best->t_video_s - t_contact_est)))
+          best = &e;
       if (best) {
         EventRow row;
         row.clip_id = entry.clip_id;
@@ -336,12 +416,13 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, const std::
         row.t_video_s = best->t_video_s;
         row.uncertainty_s = best->uncertainty_s;
         row.quality = vision::to_string(best->quality);
-        row.frame_before = best->frame_before;
-        row.frame_after = best->frame_after;
+        row.frame_before = ef.stored[best->frame_before];
+        row.frame_after = ef.stored[best->frame_after];
         row.track = vision::to_string(best->track);
         row.fit = vision::to_string(best->fit);
-        row.flow_backend =
-            best->track == vision::TrackSource::kFlow ? vision::to_string(best->flow_backend) : "none";
+        row.flow_backend = best->track == vision::TrackSource::kFlow
+                               ? vision::to_string(best->flow_backend)
+                               : "none";
         s.events.push_back(row);
         if (!c.oracle_video_time) s.video_time_s[fps] = best->t_video_s;
       } else {
@@ -360,7 +441,8 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, const std::
       // The main object's contact nearest to the estimate from the sound.
       const sim::TruthEvent* best = nullptr;
       for (const auto& e : truth->events)
-        if (e.body == 0 && (!best || std::abs(e.t_contact_s - t_contact_est) < std::abs(best->t_contact_s - t_contact_est)))
+        if (e.body == 0 && (!best || std::abs(e.t_contact_s - t_contact_est) <
+                                         std::abs(best->t_contact_s - t_contact_est)))
           best = &e;
       if (best)
         for (int fps : c.fps_variants) s.video_time_s[fps] = best->t_contact_s;
@@ -371,7 +453,8 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, const std::
     s.audio_rate_hz = track.sample_rate_hz;
     s.audio_t0_s = t0;
     s.audio = audio_slice(track, t0, (t1 - t0) + distance_m / v + c.depth_clip_s + 0.05);
-    const std::vector<float> a_impact = audio_slice(track, onset - c.impact_lead_s, c.impact_clip_s);
+    const std::vector<float> a_impact =
+        audio_slice(track, onset - c.impact_lead_s, c.impact_clip_s);
     s.a_impact_t0_s = onset - c.impact_lead_s;
     s.t_collision_est_s = t_contact_est;
 
@@ -379,7 +462,8 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, const std::
     std::vector<Pair> pairs;
     const uint64_t seed = mix(c.seed, hash_id(s.id));
     const int n = c.pairs_per_sequence;
-    const double fps_est = s.t_video_s.size() > 1 ? 1.0 / FrameTimeline(s.t_video_s).median_period_s() : 240.0;
+    const double fps_est =
+        s.t_video_s.size() > 1 ? 1.0 / FrameTimeline(s.t_video_s).median_period_s() : 240.0;
     const int label_frame = static_cast<int>(FrameTimeline(s.t_video_s).nearest_frame(onset));
     const int half_span = std::max(3, static_cast<int>(std::lround(0.05 * fps_est)));
     auto make_pair = [&](int frame, PairKind kind) {
@@ -387,20 +471,23 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, const std::
       p.kind = kind;
       p.frame = frame;
       p.rgb = to_rgb(s.crop[static_cast<size_t>(frame)]);
-      p.flow = flow->compute(s.crop[static_cast<size_t>(frame)], s.crop[static_cast<size_t>(std::max(frame - 1, 0))]);
+      p.flow = flow->compute(s.crop[static_cast<size_t>(frame)],
+                             s.crop[static_cast<size_t>(std::max(frame - 1, 0))]);
       p.label = kind == PairKind::kValid ? 1 : 0;
       p.mask = kind == PairKind::kValid ? s.crop_mask[static_cast<size_t>(frame)].clone()
                                         : cv::Mat::zeros(c.crop_size, c.crop_size, CV_8UC1);
       return p;
     };
-    for (int f : sample_pair_frames(static_cast<int>(s.crop.size()), label_frame, half_span, n, seed)) {
+    for (int f :
+         sample_pair_frames(static_cast<int>(s.crop.size()), label_frame, half_span, n, seed)) {
       Pair p = make_pair(f, PairKind::kValid);
       p.audio = a_impact;
       pairs.push_back(std::move(p));
     }
     std::vector<double> all_onsets;
     for (const auto& o : onsets) all_onsets.push_back(o.t_onset_s);
-    const auto quiet = audio::sample_quiet_clips(track, all_onsets, n / 2, c.impact_clip_s, 0.05, seed + 1);
+    const auto quiet =
+        audio::sample_quiet_clips(track, all_onsets, n / 2, c.impact_clip_s, 0.05, seed + 1);
     const auto other_frames = sample_pair_frames(static_cast<int>(s.crop.size()), label_frame,
                                                  static_cast<int>(s.crop.size()), n, seed + 2);
     for (size_t i = 0; i < quiet.size(); ++i) {
@@ -425,7 +512,8 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, const std::
   }
   rep.sequences = static_cast<int>(out.sequences.size());
   rep.mask_iou = iou_n > 0 ? iou_sum / iou_n : -1;
-  if (out.sequences.empty()) throw_input_error(video.string(), "no usable collision window (" + rep.reason + ")");
+  if (out.sequences.empty())
+    throw_input_error(video.string(), "no usable collision window (" + rep.reason + ")");
   return out;
 }
 

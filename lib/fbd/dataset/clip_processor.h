@@ -35,15 +35,15 @@ struct ClipReport {
 
 struct ProcessedClip {
   std::vector<Sequence> sequences;
-  std::vector<std::vector<Pair>> pairs;  // per sequence
+  std::vector<std::vector<Pair>> pairs;      // per sequence
   std::vector<std::vector<float>> a_impact;  // per sequence
   ClipReport report;
 };
 
 class ClipProcessor {
  public:
-  ClipProcessor(const BuildConfig& config, const io::Manifest& manifest,
-                std::optional<io::Rig> rig, LabelOverrides labels = {}, BoxOverrides boxes = {});
+  ClipProcessor(const BuildConfig& config, const io::Manifest& manifest, std::optional<io::Rig> rig,
+                LabelOverrides labels = {}, BoxOverrides boxes = {});
   // Throws fbd::Error naming the clip's file and the reason when the clip
   // cannot be built; the caller records it and goes on with the others.
   ProcessedClip process(const io::ManifestEntry& entry, const std::string& split) const;

@@ -4,7 +4,8 @@
 
 namespace fbd::dataset {
 
-std::vector<size_t> decimate_frames(const std::vector<double>& t_s, double target_fps, size_t phase) {
+std::vector<size_t> decimate_frames(const std::vector<double>& t_s, double target_fps,
+                                    size_t phase) {
   std::vector<size_t> out;
   if (t_s.empty() || phase >= t_s.size() || target_fps <= 0) return out;
   const double period = 1.0 / target_fps;

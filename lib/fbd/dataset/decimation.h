@@ -10,6 +10,7 @@ namespace fbd::dataset {
 // Indices into `t_s` of the frames a camera at `target_fps` would have
 // captured, starting from frame `phase`. Keeps every frame when the source is
 // not faster than the target. Times must increase.
-std::vector<size_t> decimate_frames(const std::vector<double>& t_s, double target_fps, size_t phase = 0);
+std::vector<size_t> decimate_frames(const std::vector<double>& t_s, double target_fps,
+                                    size_t phase = 0);
 
 }  // namespace fbd::dataset

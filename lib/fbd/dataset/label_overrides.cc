@@ -11,10 +11,12 @@ namespace fbd::dataset {
 LabelOverrides read_label_overrides(const std::filesystem::path& path) {
   const io::CsvTable t = io::CsvTable::read(path);
   for (const char* c : {"clip_id", "t_onset_s"})
-    if (!t.has_column(c)) throw_input_error(path.string(), std::string("missing column '") + c + "'");
+    if (!t.has_column(c))
+      throw_input_error(path.string(), std::string("missing column '") + c + "'");
   for (const auto& h : t.header())
     if (h != "clip_id" && h != "t_onset_s" && h != "t_video_s")
-      throw_input_error(path.string(), "unknown column '" + h + "' (known: clip_id, t_onset_s, t_video_s)");
+      throw_input_error(path.string(),
+                        "unknown column '" + h + "' (known: clip_id, t_onset_s, t_video_s)");
   LabelOverrides out;
   for (size_t r = 0; r < t.rows(); ++r) {
     const std::string& id = t.cell(r, "clip_id");
@@ -29,7 +31,8 @@ LabelOverrides read_label_overrides(const std::filesystem::path& path) {
     out[id].push_back(label);
   }
   for (auto& [id, labels] : out)
-    std::sort(labels.begin(), labels.end(), [](auto& a, auto& b) { return a.t_onset_s < b.t_onset_s; });
+    std::sort(labels.begin(), labels.end(),
+              [](auto& a, auto& b) { return a.t_onset_s < b.t_onset_s; });
   return out;
 }
 
@@ -40,7 +43,8 @@ BoxOverrides read_box_overrides(const std::filesystem::path& path) {
     if (!t.has_column(c)) throw_input_error(path.string(), "missing column '" + c + "'");
   for (const auto& h : t.header())
     if (std::find(cols.begin(), cols.end(), h) == cols.end())
-      throw_input_error(path.string(), "unknown column '" + h + "' (known: clip_id, t_video_s, x, y, width, height)");
+      throw_input_error(path.string(), "unknown column '" + h +
+                                           "' (known: clip_id, t_video_s, x, y, width, height)");
   BoxOverrides out;
   for (size_t r = 0; r < t.rows(); ++r) {
     ObjectBox b;
@@ -60,7 +64,8 @@ BoxOverrides read_box_overrides(const std::filesystem::path& path) {
     out[id].push_back(b);
   }
   for (auto& [id, boxes] : out)
-    std::sort(boxes.begin(), boxes.end(), [](auto& a, auto& b) { return a.t_video_s < b.t_video_s; });
+    std::sort(boxes.begin(), boxes.end(),
+              [](auto& a, auto& b) { return a.t_video_s < b.t_video_s; });
   return out;
 }
 

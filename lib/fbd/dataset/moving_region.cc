@@ -114,7 +114,8 @@ void fill_holes(cv::Mat& mask) {
 cv::Rect grown(const cv::Rect& r, double fraction, int px, const cv::Size& frame) {
   const int dx = static_cast<int>(std::ceil(fraction * r.width)) + px;
   const int dy = static_cast<int>(std::ceil(fraction * r.height)) + px;
-  return cv::Rect(r.x - dx, r.y - dy, r.width + 2 * dx, r.height + 2 * dy) & cv::Rect({0, 0}, frame);
+  return cv::Rect(r.x - dx, r.y - dy, r.width + 2 * dx, r.height + 2 * dy) &
+         cv::Rect({0, 0}, frame);
 }
 
 // Corners of every part of the frame, each cell ranked on its own: a
@@ -138,9 +139,9 @@ std::vector<cv::Point2f> spread_corners(const cv::Mat& gray) {
 
 // Working-resolution, stabilised copies of the sequence.
 struct Stabilised {
-  std::vector<cv::Mat> bgr, gray;   // in the key frame's coordinates
-  std::vector<cv::Mat> to_key;      // 2×3, frame → key frame
-  std::vector<cv::Mat> valid;       // pixels that came from inside the frame
+  std::vector<cv::Mat> bgr, gray;  // in the key frame's coordinates
+  std::vector<cv::Mat> to_key;     // 2×3, frame → key frame
+  std::vector<cv::Mat> valid;      // pixels that came from inside the frame
 };
 
 Stabilised stabilise(const std::vector<cv::Mat>& frames, size_t key, cv::Size work,
@@ -164,7 +165,8 @@ Stabilised stabilise(const std::vector<cv::Mat>& frames, size_t key, cv::Size wo
     const bool moved = cv::norm(s.to_key[k], cv::Mat::eye(2, 3, CV_64F), cv::NORM_INF) > 0;
     if (moved) {
       cv::warpAffine(small[k], s.bgr[k], s.to_key[k], work, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-      cv::warpAffine(ones, s.valid[k], s.to_key[k], work, cv::INTER_NEAREST, cv::BORDER_CONSTANT, 0);
+      cv::warpAffine(ones, s.valid[k], s.to_key[k], work, cv::INTER_NEAREST, cv::BORDER_CONSTANT,
+                     0);
       cv::erode(s.valid[k], s.valid[k], cv::Mat(), {-1, -1}, 1);
     } else {
       s.bgr[k] = small[k];
@@ -242,8 +244,8 @@ std::vector<double> blob_speeds(const Stabilised& s, const Foreground& f, size_t
 }
 
 // Tracker boxes in working coordinates; all empty when tracking is off or fails.
-std::vector<cv::Rect> tracked_boxes(const Stabilised& s, size_t start, cv::Rect box, double speed_px,
-                                    cv::Size work, const MovingRegionOptions& o) {
+std::vector<cv::Rect> tracked_boxes(const Stabilised& s, size_t start, cv::Rect box,
+                                    double speed_px, cv::Size work, const MovingRegionOptions& o) {
   if (!o.track) return std::vector<cv::Rect>(s.bgr.size());
   // CSRT needs some context around a small object.
   const int min_side = 12;
@@ -279,7 +281,8 @@ std::vector<cv::Rect> tracked_boxes(const Stabilised& s, size_t start, cv::Rect 
       const cv::Rect& a = sub_boxes[j];
       const cv::Rect& b = sub_boxes[j + 1];
       auto mix = [w](int x, int y) { return static_cast<int>(std::lround((1 - w) * x + w * y)); };
-      boxes[i] = cv::Rect(mix(a.x, b.x), mix(a.y, b.y), mix(a.width, b.width), mix(a.height, b.height));
+      boxes[i] =
+          cv::Rect(mix(a.x, b.x), mix(a.y, b.y), mix(a.width, b.width), mix(a.height, b.height));
     }
   }
   return boxes;
@@ -338,7 +341,8 @@ MovingRegion segment_moving_region(const std::vector<cv::Mat>& frames, size_t ke
       const size_t k = static_cast<size_t>(ki);
       const double steps = gap + 1.0;
       const cv::Point2d predicted = prev.centre + steps * velocity;
-      const double reach = 1.5 * std::max(prev.box.width, prev.box.height) + 4 + steps * cv::norm(velocity);
+      const double reach =
+          1.5 * std::max(prev.box.width, prev.box.height) + 4 + steps * cv::norm(velocity);
       auto compatible = [&](double area, cv::Point2d centre) {
         const double size_ratio = area / prev.area;
         return cv::norm(centre - predicted) < reach && size_ratio > 0.25 && size_ratio < 4.0;

@@ -17,23 +17,24 @@
 namespace fbd::dataset {
 
 struct MovingRegionOptions {
-  int work_width = 480;           // segmentation runs on frames downscaled to this width
-  double noise_sigmas = 5.0;      // foreground: difference above this many noise σ
-  double min_threshold = 10.0;    // and above this many 8-bit levels (compression noise)
-  double min_area_fraction = 2e-5;  // of the working frame; smaller blobs are noise
-  int close_px = 2;               // morphological closing radius (working pixels)
-  bool stabilize = true;          // remove the camera's own motion first
+  int work_width = 480;              // segmentation runs on frames downscaled to this width
+  double noise_sigmas = 5.0;         // foreground: difference above this many noise σ
+  double min_threshold = 10.0;       // and above this many 8-bit levels (compression noise)
+  double min_area_fraction = 2e-5;   // of the working frame; smaller blobs are noise
+  int close_px = 2;                  // morphological closing radius (working pixels)
+  bool stabilize = true;             // remove the camera's own motion first
   double stabilize_ransac_px = 1.0;  // background corners agree with the fit to this
-  int speed_frames = 3;           // frames before the collision that rank the blobs' speeds
-  bool track = true;              // follow the object with CSRT (else blob to blob only)
-  int max_track_stride = 4;       // CSRT on every n-th frame (boxes interpolated) while the
-                                  // object moves less than half its size in n frames
+  int speed_frames = 3;              // frames before the collision that rank the blobs' speeds
+  bool track = true;                 // follow the object with CSRT (else blob to blob only)
+  int max_track_stride = 4;          // CSRT on every n-th frame (boxes interpolated) while the
+                                     // object moves less than half its size in n frames
 };
 
 struct MovingRegion {
-  std::vector<cv::Mat> masks;  // CV_8UC1, 255 on the object, source resolution; empty Mat when not found
-  std::vector<cv::Rect> boxes; // source-resolution boxes (empty when not found)
-  cv::Rect union_box;          // of all found boxes
+  std::vector<cv::Mat>
+      masks;  // CV_8UC1, 255 on the object, source resolution; empty Mat when not found
+  std::vector<cv::Rect> boxes;  // source-resolution boxes (empty when not found)
+  cv::Rect union_box;           // of all found boxes
   int found_frames = 0;
 };
 

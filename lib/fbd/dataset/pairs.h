@@ -12,19 +12,19 @@
 namespace fbd::dataset {
 
 enum class PairKind : int32_t {
-  kValid = 0,         // frame of the sequence + its own A_impact
-  kQuietAudio = 1,    // frame + audio of the same recording without an impact
-  kOtherImpact = 2,   // frame + A_impact of another sequence showing another object
+  kValid = 0,        // frame of the sequence + its own A_impact
+  kQuietAudio = 1,   // frame + audio of the same recording without an impact
+  kOtherImpact = 2,  // frame + A_impact of another sequence showing another object
 };
 
 struct Pair {
   PairKind kind = PairKind::kValid;
-  int frame = 0;            // index into the sequence's frames
-  cv::Mat rgb;              // CV_8UC3 RGB crop
-  cv::Mat flow;             // CV_32FC2 flow from this frame to the previous one, crop pixels
-  cv::Mat mask;             // CV_8UC1 0/1; zeros for invalid pairs
-  std::vector<float> audio; // empty for kOtherImpact until assembly
-  uint8_t label = 0;        // 1 for valid pairs
+  int frame = 0;             // index into the sequence's frames
+  cv::Mat rgb;               // CV_8UC3 RGB crop
+  cv::Mat flow;              // CV_32FC2 flow from this frame to the previous one, crop pixels
+  cv::Mat mask;              // CV_8UC1 0/1; zeros for invalid pairs
+  std::vector<float> audio;  // empty for kOtherImpact until assembly
+  uint8_t label = 0;         // 1 for valid pairs
 };
 
 // Frames for the valid pairs: `n` indices spread over the frames within

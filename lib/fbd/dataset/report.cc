@@ -14,13 +14,17 @@ std::string num(double v, const char* fmt = "%.4f") {
   std::snprintf(buf, sizeof buf, fmt, v);
   return buf;
 }
-double to_d(const std::string& s) { return s.empty() ? 0.0 : std::stod(s); }
+double to_d(const std::string& s) {
+  return s.empty() ? 0.0 : std::stod(s);
+}
 }  // namespace
 
 const std::vector<std::string>& report_columns() {
   static const std::vector<std::string> k = {
-      "clip_id", "status", "reason", "sequences", "onsets", "distance_source", "distance_m",
-      "manifest_distance_m", "anchor_range_m", "anchor_spread_m", "windows_s", "mask_iou", "camera"};
+      "clip_id",        "status",          "reason",     "sequences",
+      "onsets",         "distance_source", "distance_m", "manifest_distance_m",
+      "anchor_range_m", "anchor_spread_m", "windows_s",  "mask_iou",
+      "camera"};
   return k;
 }
 
@@ -40,7 +44,8 @@ std::vector<std::string> report_cells(const ClipReport& r) {
           r.camera};
 }
 
-ClipReport report_from_cells(const std::vector<std::string>& header, const std::vector<std::string>& cells) {
+ClipReport report_from_cells(const std::vector<std::string>& header,
+                             const std::vector<std::string>& cells) {
   std::map<std::string, std::string> m;
   for (size_t i = 0; i < header.size() && i < cells.size(); ++i) m[header[i]] = cells[i];
   ClipReport r;
@@ -61,16 +66,25 @@ ClipReport report_from_cells(const std::vector<std::string>& header, const std::
 }
 
 const std::vector<std::string>& event_columns() {
-  static const std::vector<std::string> k = {"clip_id", "fps", "event", "t_video_s", "uncertainty_s",
-                                             "quality", "frame_before", "frame_after", "flow_backend",
-                                             "track", "fit"};
+  static const std::vector<std::string> k = {
+      "clip_id",       "fps",     "event",        "t_video_s",
+      "uncertainty_s", "quality", "frame_before", "frame_after",
+      "flow_backend",  "track",   "fit"};
   return k;
 }
 
 std::vector<std::string> event_cells(const EventRow& e) {
-  return {e.clip_id, std::to_string(e.fps), std::to_string(e.event), num(e.t_video_s, "%.7f"),
-          num(e.uncertainty_s, "%.7f"), e.quality, std::to_string(e.frame_before),
-          std::to_string(e.frame_after), e.flow_backend, e.track, e.fit};
+  return {e.clip_id,
+          std::to_string(e.fps),
+          std::to_string(e.event),
+          num(e.t_video_s, "%.7f"),
+          num(e.uncertainty_s, "%.7f"),
+          e.quality,
+          std::to_string(e.frame_before),
+          std::to_string(e.frame_after),
+          e.flow_backend,
+          e.track,
+          e.fit};
 }
 
 EventRow event_from_cells(const std::vector<std::string>& c) {
@@ -84,7 +98,8 @@ EventRow event_from_cells(const std::vector<std::string>& c) {
   e.frame_before = std::stoi(c.at(6));
   e.frame_after = std::stoi(c.at(7));
   e.flow_backend = c.at(8);
-  if (c.size() > 10) e.track = c[9], e.fit = c[10];  // part files written before these columns lack them
+  if (c.size() > 10)
+    e.track = c[9], e.fit = c[10];  // part files written before these columns lack them
   return e;
 }
 
@@ -106,7 +121,8 @@ void write_report(const std::filesystem::path& folder, const std::vector<ClipRep
      << "| multi-collision pairs | " << t.multi_train << " | " << t.multi_test << " |\n"
      << "| depth samples | " << t.depth_train << " | " << t.depth_test << " |\n\n"
      << "Video collision times of the depth samples: " << t.video_time_source
-     << (t.video_time_source == "oracle" ? " (taken from the simulator's truth, not detected)" : "") << ".\n\n";
+     << (t.video_time_source == "oracle" ? " (taken from the simulator's truth, not detected)" : "")
+     << ".\n\n";
   if (t.default_intrinsics)
     md << "No rig file was given: camera intrinsics were derived from each clip's resolution and a "
        << num(t.hfov_deg, "%.1f") << "° horizontal field of view.\n\n";
@@ -115,8 +131,8 @@ void write_report(const std::filesystem::path& folder, const std::vector<ClipRep
   for (const auto& r : rows)
     if (r.mask_iou >= 0) iou += r.mask_iou, ++n_iou;
   if (n_iou > 0)
-    md << "Automatic object masks against the simulator's truth masks: mean IoU " << num(iou / n_iou, "%.3f")
-       << " over " << n_iou << " clips.\n\n";
+    md << "Automatic object masks against the simulator's truth masks: mean IoU "
+       << num(iou / n_iou, "%.3f") << " over " << n_iou << " clips.\n\n";
   bool any = false;
   for (const auto& r : rows) {
     if (r.status == "ok" && r.reason.empty()) continue;

@@ -12,7 +12,8 @@ namespace fbd::dataset {
 
 const std::vector<std::string>& report_columns();
 std::vector<std::string> report_cells(const ClipReport& r);
-ClipReport report_from_cells(const std::vector<std::string>& header, const std::vector<std::string>& cells);
+ClipReport report_from_cells(const std::vector<std::string>& header,
+                             const std::vector<std::string>& cells);
 
 const std::vector<std::string>& event_columns();
 std::vector<std::string> event_cells(const EventRow& e);

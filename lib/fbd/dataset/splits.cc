@@ -24,7 +24,8 @@ std::vector<std::string> assign_splits(const std::vector<io::ManifestEntry>& ent
       out.push_back(e.split);
       continue;
     }
-    const double u = static_cast<double>(fnv1a(e.clip_id, seed) >> 11) / static_cast<double>(1ull << 53);
+    const double u =
+        static_cast<double>(fnv1a(e.clip_id, seed) >> 11) / static_cast<double>(1ull << 53);
     out.push_back(u < train_share ? "train" : "test");
   }
   return out;

@@ -11,10 +11,10 @@
 #include "fbd/core/atomic_file.h"
 #include "fbd/core/error.h"
 #include "fbd/core/progress.h"
+#include "fbd/dataset/multi_collision.h"
 #include "fbd/dataset/report.h"
 #include "fbd/io/csv.h"
 #include "fbd/io/h5_store.h"
-#include "fbd/dataset/multi_collision.h"
 #include "fbd/io/versions.h"
 #include "fbd/vision/optical_flow.h"
 
@@ -48,13 +48,15 @@ Dims image_dims(const std::vector<cv::Mat>& mats) {
   return d;
 }
 
-std::string csv_line(const std::vector<std::string>& header, const std::vector<std::string>& cells) {
+std::string csv_line(const std::vector<std::string>& header,
+                     const std::vector<std::string>& cells) {
   io::CsvWriter w(header);
   w.add_row(cells);
   return w.str();
 }
 
-void write_sequence(H5Store& s, const std::string& g, const Sequence& q, const std::vector<float>& a_impact) {
+void write_sequence(H5Store& s, const std::string& g, const Sequence& q,
+                    const std::vector<float>& a_impact) {
   std::vector<cv::Mat> rgb_full, rgb_crop;
   for (const auto& m : q.full) {
     cv::Mat r;
@@ -80,7 +82,8 @@ void write_sequence(H5Store& s, const std::string& g, const Sequence& q, const s
   std::vector<int32_t> vt_fps;
   std::vector<double> vt;
   for (const auto& [fps, idx] : q.fps_frames) {
-    s.write(g + "/fps/" + std::to_string(fps), std::vector<int32_t>(idx.begin(), idx.end()), {idx.size()});
+    s.write(g + "/fps/" + std::to_string(fps), std::vector<int32_t>(idx.begin(), idx.end()),
+            {idx.size()});
     auto it = q.video_time_s.find(fps);
     if (it != q.video_time_s.end()) vt_fps.push_back(fps), vt.push_back(it->second);
   }
@@ -104,8 +107,9 @@ void write_sequence(H5Store& s, const std::string& g, const Sequence& q, const s
   s.set_attr(g, "rotation_deg", static_cast<int64_t>(q.rotation_deg));
   s.set_attr(g, "time_mapping", q.time_mapping);
   s.set_attr(g, "source_video", e.video.generic_string());
-  s.set_attr(g, "crop_box", std::to_string(q.crop_box.x) + "," + std::to_string(q.crop_box.y) + "," +
-                                std::to_string(q.crop_box.width) + "," + std::to_string(q.crop_box.height));
+  s.set_attr(g, "crop_box",
+             std::to_string(q.crop_box.x) + "," + std::to_string(q.crop_box.y) + "," +
+                 std::to_string(q.crop_box.width) + "," + std::to_string(q.crop_box.height));
   s.set_attr(g, "audio_rate_hz", static_cast<int64_t>(q.audio_rate_hz));
   s.set_attr(g, "audio_t0_s", q.audio_t0_s);
   s.set_attr(g, "a_impact_t0_s", q.a_impact_t0_s);
@@ -201,8 +205,8 @@ void copy_dataset(H5Store& from, H5Store& to, const std::string& src, const std:
 }
 
 // The multi-collision pairs of one split (docs/formats.md, /multi/<split>).
-int write_multi_pairs(H5Store& store, const std::vector<SequenceRef>& refs, const std::string& split,
-                      int pair_count, const BuildConfig& c) {
+int write_multi_pairs(H5Store& store, const std::vector<SequenceRef>& refs,
+                      const std::string& split, int pair_count, const BuildConfig& c) {
   if (pair_count <= 0) return 0;
   std::vector<MultiSource> sources;
   for (size_t i = 0; i < refs.size(); ++i) {
@@ -223,8 +227,10 @@ int write_multi_pairs(H5Store& store, const std::vector<SequenceRef>& refs, cons
     const int side = static_cast<int>(d[1]);
     const size_t px = static_cast<size_t>(side) * side;
     for (size_t k = 0; k < d[0]; ++k) {
-      m.crop.push_back(cv::Mat(side, side, CV_8UC3, const_cast<uint8_t*>(crops.data() + k * px * 3)).clone());
-      m.crop_mask.push_back(cv::Mat(side, side, CV_8UC1, const_cast<uint8_t*>(masks.data() + k * px)).clone());
+      m.crop.push_back(
+          cv::Mat(side, side, CV_8UC3, const_cast<uint8_t*>(crops.data() + k * px * 3)).clone());
+      m.crop_mask.push_back(
+          cv::Mat(side, side, CV_8UC1, const_cast<uint8_t*>(masks.data() + k * px)).clone());
     }
     const auto vt = p.read<double>(g + "/video_time_s");
     m.t_collision_s = vt.empty() ? p.attr_double(g, "t_collision_est_s") : vt.front();
@@ -343,8 +349,10 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
     for (const auto& name : p.children(src)) {
       const std::string from = src + "/" + name;
       if (name == "fps") {
-        for (const auto& f : p.children(from)) copy_dataset<int32_t>(p, store, from + "/" + f, dst + "/fps/" + f);
-      } else if (name == "frames_full" || name == "frames_crop" || name == "mask_crop" || name == "collision_label") {
+        for (const auto& f : p.children(from))
+          copy_dataset<int32_t>(p, store, from + "/" + f, dst + "/fps/" + f);
+      } else if (name == "frames_full" || name == "frames_crop" || name == "mask_crop" ||
+                 name == "collision_label") {
         copy_dataset<uint8_t>(p, store, from, dst + "/" + name);
       } else if (name == "t_video_s" || name == "onsets_s" || name == "video_time_s") {
         copy_dataset<double>(p, store, from, dst + "/" + name);
@@ -354,13 +362,14 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
         copy_dataset<float>(p, store, from, dst + "/" + name);
       }
     }
-    for (const char* a : {"clip_id", "split", "object", "material", "motion", "environment", "distance_source",
-                          "time_mapping", "source_video", "crop_box"})
+    for (const char* a : {"clip_id", "split", "object", "material", "motion", "environment",
+                          "distance_source", "time_mapping", "source_video", "crop_box"})
       store.set_attr(dst, a, p.attr_string(src, a));
-    for (const char* a : {"distance_m", "anchor_range_m", "anchor_spread_m", "device_fps", "audio_t0_s",
-                          "a_impact_t0_s", "t_collision_est_s", "mask_iou"})
+    for (const char* a : {"distance_m", "anchor_range_m", "anchor_spread_m", "device_fps",
+                          "audio_t0_s", "a_impact_t0_s", "t_collision_est_s", "mask_iou"})
       store.set_attr(dst, a, p.attr_double(src, a));
-    for (const char* a : {"window_index", "source_width", "source_height", "rotation_deg", "audio_rate_hz"})
+    for (const char* a :
+         {"window_index", "source_width", "source_height", "rotation_deg", "audio_rate_hz"})
       store.set_attr(dst, a, p.attr_int(src, a));
     const std::string vts = p.attr_enum(src, "video_time_source");
     store.set_enum_attr(dst, "video_time_source", vts, kVideoTimeSources);
@@ -386,7 +395,8 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
           keep[k] = 0;  // nobody else to borrow from: drop rather than mislabel
           continue;
         }
-        const size_t j = partners[std::uniform_int_distribution<size_t>(0, partners.size() - 1)(rng)];
+        const size_t j =
+            partners[std::uniform_int_distribution<size_t>(0, partners.size() - 1)(rng)];
         std::vector<float> a = refs[j].a_impact;
         a.resize(d[1], 0.0f);
         std::copy(a.begin(), a.end(), audio.begin() + static_cast<long>(k * d[1]));
@@ -395,7 +405,9 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
       auto select = [&](auto values, uint64_t row) {
         decltype(values) outv;
         for (size_t k = 0; k < keep.size(); ++k)
-          if (keep[k]) outv.insert(outv.end(), values.begin() + static_cast<long>(k * row), values.begin() + static_cast<long>((k + 1) * row));
+          if (keep[k])
+            outv.insert(outv.end(), values.begin() + static_cast<long>(k * row),
+                        values.begin() + static_cast<long>((k + 1) * row));
         return outv;
       };
       const uint64_t kept = static_cast<uint64_t>(std::count(keep.begin(), keep.end(), 1));
@@ -416,7 +428,8 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
         rows("kind", int32_t{});
         rows("frame", int32_t{});
         store.append(out + "/audio", select(audio, d[1]), {kept, d[1]});
-        store.append(out + "/sequence", select(std::vector<int32_t>(kind.size(), static_cast<int32_t>(i)), 1), {kept});
+        store.append(out + "/sequence",
+                     select(std::vector<int32_t>(kind.size(), static_cast<int32_t>(i)), 1), {kept});
         store.append(out + "/audio_sequence", select(audio_seq, 1), {kept});
         (r.split == "train" ? sum.pairs_train : sum.pairs_test) += static_cast<int>(kept);
       }
@@ -440,7 +453,9 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
         const int64_t start = std::llround((vt[k] - t0) * rate) - lead;
         for (uint64_t n = 0; n < len; ++n) {
           const int64_t j = start + static_cast<int64_t>(n);
-          clips.push_back(j >= 0 && j < static_cast<int64_t>(seq_audio.size()) ? seq_audio[static_cast<size_t>(j)] : 0.0f);
+          clips.push_back(j >= 0 && j < static_cast<int64_t>(seq_audio.size())
+                              ? seq_audio[static_cast<size_t>(j)]
+                              : 0.0f);
         }
         fps.push_back(vt_fps[k]);
         seq.push_back(static_cast<int32_t>(i));
@@ -463,15 +478,18 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
   if (c.multi_pair_share > 0) {
     for (const char* split : {"train", "test"}) {
       const int singles = std::string(split) == "train" ? sum.pairs_train : sum.pairs_test;
-      const int made = write_multi_pairs(store, refs, split, static_cast<int>(std::lround(c.multi_pair_share * singles)), c);
+      const int made = write_multi_pairs(
+          store, refs, split, static_cast<int>(std::lround(c.multi_pair_share * singles)), c);
       (std::string(split) == "train" ? sum.multi_train : sum.multi_test) += made;
     }
   }
   for (const char* split : {"train", "test"}) {
     if (store.exists(std::string("/pairs/") + split))
-      store.set_attr(std::string("/pairs/") + split, "audio_rate_hz", static_cast<int64_t>(c.audio_rate_hz));
+      store.set_attr(std::string("/pairs/") + split, "audio_rate_hz",
+                     static_cast<int64_t>(c.audio_rate_hz));
     if (store.exists(std::string("/depth/") + split)) {
-      store.set_attr(std::string("/depth/") + split, "audio_rate_hz", static_cast<int64_t>(c.audio_rate_hz));
+      store.set_attr(std::string("/depth/") + split, "audio_rate_hz",
+                     static_cast<int64_t>(c.audio_rate_hz));
       store.set_attr(std::string("/depth/") + split, "video_sample_meaning",
                      std::string("index in audio of the video collision time"));
     }
