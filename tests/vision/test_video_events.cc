@@ -167,6 +167,27 @@ TEST(VideoEventsTest, LowHopAt30FpsIsTimedAsABounce) {
   EXPECT_LT(std::abs(error_ms(r, m.t_contact_s)), 1.0);
 }
 
+TEST(VideoEventsTest, ADeflectionIntoTheSurfaceIsNotAContact) {
+  // The velocity jumps by (250, −250) px/s, so a surface would face up and
+  // to the right, and along that normal the disc approached at 636 px/s but
+  // loses only 354 of them: it goes on into the surface. A contact stops
+  // the approach; a spinning thin body's outline fakes such jumps.
+  SyntheticMotion m;
+  m.t_contact_s = 0.0513;
+  m.v_in_px_s = {0, 900};
+  m.v_out_px_s = {250, 650};
+  VideoEventOptions o;
+  o.fine.track = TrackSource::kCentroid;
+  const VideoEventResult r = detect_video_events(make_synthetic_clip(m), o);
+  EXPECT_FALSE(r.found()) << "event at " << (r.found() ? r.events[0].t_video_s : 0) << " rests "
+                          << (r.found() && r.events[0].rests_after) << " soft "
+                          << (r.found() && r.events[0].soft_contact);
+  EXPECT_NE(r.reason.find("moving on into the surface"), std::string::npos) << r.reason;
+  // A jump that sends the disc back up (a glancing bounce) is a contact.
+  m.v_out_px_s = {300, -300};
+  EXPECT_LT(std::abs(error_ms(detect_video_events(make_synthetic_clip(m), o), m.t_contact_s)), 0.2);
+}
+
 TEST(VideoEventsTest, RollingShutterCorrectionRemovesTheRowDelay) {
   SyntheticMotion m;
   m.readout_s = 0.004;

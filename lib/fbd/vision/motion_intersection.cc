@@ -154,6 +154,22 @@ double dwell_contact_tau(MaskMoments& moments, int mid, const std::vector<int>& 
   return t0;
 }
 
+// A contact with a surface stops the motion into it: along the velocity
+// jump (the impulse, out of the surface) the body approached before and, at
+// the contact, does not go on into the surface after. `min_stop` is the
+// share of the approach speed that must be taken away (1: all of it). The
+// centroid of a spinning thin body wobbles and fakes velocity jumps in any
+// direction, many of them smaller than the speed along them.
+bool stops_the_approach(const Meeting& m, double min_stop) {
+  const cv::Point2d vb = m.before.velocity(m.tau), va = m.after.velocity(m.tau);
+  cv::Point2d out = va - vb;
+  const double jump = cv::norm(out);
+  if (jump <= 0) return false;
+  out *= 1.0 / jump;
+  const double approach = -vb.dot(out), leave = va.dot(out);
+  return approach > 0 && leave >= -(1.0 - min_stop) * approach;
+}
+
 // A landing: the body arrives in flight and stays on the surface, at rest
 // or sliding along it. The motion before is the incoming path (with the
 // steady acceleration), the motion after a line (a point with one sample);
@@ -220,6 +236,13 @@ FineResult centroid_event(const std::vector<ObjectFrame>& frames, MaskMoments& m
     return result.reason = "the centroid's motions before and after do not meet near frames " +
                            std::to_string(e) + "-" + std::to_string(s),
            result;
+  if (!stops_the_approach(m, options.min_normal_stop)) {
+    return result.reason = "the centroid's change of motion near frames " + std::to_string(e) +
+                           "-" + std::to_string(s) +
+                           " leaves it moving on into the surface it would have met (not a "
+                           "contact: a spinning body's outline?)",
+           result;
+  }
   const double tol = 0.1 * period;
   if (m.tau < pts.tb.front() - tol || m.tau > pts.ta.front() + tol) {
     result.shift = m.tau < pts.tb.front() ? -1 : +1;

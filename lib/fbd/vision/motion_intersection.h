@@ -46,6 +46,9 @@ struct FineOptions {
   // A point whose velocity changes by less than this share of its incoming
   // step per frame has no contact to time (two near-parallel fits meet anywhere).
   double min_change_ratio = 0.25;
+  // Centroid track: the share of the speed into the surface a contact must
+  // take away (the velocity jump's direction stands for the surface's normal).
+  double min_normal_stop = 0.75;
   // Soft contacts: the share of pixels farthest along the incoming motion
   // taken as the contact side, and how far (× the incoming step) the contact
   // side in I_s must lie beyond the motion after it to count as in contact.
