@@ -97,6 +97,22 @@ class MaskMoments {
   std::vector<std::optional<cv::Moments>> m_;
 };
 
+// The centroid in each frame of both sides, at the time its row was seen.
+SplitSamples centroid_samples(MaskMoments& moments, const std::vector<int>& before,
+                              const std::vector<int>& after,
+                              const std::function<double(int, double)>& sample_tau) {
+  SplitSamples pts;
+  for (int j : before) {
+    pts.pb.push_back(moments.centroid(j));
+    pts.tb.push_back(sample_tau(j, pts.pb.back().y));
+  }
+  for (int j : after) {
+    pts.pa.push_back(moments.centroid(j));
+    pts.ta.push_back(sample_tau(j, pts.pa.back().y));
+  }
+  return pts;
+}
+
 // A soft body still on the surface in frame `mid`: it lies off both the
 // motion before (frames `before`, nearest first) and the motion after
 // (`after`, nearest first), on the surface's side, where a hard body's frame
@@ -110,15 +126,7 @@ double dwell_contact_tau(MaskMoments& moments, int mid, const std::vector<int>& 
   if (options.fit != FitModel::kShared || before.size() < 2 || after.size() < 2 ||
       before.size() + after.size() < 5)
     return nan;
-  SplitSamples pts;
-  for (int j : before) {
-    pts.pb.push_back(moments.centroid(j));
-    pts.tb.push_back(sample_tau(j, pts.pb.back().y));
-  }
-  for (int j : after) {
-    pts.pa.push_back(moments.centroid(j));
-    pts.ta.push_back(sample_tau(j, pts.pa.back().y));
-  }
+  const SplitSamples pts = centroid_samples(moments, before, after, sample_tau);
   const Meeting m = meet(pts, options.fit, 0, 0, period);
   if (!m.ok) return nan;
   const cv::Point2d p_mid = moments.centroid(mid);
@@ -196,15 +204,7 @@ FineResult centroid_event(const std::vector<ObjectFrame>& frames, MaskMoments& m
   FineResult result;
   const int e = window.frame_before, s = window.frame_after;
   const double period = frames[s].t_s - frames[e].t_s;
-  SplitSamples pts;
-  for (int j : before) {
-    pts.pb.push_back(moments.centroid(j));
-    pts.tb.push_back(sample_tau(j, pts.pb.back().y));
-  }
-  for (int j : after) {
-    pts.pa.push_back(moments.centroid(j));
-    pts.ta.push_back(sample_tau(j, pts.pa.back().y));
-  }
+  const SplitSamples pts = centroid_samples(moments, before, after, sample_tau);
   const double lo = pts.tb.front() - 0.5 * period, hi = pts.ta.front() + 0.5 * period;
   // Two readings of the frames after I_s: flight again (the shared fit; a
   // bounce, or a low hop whose slow steps the coarse stage took for rest) or
