@@ -40,8 +40,9 @@ struct BuildConfig {
       "auto";  // video events: auto, centroid or flow (vision/motion_intersection.h)
   std::string event_fit = "auto";  // video events: auto, shared, linear or quadratic
   // Low rates see few frames in the sequence window (±0.15 s holds 9 at
-  // 30 fps); their event search reads at least this many frame periods on
-  // each side of the contact estimate. 0 keeps the sequence window.
+  // 30 fps); a variant with fewer than this many frames on a side of the
+  // contact estimate searches a window that holds them. 0 keeps the
+  // sequence window.
   int event_side_frames = 8;
   // A video event farther than this from the collision time the sound and
   // the distance give is another motion (20 ms: about 7 m of depth).
@@ -94,8 +95,8 @@ void visit_build_fields(Visitor&& v) {
     "Motion model on each side of a contact: auto (shared for centroids, linear for flow), shared "
     "(one acceleration), linear or quadratic");
   v("event_side_frames", &BuildConfig::event_side_frames,
-    "Frame periods the video event search sees on each side of a collision at least (widens the "
-    "window at low rates; 0: the sequence window)");
+    "Frames of each rate the video event search sees on each side of a collision at least "
+    "(widens the window at low rates; 0: the sequence window)");
   v("event_max_offset_s", &BuildConfig::event_max_offset_s,
     "Ignore video events farther than this from the collision time given by the sound and the "
     "distance");

@@ -140,10 +140,11 @@ struct EventFrames {
 };
 
 // A wider window [t0_s, t1_s] for a low rate's event search: decoded again,
-// thinned to `fps` in step with the stored variant (so the frames they share
-// are the same frames) and segmented on its own.
+// thinned to `fps` in step with the stored variant, whose frames lie
+// `period_s` apart (so the frames they share are the same frames), and
+// segmented on its own.
 EventFrames wide_event_frames(io::MediaReader& reader, double t0_s, double t1_s, int fps,
-                              const std::vector<vision::ObjectFrame>& stored,
+                              double period_s, const std::vector<vision::ObjectFrame>& stored,
                               double t_contact_est_s, const std::vector<ObjectBox>* hand_boxes) {
   EventFrames out;
   std::vector<io::VideoFrame> frames = reader.read_video(t0_s, t1_s);
@@ -151,9 +152,8 @@ EventFrames wide_event_frames(io::MediaReader& reader, double t0_s, double t1_s,
   std::vector<double> t;
   for (const auto& f : frames) t.push_back(f.t_s);
   // Start on the frame a whole number of periods before the first stored one.
-  const double period = 1.0 / fps;
   const double first = stored.front().t_s;
-  const double start = first - std::floor((first - t.front()) / period + 1e-6) * period;
+  const double start = first - std::floor((first - t.front()) / period_s + 1e-6) * period_s;
   const size_t phase = static_cast<size_t>(FrameTimeline(t).nearest_frame(start));
   std::vector<cv::Mat> bgr;
   std::vector<double> t_kept;
@@ -390,12 +390,19 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry,
         ef.frames.push_back(f);
         ef.stored.push_back(static_cast<int>(ef.stored.size()));
       }
-      const double side_s = c.event_side_frames / static_cast<double>(fps);
-      if (side_s > std::min(c.window_before_s, c.window_after_s) && !ef.frames.empty()) {
-        const double w0 = t_contact_est - std::max(c.window_before_s, side_s);
-        const double w1 = t_contact_est + std::max(c.window_after_s, side_s);
+      // Too few of the variant's frames on a side of the collision: widen
+      // by its own frame period (the source's, when that is slower).
+      const int n_before = static_cast<int>(
+          std::count_if(ef.frames.begin(), ef.frames.end(),
+                        [&](const vision::ObjectFrame& f) { return f.t_s < t_contact_est; }));
+      const int n_after = static_cast<int>(ef.frames.size()) - n_before;
+      if (ef.frames.size() >= 2 && std::min(n_before, n_after) < c.event_side_frames) {
+        const double period =
+            (ef.frames.back().t_s - ef.frames.front().t_s) / (ef.frames.size() - 1);
+        const double side_s = (c.event_side_frames + 0.5) * period;
         const auto hand = boxes_.find(entry.clip_id);
-        ef = wide_event_frames(reader, w0, w1, fps, ef.frames, t_contact_est,
+        ef = wide_event_frames(reader, t_contact_est - side_s, t_contact_est + side_s, fps, period,
+                               ef.frames, t_contact_est,
                                hand != boxes_.end() ? &hand->second : nullptr);
       }
       const std::vector<vision::ObjectFrame>& of = ef.frames;
