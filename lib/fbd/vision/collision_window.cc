@@ -6,6 +6,7 @@
 
 #include "fbd/core/error.h"
 #include "fbd/core/stats.h"
+#include "fbd/vision/motion_fit.h"
 
 namespace fbd::vision {
 
@@ -207,13 +208,10 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
     // reverse the comparison.
     auto passive_contact = [&](int j) {
       if (!all_valid(j - side, j + 1)) return true;
-      const cv::Point2d v_before = line_slope(positions, j - side, j - 1);
-      const cv::Point2d v_after = line_slope(positions, j, split_end(j));
-      cv::Point2d out = v_after - v_before;
-      const double jump = cv::norm(out);
-      if (jump <= 0) return true;
-      out *= 1.0 / jump;
-      const double in_speed = -v_before.dot(out), out_speed = v_after.dot(out);
+      double in_speed = 0, out_speed = 0;
+      if (!impulse_speeds(line_slope(positions, j - side, j - 1),
+                          line_slope(positions, j, split_end(j)), &in_speed, &out_speed))
+        return true;
       return out_speed <= options.max_restitution * std::max(in_speed, 0.0);
     };
     int best = i;

@@ -165,6 +165,17 @@ Meeting meet_separate(const SplitSamples& s, int degree, double lo, double hi) {
 
 }  // namespace
 
+bool impulse_speeds(const cv::Point2d& v_before, const cv::Point2d& v_after, double* approach,
+                    double* leave) {
+  cv::Point2d out = v_after - v_before;
+  const double jump = cv::norm(out);
+  if (jump <= 0) return false;
+  out *= 1.0 / jump;
+  *approach = -v_before.dot(out);
+  *leave = v_after.dot(out);
+  return true;
+}
+
 double rms_residual(const SplitSamples& s, const Path& before, const Path& after) {
   double sum = 0;
   for (size_t i = 0; i < s.tb.size(); ++i)

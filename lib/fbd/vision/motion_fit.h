@@ -71,6 +71,12 @@ struct Meeting {
 // `unit_s` (about a frame period) scales time in the shared fit.
 Meeting meet(const SplitSamples& samples, FitModel model, double lo_s, double hi_s, double unit_s);
 
+// Speeds along the velocity jump from v_before to v_after, the impulse's
+// direction (out of the surface): how fast the body approached the surface
+// before and left it after. False when the velocity does not change.
+bool impulse_speeds(const cv::Point2d& v_before, const cv::Point2d& v_after, double* approach,
+                    double* leave);
+
 // RMS distance (px) of the samples from the paths fitted to each side.
 double rms_residual(const SplitSamples& samples, const Path& before, const Path& after);
 

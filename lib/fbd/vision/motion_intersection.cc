@@ -169,13 +169,9 @@ double dwell_contact_tau(MaskMoments& moments, int mid, const std::vector<int>& 
 // centroid of a spinning thin body wobbles and fakes velocity jumps in any
 // direction, many of them smaller than the speed along them.
 bool stops_the_approach(const Meeting& m, double min_stop) {
-  const cv::Point2d vb = m.before.velocity(m.tau), va = m.after.velocity(m.tau);
-  cv::Point2d out = va - vb;
-  const double jump = cv::norm(out);
-  if (jump <= 0) return false;
-  out *= 1.0 / jump;
-  const double approach = -vb.dot(out), leave = va.dot(out);
-  return approach > 0 && leave >= -(1.0 - min_stop) * approach;
+  double approach = 0, leave = 0;
+  return impulse_speeds(m.before.velocity(m.tau), m.after.velocity(m.tau), &approach, &leave) &&
+         approach > 0 && leave >= -(1.0 - min_stop) * approach;
 }
 
 // A landing: the body arrives in flight and stays on the surface, at rest
