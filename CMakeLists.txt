@@ -26,7 +26,7 @@ endif()
 # can be used instead of Debian's by passing -DCMAKE_PREFIX_PATH=/path/to/libtorch.
 find_package(Threads REQUIRED)
 find_package(Torch REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs video videoio tracking optflow ximgproc)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs video videoio calib3d tracking optflow ximgproc)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(CLI11 REQUIRED)
@@ -37,7 +37,7 @@ pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 include(cmake/FbdModule.cmake)
 
 # The module ladder (docs/architecture.md): each module may use only those before it.
-set(FBD_MODULES core io sim lidar audio vision dataset models train eval tool)
+set(FBD_MODULES core io sim lidar audio vision clip dataset models train eval tool)
 foreach(module ${FBD_MODULES})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/lib/fbd/${module}/CMakeLists.txt)
     add_subdirectory(lib/fbd/${module})

@@ -14,9 +14,9 @@
 #include "fbd/io/audio_file.h"
 #include "fbd/io/manifest.h"
 #include "fbd/io/media_reader.h"
+#include "fbd/io/truth.h"
 #include "fbd/sim/dataset_writer.h"
 #include "fbd/sim/sim_config.h"
-#include "fbd/sim/truth.h"
 #include "signals.h"
 
 namespace fbd::audio {
@@ -25,7 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct SimulatedClip {
-  sim::ClipTruth truth;
+  io::ClipTruth truth;
   io::AudioTrack audio;
 };
 
@@ -44,7 +44,7 @@ class SimulatedClips : public ::testing::Test {
     clips_ = new std::vector<SimulatedClip>();
     for (const auto& e : m.entries) {
       io::MediaReader reader(m.resolve(e.video));
-      clips_->push_back({sim::read_truth(dir_->path() / "truth" / (e.clip_id + ".json")),
+      clips_->push_back({io::read_truth(dir_->path() / "truth" / (e.clip_id + ".json")),
                          reader.read_audio(48000)});
     }
   }
@@ -75,7 +75,7 @@ TEST_F(SimulatedClips, FirstImpactOnsetFollowsTheTrueArrivalWithinMilliseconds) 
     if (clip.truth.entry.motion == "walking") continue;
     const auto onsets = detect_impact_onsets(clip.audio);
     double first_arrival_s = INFINITY;
-    for (const sim::TruthEvent& ev : clip.truth.events)
+    for (const io::TruthEvent& ev : clip.truth.events)
       if (ev.audible) first_arrival_s = std::min(first_arrival_s, ev.t_audio_arrival_s);
     ASSERT_TRUE(std::isfinite(first_arrival_s));
     // The first candidate at or after a guard before the arrival is the impact.
@@ -103,13 +103,13 @@ TEST_F(SimulatedClips, DistractorSoundsAppearAsExtraCandidates) {
   for (const SimulatedClip& clip : *clips_) {
     const auto onsets = detect_impact_onsets(clip.audio);
     const double t_end = clip.audio.t_start_s + clip.audio.duration_s();
-    for (const sim::DistractorSound& d : clip.truth.distractor_sounds) {
+    for (const io::DistractorSound& d : clip.truth.distractor_sounds) {
       // Footsteps sit mostly below the 200 Hz high-pass: a documented miss.
       if (d.kind != "impact") continue;
       // An impact inside a louder one's ringing can be masked (documented): judge
       // only distractors at least 60 ms from every audible collision sound.
       bool masked = false;
-      for (const sim::TruthEvent& ev : clip.truth.events)
+      for (const io::TruthEvent& ev : clip.truth.events)
         masked |= ev.audible && std::fabs(ev.t_audio_arrival_s - d.t_audio_arrival_s) < 0.06;
       if (masked) continue;
       if (d.t_audio_arrival_s < clip.audio.t_start_s || d.t_audio_arrival_s > t_end - 0.02)

@@ -26,7 +26,7 @@ namespace {
 // One errors.csv row for a true contact (the detection nearest it within one
 // frame period), and at rates below 240 fps a protocol.csv row against the
 // 240 fps estimate.
-void write_rows(const io::ManifestEntry& entry, const sim::TruthEvent& te, size_t ti, int fps,
+void write_rows(const io::ManifestEntry& entry, const io::TruthEvent& te, size_t ti, int fps,
                 bool rs, int step, double period, int frames_around,
                 const vision::VideoEventResult& r, vision::FlowBackend backend,
                 std::ofstream& errors, std::ofstream& protocol, std::map<int, double>& at_240) {

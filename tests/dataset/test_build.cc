@@ -15,9 +15,9 @@
 #include "fbd/io/h5_store.h"
 #include "fbd/io/lvx.h"
 #include "fbd/io/manifest.h"
+#include "fbd/io/truth.h"
 #include "fbd/sim/dataset_writer.h"
 #include "fbd/sim/livox_scan.h"
-#include "fbd/sim/truth.h"
 
 namespace fbd::dataset {
 namespace {
@@ -73,8 +73,8 @@ TEST_F(BuildTest, StoreHoldsSequencesPairsAndDepthSamplesByTheRules) {
   for (const auto& id : ids) {
     const std::string g = "/sequences/" + id;
     split_of_clip[s.attr_string(g, "clip_id")].insert(s.attr_string(g, "split"));
-    const sim::ClipTruth t =
-        sim::read_truth(*root_ / "day" / "truth" / (s.attr_string(g, "clip_id") + ".json"));
+    const io::ClipTruth t =
+        io::read_truth(*root_ / "day" / "truth" / (s.attr_string(g, "clip_id") + ".json"));
     // Distance from the LiDAR anchor within 5 cm of the simulated one.
     EXPECT_EQ(s.attr_string(g, "distance_source"), "lidar");
     EXPECT_NEAR(s.attr_double(g, "distance_m"), t.distance_m, 0.05) << id;
@@ -210,7 +210,7 @@ TEST_F(BuildTest, LowRatesFindTheirEventsInAWiderWindow) {
     }
     if (fps == "30") {
       timed_at_30.insert(clip);
-      const sim::ClipTruth t = sim::read_truth(*root_ / "day" / "truth" / (clip + ".json"));
+      const io::ClipTruth t = io::read_truth(*root_ / "day" / "truth" / (clip + ".json"));
       double nearest = 1e9;
       for (const auto& e : t.events)
         nearest =
@@ -354,7 +354,7 @@ TEST_F(BuildTest, HandLabelsReplaceTheAutomaticOnesAndTimes) {
   const fs::path day = *root_ / "day";
   const io::Manifest m = io::read_manifest(day / "manifest.csv");
   const io::ManifestEntry& e = m.entries[1];
-  const sim::ClipTruth t = sim::read_truth(day / "truth" / (e.clip_id + ".json"));
+  const io::ClipTruth t = io::read_truth(day / "truth" / (e.clip_id + ".json"));
   const double onset = t.events.front().t_audio_arrival_s, contact = t.events.front().t_contact_s;
   std::ofstream labels(*root_ / "labels.csv");
   labels.precision(12);

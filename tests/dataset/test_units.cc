@@ -6,33 +6,12 @@
 
 #include "fbd/core/error.h"
 #include "fbd/dataset/build_config.h"
-#include "fbd/dataset/decimation.h"
 #include "fbd/dataset/label_overrides.h"
-#include "fbd/dataset/moving_region.h"
 #include "fbd/dataset/pairs.h"
 #include "fbd/dataset/splits.h"
 
 namespace fbd::dataset {
 namespace {
-
-TEST(Decimation, ThinsConstantAndVariableRates) {
-  std::vector<double> t;
-  for (int i = 0; i < 48; ++i) t.push_back(i / 240.0);
-  const auto k120 = decimate_frames(t, 120);
-  ASSERT_EQ(k120.size(), 24u);
-  for (size_t i = 0; i < k120.size(); ++i) EXPECT_EQ(k120[i], 2 * i);
-  const auto k30 = decimate_frames(t, 30);
-  ASSERT_EQ(k30.size(), 6u);
-  EXPECT_EQ(k30[1], 8u);
-  EXPECT_EQ(decimate_frames(t, 480).size(), t.size());
-  // A dropped source frame: the next kept frame is the nearest later one, and the grid does not
-  // slip.
-  std::vector<double> vfr = t;
-  vfr.erase(vfr.begin() + 8);
-  const auto k = decimate_frames(vfr, 30);
-  for (size_t i = 1; i < k.size(); ++i)
-    EXPECT_NEAR(vfr[k[i]] - vfr[k[0]], i / 30.0, 1.0 / 240.0 + 1e-9);
-}
 
 TEST(Splits, ByRecordingDeterministicAndManifestWins) {
   std::vector<io::ManifestEntry> e(200);

@@ -15,10 +15,10 @@
 #include "fbd/io/manifest.h"
 #include "fbd/io/media_reader.h"
 #include "fbd/io/rig.h"
+#include "fbd/io/truth.h"
 #include "fbd/sim/dataset_writer.h"
 #include "fbd/sim/propagation.h"
 #include "fbd/sim/scenario.h"
-#include "fbd/sim/truth.h"
 
 namespace fbd::sim {
 namespace {
@@ -45,7 +45,7 @@ TEST(Simulate, TinyDatasetReadsBackWithOurReadersAndFfprobe) {
   const io::Rig rig = io::read_rig(dir / "rig.toml");
   for (const auto& e : m.entries) {
     SCOPED_TRACE(e.clip_id);
-    const ClipTruth t = read_truth(dir.path() / "truth" / (e.clip_id + ".json"));
+    const io::ClipTruth t = io::read_truth(dir.path() / "truth" / (e.clip_id + ".json"));
     EXPECT_EQ(t.entry.clip_id, e.clip_id);
     ASSERT_TRUE(e.distance_m);
     EXPECT_NEAR(*e.distance_m, t.distance_m, 1e-4);
@@ -62,7 +62,9 @@ TEST(Simulate, TinyDatasetReadsBackWithOurReadersAndFfprobe) {
     if (fbd::testing::have_program("ffprobe")) {
       const std::string probe = (dir / "probe.txt").string();
       ASSERT_EQ(std::system(("ffprobe -v error -show_entries stream=codec_name -of csv=p=0 " +
-                             m.resolve(e.video).string() + " > " + probe).c_str()), 0);
+                             m.resolve(e.video).string() + " > " + probe)
+                                .c_str()),
+                0);
       const std::string codecs = read_text_file(probe);
       EXPECT_NE(codecs.find("h264"), std::string::npos);
       EXPECT_NE(codecs.find("aac"), std::string::npos);
@@ -76,7 +78,7 @@ TEST(Simulate, TinyDatasetReadsBackWithOurReadersAndFfprobe) {
     EXPECT_NO_THROW(rig.camera_for(e.clip_id));
     // Truth arithmetic: arrival = contact + d / v(T) + AV offset.
     const double v = speed_of_sound_mps(t.temperature_c);
-    for (const TruthEvent& ev : t.events) {
+    for (const io::TruthEvent& ev : t.events) {
       if (!ev.audible) continue;
       const double d = std::hypot(ev.position_m[0], ev.position_m[1], ev.position_m[2]);
       EXPECT_NEAR(ev.distance_m, d, 1e-9);
@@ -98,12 +100,12 @@ TEST(Simulate, TruthMasksLabelEachBody) {
   ASSERT_EQ(simulate_dataset(c).generated, 2);
   for (const auto& e : io::read_manifest(dir / "manifest.csv").entries) {
     SCOPED_TRACE(e.clip_id);
-    const ClipTruth t = read_truth(dir.path() / "truth" / (e.clip_id + ".json"));
+    const io::ClipTruth t = io::read_truth(dir.path() / "truth" / (e.clip_id + ".json"));
     const io::H5Store store = io::H5Store::open_read(dir.path() / "truth" / t.mask_file);
     const std::vector<uint8_t> labels = store.read<uint8_t>("/mask");
     const std::set<int> seen(labels.begin(), labels.end());
     std::set<int> bodies;
-    for (const TruthEvent& ev : t.events) bodies.insert(ev.body);
+    for (const io::TruthEvent& ev : t.events) bodies.insert(ev.body);
     EXPECT_GE(bodies.size(), 2u);
     for (int b : bodies) EXPECT_TRUE(seen.count(b + 1)) << "body " << b << " has no mask pixels";
   }
@@ -157,9 +159,9 @@ TEST(Simulate, AudioOnsetLandsAtContactPlusFlightTimePlusOffset) {
   const io::Manifest m = io::read_manifest(dir / "manifest.csv");
   for (const auto& e : m.entries) {
     SCOPED_TRACE(e.clip_id);
-    const ClipTruth t = read_truth(dir.path() / "truth" / (e.clip_id + ".json"));
+    const io::ClipTruth t = io::read_truth(dir.path() / "truth" / (e.clip_id + ".json"));
     const io::AudioTrack audio = io::MediaReader(m.resolve(e.video)).read_audio(48000);
-    const TruthEvent& first = t.events.front();
+    const io::TruthEvent& first = t.events.front();
     ASSERT_TRUE(first.audible);
     float peak = 0;
     for (float x : audio.samples) peak = std::max(peak, std::abs(x));
@@ -193,7 +195,8 @@ TEST(Simulate, SameSeedGivesIdenticalManifestAndTruth) {
   other.lidar = false;
   other.seed = 2;
   simulate_dataset(other);
-  EXPECT_NE(read_text_file(a / "manifest.csv"), read_text_file(b.path() / "other" / "manifest.csv"));
+  EXPECT_NE(read_text_file(a / "manifest.csv"),
+            read_text_file(b.path() / "other" / "manifest.csv"));
 }
 
 TEST(Simulate, RerunSkipsCompleteClipsAndRefusesOtherSettings) {
@@ -217,7 +220,8 @@ TEST(Simulate, RerunSkipsCompleteClipsAndRefusesOtherSettings) {
 
 TEST(Simulate, BadSettingsFailBeforeAnyWork) {
   TempDir dir;
-  auto expect_bad = [&](const std::function<void(SimulationConfig&)>& edit, const std::string& part) {
+  auto expect_bad = [&](const std::function<void(SimulationConfig&)>& edit,
+                        const std::string& part) {
     SimulationConfig c = tiny(dir.path() / "out");
     edit(c);
     try {
@@ -235,7 +239,8 @@ TEST(Simulate, BadSettingsFailBeforeAnyWork) {
   expect_bad([](SimulationConfig& c) { c.distance_min_m = -3; }, "distance must be positive");
   expect_bad([](SimulationConfig& c) { c.fps = 0; }, "fps");
   expect_bad([](SimulationConfig& c) { c.distance_max_m = 80; }, "65 m");
-  expect_bad([](SimulationConfig& c) { c.sample_folder = "/nonexistent/samples"; }, "sample folder");
+  expect_bad([](SimulationConfig& c) { c.sample_folder = "/nonexistent/samples"; },
+             "sample folder");
   std::ofstream(dir.path() / "a_file") << "not a folder";
   expect_bad([&](SimulationConfig& c) { c.out = dir.path() / "a_file" / "out"; }, "cannot create");
   expect_bad([&](SimulationConfig& c) { c.out = dir.path() / "a_file"; }, "not a folder");

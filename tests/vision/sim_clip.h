@@ -10,13 +10,13 @@
 #include "fbd/io/h5_store.h"
 #include "fbd/io/manifest.h"
 #include "fbd/io/media_reader.h"
-#include "fbd/sim/truth.h"
+#include "fbd/io/truth.h"
 #include "fbd/vision/object_track.h"
 
 namespace fbd::vision::testing {
 
 struct SimClip {
-  sim::ClipTruth truth;
+  io::ClipTruth truth;
   std::vector<ObjectFrame> frames;  // mask: every body (empty without truth masks)
   std::vector<cv::Mat> labels;      // per frame: body index + 1, 0 elsewhere
 };
@@ -33,7 +33,7 @@ inline SimClip load_sim_clip(const std::filesystem::path& dataset, const io::Man
                              int step = 1) {
   SimClip clip;
   const auto truth_dir = dataset / "truth";
-  clip.truth = sim::read_truth(truth_dir / (entry.clip_id + ".json"));
+  clip.truth = io::read_truth(truth_dir / (entry.clip_id + ".json"));
   io::MediaReader reader(dataset / entry.video);
   std::vector<io::VideoFrame> video = reader.read_video();
   std::vector<uint8_t> masks;

@@ -8,6 +8,7 @@
 #include "fbd/core/config_text.h"
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
+#include "fbd/core/material.h"
 #include "fbd/core/parallel.h"
 #include "fbd/core/progress.h"
 #include "fbd/dataset/clip_processor.h"
@@ -17,7 +18,6 @@
 #include "fbd/dataset/store_writer.h"
 #include "fbd/io/manifest.h"
 #include "fbd/io/rig.h"
-#include "fbd/sim/material.h"
 
 namespace fbd::dataset {
 namespace fs = std::filesystem;
@@ -75,8 +75,7 @@ BuildSummary build_dataset(const BuildConfig& c, bool merge_only) {
         std::lock_guard<std::mutex> lock(mutex);
         ++summary.skipped;
       } else {
-        if (!e.material.empty())
-          sim::parse_material(e.material);  // unknown material: this clip fails
+        if (!e.material.empty()) parse_material(e.material);  // unknown material: this clip fails
         const ProcessedClip clip = processor.process(e, splits[i]);
         write_clip_part(part_of(i), clip);
         std::lock_guard<std::mutex> lock(mutex);

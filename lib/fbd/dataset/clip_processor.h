@@ -1,9 +1,10 @@
 #pragma once
-// Turns one recording (a manifest row) into its collision sequences: finds the
-// impacts in the audio, decodes a short video window around each, segments
-// the moving object, derives the frame-rate variants, times the collision in
-// the video, measures the distance from the LiDAR scan and prepares the
-// audio-visual pairs. Independent of the store: the caller writes the result.
+// Turns one recording (a manifest row) into its collision sequences: measures
+// the distance from the LiDAR scan (or takes the manifest's), runs the clip
+// chain (fbd/clip: impacts, a contact prior from the distance, windows,
+// masks, contact times per frame rate) and turns each window into a stored
+// sequence with its crops and audio-visual pairs. Independent of the store:
+// the caller writes the result.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -21,7 +22,8 @@ namespace fbd::dataset {
 struct ClipReport {
   std::string clip_id;
   std::string status = "ok";  // ok or failed
-  std::string reason;         // why it failed; warnings otherwise
+  std::string reason;         // why it failed
+  std::string warnings;       // "; "-separated notes on a clip that was built (or failed)
   int sequences = 0;
   int onsets = 0;
   std::string distance_source;

@@ -69,22 +69,4 @@ BoxOverrides read_box_overrides(const std::filesystem::path& path) {
   return out;
 }
 
-ObjectBox box_at(const std::vector<ObjectBox>& boxes, double t_s) {
-  if (boxes.front().t_video_s >= t_s) return boxes.front();
-  if (boxes.back().t_video_s <= t_s) return boxes.back();
-  const auto hi = std::upper_bound(boxes.begin(), boxes.end(), t_s,
-                                   [](double t, const ObjectBox& b) { return t < b.t_video_s; });
-  const ObjectBox& b = *hi;
-  const ObjectBox& a = *(hi - 1);
-  const double w = (t_s - a.t_video_s) / (b.t_video_s - a.t_video_s);
-  auto mix = [&](int p, int q) { return static_cast<int>(std::lround(p + w * (q - p))); };
-  ObjectBox out;
-  out.t_video_s = t_s;
-  out.x = mix(a.x, b.x);
-  out.y = mix(a.y, b.y);
-  out.width = mix(a.width, b.width);
-  out.height = mix(a.height, b.height);
-  return out;
-}
-
 }  // namespace fbd::dataset

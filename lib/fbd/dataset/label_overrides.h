@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "fbd/vision/object_box.h"
+
 namespace fbd::dataset {
 
 struct CollisionLabel {
@@ -29,14 +31,10 @@ LabelOverrides read_label_overrides(const std::filesystem::path& path);
 // CSV: clip_id, t_video_s, x, y, width, height. The object's mask in each
 // frame is then confined to the box interpolated between the nearest given
 // times (the automatic foreground inside it, or the whole box where none).
-struct ObjectBox {
-  double t_video_s = 0;
-  int x = 0, y = 0, width = 0, height = 0;
-};
+using vision::ObjectBox;
 using BoxOverrides = std::map<std::string, std::vector<ObjectBox>>;
 
 BoxOverrides read_box_overrides(const std::filesystem::path& path);
-// The box at `t_s`: linear between the given boxes, the nearest one outside them.
-ObjectBox box_at(const std::vector<ObjectBox>& boxes, double t_s);
+using vision::box_at;
 
 }  // namespace fbd::dataset

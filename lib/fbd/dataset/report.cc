@@ -21,10 +21,11 @@ double to_d(const std::string& s) {
 
 const std::vector<std::string>& report_columns() {
   static const std::vector<std::string> k = {
-      "clip_id",        "status",          "reason",     "sequences",
-      "onsets",         "distance_source", "distance_m", "manifest_distance_m",
-      "anchor_range_m", "anchor_spread_m", "windows_s",  "mask_iou",
-      "camera"};
+      "clip_id",         "status",          "reason",
+      "warnings",        "sequences",       "onsets",
+      "distance_source", "distance_m",      "manifest_distance_m",
+      "anchor_range_m",  "anchor_spread_m", "windows_s",
+      "mask_iou",        "camera"};
   return k;
 }
 
@@ -32,6 +33,7 @@ std::vector<std::string> report_cells(const ClipReport& r) {
   return {r.clip_id,
           r.status,
           r.reason,
+          r.warnings,
           std::to_string(r.sequences),
           std::to_string(r.onsets),
           r.distance_source,
@@ -52,6 +54,7 @@ ClipReport report_from_cells(const std::vector<std::string>& header,
   r.clip_id = m["clip_id"];
   r.status = m["status"];
   r.reason = m["reason"];
+  r.warnings = m["warnings"];
   r.sequences = m["sequences"].empty() ? 0 : std::stoi(m["sequences"]);
   r.onsets = m["onsets"].empty() ? 0 : std::stoi(m["onsets"]);
   r.distance_source = m["distance_source"];
@@ -135,13 +138,18 @@ void write_report(const std::filesystem::path& folder, const std::vector<ClipRep
        << num(iou / n_iou, "%.3f") << " over " << n_iou << " clips.\n\n";
   bool any = false;
   for (const auto& r : rows) {
-    if (r.status == "ok" && r.reason.empty()) continue;
-    if (!any) md << "## Failures and warnings\n\n| clip | status | reason |\n|---|---|---|\n";
+    if (r.status == "ok" && r.reason.empty() && r.warnings.empty()) continue;
+    if (!any)
+      md << "## Failures and warnings\n\n| clip | status | reason | warnings "
+            "|\n|---|---|---|---|\n";
     any = true;
-    std::string reason = r.reason;
-    for (char& ch : reason)
-      if (ch == '|' || ch == '\n') ch = ' ';
-    md << "| " << r.clip_id << " | " << r.status << " | " << reason << " |\n";
+    auto cell = [](std::string text) {
+      for (char& ch : text)
+        if (ch == '|' || ch == '\n') ch = ' ';
+      return text;
+    };
+    md << "| " << r.clip_id << " | " << r.status << " | " << cell(r.reason) << " | "
+       << cell(r.warnings) << " |\n";
   }
   md << "\nPer-clip details: report.csv; detected video collisions: events.csv.\n";
   write_text_file_atomic(folder / "report.md", md.str());

@@ -8,6 +8,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "fbd/clip/depth_clip.h"
 #include "fbd/core/atomic_file.h"
 #include "fbd/core/error.h"
 #include "fbd/core/progress.h"
@@ -444,22 +445,17 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
       const double t0 = p.attr_double(src, "audio_t0_s");
       const int rate = static_cast<int>(p.attr_int(src, "audio_rate_hz"));
       const uint64_t len = static_cast<uint64_t>(std::llround(c.depth_clip_s * rate));
-      const int32_t lead = static_cast<int32_t>(std::llround(c.depth_lead_s * rate));
       std::vector<float> clips;
       std::vector<int32_t> fps, seq, sample;
       std::vector<float> dist;
       std::vector<uint8_t> oracle;
       for (size_t k = 0; k < vt.size(); ++k) {
-        const int64_t start = std::llround((vt[k] - t0) * rate) - lead;
-        for (uint64_t n = 0; n < len; ++n) {
-          const int64_t j = start + static_cast<int64_t>(n);
-          clips.push_back(j >= 0 && j < static_cast<int64_t>(seq_audio.size())
-                              ? seq_audio[static_cast<size_t>(j)]
-                              : 0.0f);
-        }
+        const clip::DepthClip dc =
+            clip::cut_depth_clip(seq_audio, t0, rate, vt[k], c.depth_clip_s, c.depth_lead_s);
+        clips.insert(clips.end(), dc.samples.begin(), dc.samples.end());
+        sample.push_back(dc.contact_sample);
         fps.push_back(vt_fps[k]);
         seq.push_back(static_cast<int32_t>(i));
-        sample.push_back(lead);
         dist.push_back(static_cast<float>(p.attr_double(src, "distance_m")));
         oracle.push_back(vts == "oracle" ? 1 : 0);
       }

@@ -8,6 +8,7 @@
 #include "fbd/io/h5_store.h"
 #include "fbd/io/lvx.h"
 #include "fbd/io/media_writer.h"
+#include "fbd/io/truth.h"
 #include "fbd/sim/ambient_noise.h"
 #include "fbd/sim/camera_model.h"
 #include "fbd/sim/impact_sound.h"
@@ -16,7 +17,6 @@
 #include "fbd/sim/renderer.h"
 #include "fbd/sim/rng.h"
 #include "fbd/sim/scene.h"
-#include "fbd/sim/truth.h"
 
 namespace fbd::sim {
 namespace fs = std::filesystem;
@@ -31,18 +31,24 @@ ClipPaths clip_paths(const SimulationConfig& c, const std::string& id) {
   return p;
 }
 
-ClipGenerator::ClipGenerator(const SimulationConfig& config, std::shared_ptr<const SampleLibrary> samples)
+ClipGenerator::ClipGenerator(const SimulationConfig& config,
+                             std::shared_ptr<const SampleLibrary> samples)
     : config_(config), samples_(std::move(samples)) {}
 
 namespace {
 
-double norm3(const Eigen::Vector3d& v) { return v.norm(); }
+double norm3(const Eigen::Vector3d& v) {
+  return v.norm();
+}
 
-bool audible(const Contact& c) { return c.impact_speed_mps >= 0.15; }
+bool audible(const Contact& c) {
+  return c.impact_speed_mps >= 0.15;
+}
 
 // The dry sound of one contact of a body.
 SourceSignal contact_sound(const ObjectSpec& body, MotionKind motion, const Contact& contact,
-                           bool indoor, const SampleLibrary* samples, Rng& rng, std::string* label) {
+                           bool indoor, const SampleLibrary* samples, Rng& rng,
+                           std::string* label) {
   if (motion == MotionKind::kWalking) {
     FootstepParams f;
     f.surface = indoor ? StrikeSurface::kWood : StrikeSurface::kConcrete;
@@ -61,7 +67,8 @@ SourceSignal contact_sound(const ObjectSpec& body, MotionKind motion, const Cont
     const RecordedImpact& r = samples->pick(rng);
     SourceSignal s = r.signal;
     // Recorded hits are peak-normalised; scale like a synthesized impact of this speed.
-    const float gain = static_cast<float>(0.3 * std::clamp(contact.impact_speed_mps / 3.0, 0.1, 2.0));
+    const float gain =
+        static_cast<float>(0.3 * std::clamp(contact.impact_speed_mps / 3.0, 0.1, 2.0));
     for (float& x : s.samples) x *= gain;
     *label = "sample:" + r.path.filename().string();
     return s;
@@ -75,7 +82,9 @@ SourceSignal contact_sound(const ObjectSpec& body, MotionKind motion, const Cont
   return synthesize_impact(p, rng);
 }
 
-Eigen::Vector3d camera_to_livox(const Eigen::Vector3d& p) { return {p.z(), -p.x(), -p.y()}; }
+Eigen::Vector3d camera_to_livox(const Eigen::Vector3d& p) {
+  return {p.z(), -p.x(), -p.y()};
+}
 
 }  // namespace
 
@@ -101,8 +110,8 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
   const double distance_m = norm3(first.position_m);
 
   Rng scene_rng = make_rng(c.seed, plan.index, RngStream::kScene);
-  SceneParams scene_params =
-      random_scene_params(plan.environment, first.position_m.z(), plan.ground_y_m, scene_rng, plan.distractors);
+  SceneParams scene_params = random_scene_params(plan.environment, first.position_m.z(),
+                                                 plan.ground_y_m, scene_rng, plan.distractors);
   const Scene scene(scene_params, camera);
   RenderConfig rc;
   rc.motion_blur = c.motion_blur;
@@ -126,17 +135,18 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
   Rng sound_rng = make_rng(c.seed, plan.index, RngStream::kSound);
   Rng prop_rng = make_rng(c.seed, plan.index, RngStream::kPropagation);
 
-  ClipTruth truth;
+  io::ClipTruth truth;
   truth.speed_of_sound_mps = speed_of_sound_mps(plan.temperature_c);
   const SampleLibrary* samples = plan.recorded_sample ? samples_.get() : nullptr;
   double first_arrival_s = -1;
   const MotionKind main_motion = plan.bodies[0].motion;
   // Walking has two shoes, a hammer one head; both sound as the human motion.
-  const int human_bodies =
-      main_motion == MotionKind::kWalking ? 2 : main_motion == MotionKind::kHammer ? 1 : 0;
+  const int human_bodies = main_motion == MotionKind::kWalking  ? 2
+                           : main_motion == MotionKind::kHammer ? 1
+                                                                : 0;
   for (const Contact& k : traj.contacts()) {
     if (k.t_s >= plan.duration_s) continue;
-    TruthEvent ev;
+    io::TruthEvent ev;
     ev.body = k.body;
     ev.kind = to_string(k.kind);
     ev.t_contact_s = k.t_s;
@@ -146,10 +156,11 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
     ev.t_audio_arrival_s = k.t_s + ev.distance_m / truth.speed_of_sound_mps + plan.av_offset_s;
     ev.audible = audible(k) && ev.t_audio_arrival_s < plan.duration_s;
     if (ev.audible) {
-      const SourceSignal src =
-          contact_sound(traj.body(k.body), k.body < human_bodies ? main_motion : MotionKind::kFreeFall, k,
-                        indoor, k.body == 0 && human_bodies == 0 ? samples : nullptr, sound_rng, &ev.sound);
-      const SourceArrival a = add_source(mic, src, k.t_s + plan.av_offset_s, ev.distance_m, prop, prop_rng);
+      const SourceSignal src = contact_sound(
+          traj.body(k.body), k.body < human_bodies ? main_motion : MotionKind::kFreeFall, k, indoor,
+          k.body == 0 && human_bodies == 0 ? samples : nullptr, sound_rng, &ev.sound);
+      const SourceArrival a =
+          add_source(mic, src, k.t_s + plan.av_offset_s, ev.distance_m, prop, prop_rng);
       ev.t_audio_arrival_s = a.direct_arrival_s;
       if (first_arrival_s < 0) first_arrival_s = a.direct_arrival_s;
     }
@@ -160,7 +171,7 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
   if (plan.distractor_sound) {
     // An off-screen footstep or impact somewhere else, at its own distance.
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    DistractorSound d;
+    io::DistractorSound d;
     const bool step = u(sound_rng) < 0.5;
     d.kind = step ? "footstep" : "impact";
     d.distance_m = c.distance_min_m + u(sound_rng) * (c.distance_max_m - c.distance_min_m);
@@ -174,7 +185,8 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
       p.material = kAllMaterials[static_cast<size_t>(u(sound_rng) * 5.999)];
       src = synthesize_impact(p, sound_rng);
     }
-    d.t_audio_arrival_s = add_source(mic, src, t_emit, d.distance_m, prop, prop_rng).direct_arrival_s;
+    d.t_audio_arrival_s =
+        add_source(mic, src, t_emit, d.distance_m, prop, prop_rng).direct_arrival_s;
     truth.distractor_sounds.push_back(d);
   }
 
@@ -228,11 +240,12 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
       const double t = frame_time_s(k, wc.frame_rate);
       renderer.render_into(t, &frame);
       writer.write_frame(frame.bgr, t);
-      const size_t until = std::min(mic.size(), static_cast<size_t>(sample_index(frame_time_s(k + 1, wc.frame_rate),
-                                                                                  kSoundSampleRateHz)));
+      const size_t until =
+          std::min(mic.size(), static_cast<size_t>(sample_index(frame_time_s(k + 1, wc.frame_rate),
+                                                                kSoundSampleRateHz)));
       if (until > written) writer.write_audio(mic.data() + written, until - written);
       written = std::max(written, until);
-      TruthFrame tf;
+      io::TruthFrame tf;
       tf.t_s = t;
       tf.visible = frame.target_visible && frame.bbox.area() > 0;
       if (tf.visible) tf.bbox = {frame.bbox.x, frame.bbox.y, frame.bbox.width, frame.bbox.height};
@@ -244,8 +257,8 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
         mask_times.push_back(t);
         if (mask_times.size() == 64 || k + 1 == n_frames) {
           mask_store->append("/mask", mask_batch,
-                             {static_cast<uint64_t>(mask_times.size()), static_cast<uint64_t>(c.height),
-                              static_cast<uint64_t>(c.width)});
+                             {static_cast<uint64_t>(mask_times.size()),
+                              static_cast<uint64_t>(c.height), static_cast<uint64_t>(c.width)});
           mask_store->append("/t_s", mask_times, {static_cast<uint64_t>(mask_times.size())});
           mask_batch.clear();
           mask_times.clear();
@@ -257,7 +270,8 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
   }
   if (mask_store) {
     mask_store->set_attr("/", "clip_id", plan.clip_id);
-    mask_store->set_attr("/mask", "meaning", std::string("body index + 1 where a sound-making body is, 0 elsewhere"));
+    mask_store->set_attr("/mask", "meaning",
+                         std::string("body index + 1 where a sound-making body is, 0 elsewhere"));
     mask_store->commit();
   }
 
@@ -323,7 +337,7 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
   truth.snr_db = plan.snr_db;
   truth.distance_m = distance_m;
   truth.mask_file = c.masks ? paths.mask.filename().string() : "";
-  write_truth(root / paths.truth, truth);
+  io::write_truth(root / paths.truth, truth);
   return e;
 }
 

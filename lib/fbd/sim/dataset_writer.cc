@@ -15,10 +15,10 @@
 #include "fbd/core/progress.h"
 #include "fbd/io/manifest.h"
 #include "fbd/io/rig.h"
+#include "fbd/io/truth.h"
 #include "fbd/sim/camera_model.h"
 #include "fbd/sim/clip_generator.h"
 #include "fbd/sim/scenario.h"
-#include "fbd/sim/truth.h"
 
 namespace fbd::sim {
 namespace fs = std::filesystem;
@@ -39,8 +39,9 @@ void check_resume_settings(const SimulationConfig& c) {
   const fs::path settings = c.out / "simulate.toml";
   if (!fs::exists(settings)) return;
   if (without_clip_count(read_text_file(settings)) != without_clip_count(to_config_text(c)))
-    throw_input_error(c.out.string(), "holds a dataset simulated with other settings (see its "
-                                      "simulate.toml); use another --out or the same settings");
+    throw_input_error(c.out.string(),
+                      "holds a dataset simulated with other settings (see its "
+                      "simulate.toml); use another --out or the same settings");
 }
 
 io::Rig make_rig(const SimulationConfig& c, const std::vector<ClipPlan>& plans) {
@@ -73,7 +74,8 @@ io::Rig make_rig(const SimulationConfig& c, const std::vector<ClipPlan>& plans) 
                        })->first;
   for (const ClipPlan& p : plans)
     if (names[p.zoom] != rig.default_camera) rig.clip_camera[p.clip_id] = names[p.zoom];
-  rig.lidar_to_camera_translation_m = {c.lidar_offset_m[0], c.lidar_offset_m[1], c.lidar_offset_m[2]};
+  rig.lidar_to_camera_translation_m = {c.lidar_offset_m[0], c.lidar_offset_m[1],
+                                       c.lidar_offset_m[2]};
   return rig;
 }
 
@@ -109,7 +111,7 @@ SimulationSummary simulate_dataset(const SimulationConfig& config) {
     const ClipPlan& plan = plans[static_cast<size_t>(i)];
     const ClipPaths paths = clip_paths(config, plan.clip_id);
     if (clip_complete(config, paths)) {
-      rows[static_cast<size_t>(i)] = read_truth(config.out / paths.truth).entry;
+      rows[static_cast<size_t>(i)] = io::read_truth(config.out / paths.truth).entry;
       std::lock_guard<std::mutex> lock(mutex);
       ++summary.skipped;
     } else {
@@ -140,8 +142,8 @@ SimulationSummary simulate_dataset(const SimulationConfig& config) {
   }
   io::write_manifest(config.out / "manifest.csv", entries);
   log::info("wrote ", entries.size(), " clips (", summary.generated, " new, ", summary.skipped,
-            " already complete, ", summary.failed.size(), " failed): ",
-            (config.out / "manifest.csv").string());
+            " already complete, ", summary.failed.size(),
+            " failed): ", (config.out / "manifest.csv").string());
   return summary;
 }
 

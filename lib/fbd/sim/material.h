@@ -1,19 +1,12 @@
 #pragma once
-// The six materials of the study's objects. Physics (restitution, softness)
-// and sound (modes, onsets) both key on this.
-#include <array>
-#include <string>
+// The simulator's objects use the workbench's material vocabulary (core).
+#include "fbd/core/material.h"
 
 namespace fbd::sim {
 
-enum class Material { kWood, kMetal, kFoam, kRubber, kPlastic, kPaper };
-
-inline constexpr std::array<Material, 6> kAllMaterials = {
-    Material::kWood, Material::kMetal, Material::kFoam,
-    Material::kRubber, Material::kPlastic, Material::kPaper};
-
-std::string to_string(Material m);
-// Throws fbd::Error (input) naming the unknown material and the valid names.
-Material parse_material(const std::string& name);
+using ::fbd::kAllMaterials;
+using ::fbd::Material;
+using ::fbd::parse_material;
+using ::fbd::to_string;
 
 }  // namespace fbd::sim

@@ -173,12 +173,6 @@ void validate(const PropagationConfig& c) {
 
 }  // namespace
 
-double speed_of_sound_mps(double temperature_c) {
-  if (temperature_c <= -273.15)
-    throw_input_error("speed_of_sound", "temperature below absolute zero", "temperature_c");
-  return 331.3 * std::sqrt(1.0 + temperature_c / 273.15);
-}
-
 double air_absorption_db_per_m(double f, double temperature_c, double rh_pct, double pressure_kpa) {
   const double t = temperature_c + 273.15;
   const double t_rel = t / 293.15;

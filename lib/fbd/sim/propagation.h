@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "fbd/core/acoustics.h"
 #include "fbd/sim/impact_sound.h"
 #include "fbd/sim/rng.h"
 
@@ -15,9 +16,6 @@ namespace fbd::sim {
 // Source samples are pressure at this distance; spreading is relative to it.
 inline constexpr double kReferenceDistanceM = 1.0;
 inline constexpr double kMinSourceDistanceM = 0.1;
-
-// Speed of sound in dry air, 331.3 * sqrt(1 + T / 273.15).
-double speed_of_sound_mps(double temperature_c);
 
 // Pure-tone atmospheric absorption after ISO 9613-1, in dB per metre.
 double air_absorption_db_per_m(double frequency_hz, double temperature_c,

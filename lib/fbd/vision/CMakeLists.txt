@@ -3,5 +3,5 @@
 file(GLOB FBD_VISION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 fbd_add_module(vision
   SOURCES ${FBD_VISION_SOURCES}
-  PUBLIC_LINKS fbd::core fbd::io opencv_core opencv_imgproc
-  PRIVATE_LINKS opencv_video opencv_optflow opencv_tracking ${TORCH_LIBRARIES})
+  PUBLIC_LINKS fbd::core opencv_core opencv_imgproc
+  PRIVATE_LINKS opencv_video opencv_calib3d opencv_optflow opencv_tracking ${TORCH_LIBRARIES})

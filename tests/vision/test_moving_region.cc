@@ -7,9 +7,9 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
-#include "fbd/dataset/moving_region.h"
+#include "fbd/vision/moving_region.h"
 
-namespace fbd::dataset {
+namespace fbd::vision {
 namespace {
 
 TEST(MovingRegion, FollowsAMovingDiscNotTheStaticScene) {
@@ -160,4 +160,4 @@ TEST(MaskIou, CountsOverlapAndEmptyMasks) {
 }
 
 }  // namespace
-}  // namespace fbd::dataset
+}  // namespace fbd::vision

@@ -1,4 +1,4 @@
-#include "fbd/dataset/moving_region.h"
+#include "fbd/vision/moving_region.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,7 @@
 #include "fbd/vision/object_track.h"
 #include "fbd/vision/optical_flow.h"
 
-namespace fbd::dataset {
+namespace fbd::vision {
 namespace {
 
 cv::Mat median_background(const std::vector<cv::Mat>& gray) {
@@ -413,4 +413,4 @@ double mask_iou(const cv::Mat& a, const cv::Mat& b) {
   return uni == 0 ? 1.0 : static_cast<double>(inter) / uni;
 }
 
-}  // namespace fbd::dataset
+}  // namespace fbd::vision

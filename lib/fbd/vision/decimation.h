@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace fbd::dataset {
+namespace fbd::vision {
 
 // Indices into `t_s` of the frames a camera at `target_fps` would have
 // captured, starting from frame `phase`. Keeps every frame when the source is
@@ -13,4 +13,4 @@ namespace fbd::dataset {
 std::vector<size_t> decimate_frames(const std::vector<double>& t_s, double target_fps,
                                     size_t phase = 0);
 
-}  // namespace fbd::dataset
+}  // namespace fbd::vision

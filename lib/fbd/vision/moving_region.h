@@ -14,7 +14,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-namespace fbd::dataset {
+namespace fbd::vision {
 
 struct MovingRegionOptions {
   int work_width = 480;              // segmentation runs on frames downscaled to this width
@@ -45,4 +45,4 @@ MovingRegion segment_moving_region(const std::vector<cv::Mat>& frames_bgr, size_
 // Intersection over union of two binary masks (non-zero = set); 1 when both are empty.
 double mask_iou(const cv::Mat& a, const cv::Mat& b);
 
-}  // namespace fbd::dataset
+}  // namespace fbd::vision

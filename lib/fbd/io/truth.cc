@@ -1,11 +1,11 @@
-#include "fbd/sim/truth.h"
+#include "fbd/io/truth.h"
 
 #include <nlohmann/json.hpp>
 
 #include "fbd/core/atomic_file.h"
 #include "fbd/core/error.h"
 
-namespace fbd::sim {
+namespace fbd::io {
 using nlohmann::json;
 
 namespace {
@@ -118,4 +118,4 @@ ClipTruth read_truth(const std::filesystem::path& path) {
   }
 }
 
-}  // namespace fbd::sim
+}  // namespace fbd::io

@@ -1,8 +1,8 @@
-#include "fbd/dataset/decimation.h"
+#include "fbd/vision/decimation.h"
 
 #include <cmath>
 
-namespace fbd::dataset {
+namespace fbd::vision {
 
 std::vector<size_t> decimate_frames(const std::vector<double>& t_s, double target_fps,
                                     size_t phase) {
@@ -27,4 +27,4 @@ std::vector<size_t> decimate_frames(const std::vector<double>& t_s, double targe
   return out;
 }
 
-}  // namespace fbd::dataset
+}  // namespace fbd::vision

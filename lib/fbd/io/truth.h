@@ -8,7 +8,7 @@
 
 #include "fbd/io/manifest.h"
 
-namespace fbd::sim {
+namespace fbd::io {
 
 struct TruthEvent {
   int body = 0;               // 0 is the main object; more in multi-collision clips
@@ -36,7 +36,7 @@ struct TruthFrame {
 
 struct ClipTruth {
   int schema_version = 1;
-  io::ManifestEntry entry;  // what the manifest row says
+  ManifestEntry entry;  // what the manifest row says
   double fps = 0;
   int width = 0, height = 0;
   double zoom = 1, pitch_deg = 0, readout_s = 0, exposure_s = 0;
@@ -56,4 +56,4 @@ void write_truth(const std::filesystem::path& path, const ClipTruth& truth);
 // Throws fbd::Error (input) naming the file for unreadable or malformed JSON.
 ClipTruth read_truth(const std::filesystem::path& path);
 
-}  // namespace fbd::sim
+}  // namespace fbd::io

@@ -1,0 +1,66 @@
+#include "fbd/clip/clip_chain.h"
+
+#include <cstdio>
+
+namespace fbd::clip {
+namespace {
+
+std::string seconds(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f s", t);
+  return buf;
+}
+
+}  // namespace
+
+ContactPrior make_prior(const ClipChainOptions& o, double t_onset_s) {
+  return o.distance_m
+             ? prior_from_distance(t_onset_s, *o.distance_m, o.speed_of_sound_mps, o.gate_s)
+             : prior_from_max_distance(t_onset_s, o.max_distance_m, o.speed_of_sound_mps,
+                                       o.slack_s);
+}
+
+ClipChainResult run_clip_chain(io::MediaReader& reader, const io::AudioTrack& track,
+                               const MaskSource& masks, vision::OpticalFlow& flow,
+                               const ClipChainOptions& o) {
+  ClipChainResult out;
+  std::vector<ImpactGroup> groups;
+  if (o.given_onsets) {
+    out.onsets = *o.given_onsets;
+    groups = group_impacts(out.onsets, o.impacts);
+  } else {
+    Impacts found = find_impacts(track, o.impacts);
+    out.onsets = std::move(found.onsets);
+    groups = std::move(found.groups);
+  }
+  const std::vector<int> rates = o.fps.empty() ? std::vector<int>{0} : o.fps;
+  out.groups = static_cast<int>(groups.size());
+  for (size_t gi = 0; gi < groups.size(); ++gi) {
+    ImpactGroup& g = groups[gi];
+    ContactWindow w;
+    w.group_index = static_cast<int>(gi);
+    w.prior = make_prior(o, g.t_onset_s());
+    w.span = window_around(w.prior, o.window_before_s, o.window_after_s);
+    w.frames = decode_window(reader, w.span.t0_s, w.span.t1_s);
+    if (static_cast<int>(w.frames.size()) < o.min_window_frames) {
+      out.warnings.push_back("window at " + seconds(g.t_onset_s()) + " has only " +
+                             std::to_string(w.frames.size()) + " frames");
+      continue;
+    }
+    w.masks = masks.masks(w.frames, w.prior.t_key_s());
+    for (int fps : rates) {
+      RateTiming r =
+          time_contact_at_rate(reader, w.frames, w.masks, fps, w.prior, masks, flow, o.timing);
+      // Detections the prior refused, or several it admitted: say so.
+      if (r.result.found() && !r.choice.reason.empty())
+        out.warnings.push_back("impact at " + seconds(g.t_onset_s()) + ", " +
+                               std::to_string(r.fps) + " fps: " + r.choice.reason);
+      w.rates.push_back(std::move(r));
+    }
+    w.impact = std::move(g);
+    out.windows.push_back(std::move(w));
+  }
+  return out;
+}
+
+}  // namespace fbd::clip

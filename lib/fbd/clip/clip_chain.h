@@ -1,0 +1,64 @@
+#pragma once
+// The whole chain for one recording: impacts in the audio → a contact prior
+// per impact → the decoded window and the object's masks → the contact time
+// at each frame rate. The builder runs it with a known distance; evaluation
+// and the measuring command run it with only a largest plausible distance.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fbd/clip/contact_prior.h"
+#include "fbd/clip/contact_timing.h"
+#include "fbd/clip/frame_window.h"
+#include "fbd/clip/impacts.h"
+#include "fbd/clip/mask_source.h"
+#include "fbd/io/media_reader.h"
+
+namespace fbd::clip {
+
+struct ClipChainOptions {
+  ImpactOptions impacts;
+  // Onsets given by hand replace the detected ones (still grouped).
+  std::optional<std::vector<audio::ImpactOnset>> given_onsets;
+
+  // The prior: a known distance with a gate, or else the largest plausible
+  // distance with a slack for the onset detector's timing.
+  std::optional<double> distance_m;
+  double gate_s = 0.02;
+  double max_distance_m = 80;
+  double slack_s = 0.005;
+  double speed_of_sound_mps = 343.2;
+
+  double window_before_s = 0.15;  // decoded before the prior's earliest contact
+  double window_after_s = 0.15;   // and after its latest
+  int min_window_frames = 8;      // a window with fewer is skipped (with a warning)
+  std::vector<int> fps;           // rates to time; empty: the source's own
+  ContactTimingOptions timing;
+};
+
+struct ContactWindow {
+  int group_index = 0;  // among the impact groups, skipped windows included
+  ImpactGroup impact;
+  ContactPrior prior;
+  TimeSpan span;
+  FrameWindow frames;
+  vision::MovingRegion masks;     // of `frames`
+  std::vector<RateTiming> rates;  // in the order of ClipChainOptions::fps
+};
+
+struct ClipChainResult {
+  std::vector<audio::ImpactOnset> onsets;  // every candidate
+  int groups = 0;                          // impact groups, skipped windows included
+  std::vector<ContactWindow> windows;
+  std::vector<std::string> warnings;  // skipped windows; detections the prior refused
+};
+
+ContactPrior make_prior(const ClipChainOptions& options, double t_onset_s);
+
+// Throws fbd::Error (input) for bad options; a recording without impacts
+// gives no windows and no error.
+ClipChainResult run_clip_chain(io::MediaReader& reader, const io::AudioTrack& track,
+                               const MaskSource& masks, vision::OpticalFlow& flow,
+                               const ClipChainOptions& options);
+
+}  // namespace fbd::clip

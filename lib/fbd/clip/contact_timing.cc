@@ -1,0 +1,105 @@
+#include "fbd/clip/contact_timing.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "fbd/core/time_base.h"
+#include "fbd/vision/decimation.h"
+
+namespace fbd::clip {
+namespace {
+
+// The frames the event search sees, each with its mask.
+struct SearchFrames {
+  std::vector<vision::ObjectFrame> frames;
+  std::vector<int> to_kept;
+};
+
+SearchFrames frames_of(const FrameWindow& w, const vision::MovingRegion& region,
+                       const std::vector<size_t>& indices) {
+  SearchFrames out;
+  for (size_t i : indices) {
+    vision::ObjectFrame f;
+    f.bgr = w.bgr[i];
+    f.t_s = w.t_s[i];
+    f.mask = region.masks[i];
+    out.frames.push_back(f);
+  }
+  return out;
+}
+
+// A wider window [t0_s, t1_s] decoded again, thinned to `fps` in step with
+// the rate's frames (`period_s` apart, so the frames both hold are the same
+// frames), and segmented on its own.
+SearchFrames widened_frames(io::MediaReader& reader, double t0_s, double t1_s, double fps,
+                            double period_s, const std::vector<double>& kept_t,
+                            const ContactPrior& prior, const MaskSource& mask_source) {
+  const FrameWindow all = decode_window(reader, t0_s, t1_s);
+  if (all.empty()) return {};
+  const FrameWindow wide = all.select(thin_on_grid(all, fps, period_s, kept_t.front()));
+  const vision::MovingRegion region = mask_source.masks(wide, prior.t_key_s());
+  std::vector<size_t> every(wide.size());
+  for (size_t k = 0; k < every.size(); ++k) every[k] = k;
+  SearchFrames out = frames_of(wide, region, every);
+  for (const auto& f : out.frames) {
+    int at = -1;
+    for (size_t j = 0; j < kept_t.size(); ++j)
+      if (std::abs(kept_t[j] - f.t_s) < 1e-6) at = static_cast<int>(j);
+    out.to_kept.push_back(at);
+  }
+  return out;
+}
+
+}  // namespace
+
+int RateTiming::kept_frame_before() const {
+  const auto* e = event();
+  return e ? searched_to_kept[static_cast<size_t>(e->frame_before)] : -1;
+}
+
+int RateTiming::kept_frame_after() const {
+  const auto* e = event();
+  return e ? searched_to_kept[static_cast<size_t>(e->frame_after)] : -1;
+}
+
+RateTiming time_contact_at_rate(io::MediaReader& reader, const FrameWindow& window,
+                                const vision::MovingRegion& masks, int fps,
+                                const ContactPrior& prior, const MaskSource& mask_source,
+                                vision::OpticalFlow& flow, const ContactTimingOptions& options) {
+  RateTiming out;
+  const std::vector<size_t> idx = vision::decimate_frames(window.t_s, fps > 0 ? fps : 1e9);
+  out.fps = fps > 0 || window.size() < 2
+                ? fps
+                : static_cast<int>(std::lround(1.0 / FrameTimeline(window.t_s).median_period_s()));
+  for (size_t i : idx) out.kept.push_back(static_cast<int>(i));
+  SearchFrames sf = frames_of(window, masks, idx);
+  for (size_t k = 0; k < sf.frames.size(); ++k) sf.to_kept.push_back(static_cast<int>(k));
+
+  // Too few of the rate's frames on a side of the span: widen by its own
+  // frame period (the source's, when that is slower).
+  const auto& fr = sf.frames;
+  const int n_before =
+      static_cast<int>(std::count_if(fr.begin(), fr.end(), [&](const vision::ObjectFrame& f) {
+        return f.t_s < prior.t_earliest_s;
+      }));
+  const int n_after =
+      static_cast<int>(std::count_if(fr.begin(), fr.end(), [&](const vision::ObjectFrame& f) {
+        return f.t_s >= prior.t_latest_s;
+      }));
+  if (fr.size() >= 2 && std::min(n_before, n_after) < options.side_frames) {
+    const double period = (fr.back().t_s - fr.front().t_s) / static_cast<double>(fr.size() - 1);
+    const double side_s = (options.side_frames + 0.5) * period;
+    std::vector<double> kept_t;
+    for (const auto& f : fr) kept_t.push_back(f.t_s);
+    sf = widened_frames(reader, prior.t_earliest_s - side_s, prior.t_latest_s + side_s, fps, period,
+                        kept_t, prior, mask_source);
+    out.widened = true;
+  }
+  out.searched_to_kept = sf.to_kept;
+  out.result = vision::detect_video_events(sf.frames, flow, options.events);
+  out.choice = choose_event(out.result.events, prior);
+  if (!out.result.found()) out.choice.reason = out.result.reason;
+  return out;
+}
+
+}  // namespace fbd::clip

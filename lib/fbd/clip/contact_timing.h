@@ -1,0 +1,51 @@
+#pragma once
+// Stage 4: the contact time at one frame rate. The window's frames are
+// thinned to the rate as a camera at that rate would have captured them; a
+// low rate with too few frames on a side of the prior's span decodes and
+// segments a wider window; the video event stage (vision) then times every
+// contact it sees and the prior picks the collision's.
+#include <string>
+#include <vector>
+
+#include "fbd/clip/contact_prior.h"
+#include "fbd/clip/event_choice.h"
+#include "fbd/clip/frame_window.h"
+#include "fbd/clip/mask_source.h"
+#include "fbd/io/media_reader.h"
+#include "fbd/vision/video_events.h"
+
+namespace fbd::clip {
+
+struct ContactTimingOptions {
+  vision::VideoEventOptions events;
+  // A rate with fewer frames than this on a side of the prior's span
+  // searches a window that holds them (0: the given window only).
+  int side_frames = 8;
+};
+
+struct RateTiming {
+  int fps = 0;                      // the rate timed (the source's, rounded, when asked for 0)
+  std::vector<int> kept;            // the rate's frames: indices into the given window
+  vision::VideoEventResult result;  // every detection, or the reason for none
+  // For each frame the event search saw, its index among `kept` (−1: a frame
+  // of the wider window outside the given one).
+  std::vector<int> searched_to_kept;
+  bool widened = false;
+  EventChoice choice;
+
+  const vision::VideoEvent* event() const {
+    return choice.found() ? &result.events[static_cast<size_t>(choice.index)] : nullptr;
+  }
+  // The event's frames before and after the contact as indices into `kept`.
+  int kept_frame_before() const;
+  int kept_frame_after() const;
+};
+
+// `masks` are `window`'s (same order); `fps` <= 0 times the source rate.
+// `reader` is read again only to widen.
+RateTiming time_contact_at_rate(io::MediaReader& reader, const FrameWindow& window,
+                                const vision::MovingRegion& masks, int fps,
+                                const ContactPrior& prior, const MaskSource& mask_source,
+                                vision::OpticalFlow& flow, const ContactTimingOptions& options);
+
+}  // namespace fbd::clip

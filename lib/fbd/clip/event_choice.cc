@@ -1,0 +1,57 @@
+#include "fbd/clip/event_choice.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace fbd::clip {
+namespace {
+
+std::string ms(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%+.1f ms", 1e3 * s);
+  return buf;
+}
+
+// Signed offset of `t` from the expected span (negative: before it).
+double signed_offset(const ContactPrior& p, double t) {
+  return t < p.t_earliest_s ? t - p.t_earliest_s : (t > p.t_latest_s ? t - p.t_latest_s : 0.0);
+}
+
+}  // namespace
+
+EventChoice choose_event(const std::vector<vision::VideoEvent>& detections,
+                         const ContactPrior& prior) {
+  EventChoice out;
+  const double key = prior.t_key_s();
+  std::string rejected;
+  for (size_t i = 0; i < detections.size(); ++i) {
+    const vision::VideoEvent& e = detections[i];
+    if (!prior.admits(e.t_video_s)) {
+      rejected += (rejected.empty() ? "" : ", ") + ms(signed_offset(prior, e.t_video_s));
+      continue;
+    }
+    ++out.admitted;
+    if (out.index < 0) {
+      out.index = static_cast<int>(i);
+      continue;
+    }
+    const vision::VideoEvent& best = detections[static_cast<size_t>(out.index)];
+    const bool nearer = std::abs(e.t_video_s - key) < std::abs(best.t_video_s - key);
+    bool better = nearer;
+    if (prior.kind == PriorKind::kMaxDistance && e.quality != best.quality)
+      better = static_cast<int>(e.quality) < static_cast<int>(best.quality);
+    if (better) out.index = static_cast<int>(i);
+  }
+  if (detections.empty()) {
+    out.reason = "no video event";
+  } else if (out.index < 0) {
+    out.reason = std::to_string(detections.size()) + " video event(s) outside the " +
+                 to_string(prior.kind) + " prior (" + rejected +
+                 " from the expected contact, gate " + ms(prior.gate_s).substr(1) + ")";
+  } else if (out.admitted > 1) {
+    out.reason = std::to_string(out.admitted) + " video events inside the prior; kept one";
+  }
+  return out;
+}
+
+}  // namespace fbd::clip

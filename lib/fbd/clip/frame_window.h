@@ -1,0 +1,33 @@
+#pragma once
+// Stage 3a: the decoded frames of a window of a recording, with their real
+// presentation times, and the frames a slower camera would have captured.
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "fbd/io/media_reader.h"
+
+namespace fbd::clip {
+
+struct FrameWindow {
+  std::vector<double> t_s;   // presentation times, increasing
+  std::vector<cv::Mat> bgr;  // CV_8UC3, source resolution
+
+  size_t size() const { return t_s.size(); }
+  bool empty() const { return t_s.empty(); }
+  // Index of the frame nearest `t` (0 for an empty window).
+  size_t nearest_frame(double t) const;
+  // The frames at `indices`, in that order.
+  FrameWindow select(const std::vector<size_t>& indices) const;
+};
+
+// Frames with t in [t0_s, t1_s].
+FrameWindow decode_window(io::MediaReader& reader, double t0_s, double t1_s);
+
+// The frames of `window` a camera at `fps` (<= 0: the source rate) would have captured, thinned on
+// their real times, on the grid of frames `period_s` apart that passes
+// through `grid_t_s` (so a wider window's thinning shares its frames with a
+// narrower one's). Returns indices into `window`.
+std::vector<size_t> thin_on_grid(const FrameWindow& window, double fps, double period_s,
+                                 double grid_t_s);
+
+}  // namespace fbd::clip

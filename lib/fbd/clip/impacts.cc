@@ -1,0 +1,52 @@
+#include "fbd/clip/impacts.h"
+
+#include <algorithm>
+
+namespace fbd::clip {
+
+const audio::ImpactOnset& ImpactGroup::key() const {
+  return *std::max_element(onsets.begin(), onsets.end(), [](const auto& a, const auto& b) {
+    return a.strength_db < b.strength_db;
+  });
+}
+
+std::vector<ImpactGroup> group_impacts(std::vector<audio::ImpactOnset> onsets,
+                                       const ImpactOptions& options) {
+  std::vector<ImpactGroup> groups;
+  if (onsets.empty()) return groups;
+  double strongest = 0;
+  for (const auto& o : onsets) strongest = std::max(strongest, o.strength_db);
+  onsets.erase(std::remove_if(onsets.begin(), onsets.end(),
+                              [&](const auto& o) {
+                                return o.strength_db < strongest - options.keep_within_db;
+                              }),
+               onsets.end());
+  std::sort(onsets.begin(), onsets.end(),
+            [](const auto& a, const auto& b) { return a.t_onset_s < b.t_onset_s; });
+  for (const auto& o : onsets) {
+    if (!groups.empty() &&
+        o.t_onset_s - groups.back().onsets.back().t_onset_s < options.group_gap_s)
+      groups.back().onsets.push_back(o);
+    else
+      groups.push_back({{o}});
+  }
+  // Loudest groups first, at most max_groups, then back in time order.
+  std::stable_sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) {
+    return a.onsets.front().strength_db > b.onsets.front().strength_db;
+  });
+  if (static_cast<int>(groups.size()) > options.max_groups)
+    groups.resize(static_cast<size_t>(std::max(options.max_groups, 0)));
+  std::sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) {
+    return a.onsets.front().t_onset_s < b.onsets.front().t_onset_s;
+  });
+  return groups;
+}
+
+Impacts find_impacts(const io::AudioTrack& track, const ImpactOptions& options) {
+  Impacts out;
+  out.onsets = audio::detect_impact_onsets(track, options.onset);
+  out.groups = group_impacts(out.onsets, options);
+  return out;
+}
+
+}  // namespace fbd::clip

@@ -1,0 +1,24 @@
+#include "fbd/clip/mask_source.h"
+
+#include "fbd/core/error.h"
+
+namespace fbd::clip {
+
+vision::MovingRegion AutomaticMasks::masks(const FrameWindow& window, double t_key_s) const {
+  return vision::segment_moving_region(window.bgr, window.nearest_frame(t_key_s), options_);
+}
+
+BoxedMasks::BoxedMasks(std::shared_ptr<const MaskSource> inner,
+                       std::vector<vision::ObjectBox> boxes)
+    : inner_(std::move(inner)), boxes_(std::move(boxes)) {
+  if (!inner_) throw_internal_error("BoxedMasks", "needs a mask source to confine");
+  if (boxes_.empty()) throw_input_error("boxes", "no box given for the clip");
+}
+
+vision::MovingRegion BoxedMasks::masks(const FrameWindow& window, double t_key_s) const {
+  vision::MovingRegion region = inner_->masks(window, t_key_s);
+  if (!window.empty()) vision::confine_to_boxes(region, boxes_, window.t_s, window.bgr[0].size());
+  return region;
+}
+
+}  // namespace fbd::clip

@@ -1,0 +1,115 @@
+// The whole clip chain on a recording it did not make and knows no distance
+// of: a disc bouncing on a textured background, drawn by FFmpeg's geq filter,
+// with the bounce's sound (a decaying 1.8 kHz burst) arriving one flight time
+// after the contact, muxed by the ffmpeg command line.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "../support/temp_dir.h"
+#include "fbd/clip/clip_chain.h"
+#include "fbd/io/media_reader.h"
+#include "fbd/vision/optical_flow.h"
+
+namespace fbd::clip {
+namespace {
+
+constexpr double kContactS = 0.2013;  // between frames at every rate
+constexpr double kDistanceM = 10.0;
+constexpr double kSpeedMps = 343.2;
+
+std::string centre_y(double tc) {
+  const std::string d = "(T-" + std::to_string(tc) + ")";
+  return "if(lt(T\\," + std::to_string(tc) + ")\\,150+600*" + d + "+1000*" + d + "*" + d +
+         "\\,150-400*" + d + "+1000*" + d + "*" + d + ")";
+}
+
+class ClipChainTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    ASSERT_TRUE(fbd::testing::have_program("ffmpeg")) << "scripts/install-deps.sh installs ffmpeg";
+    dir_ = new fbd::testing::TempDir();
+    path_ = (*dir_ / "bounce.mp4").string();
+    const std::string lum = "60+20*sin(X/7)*cos(Y/5)+150*clip(12.5-hypot(X-(100+80*T)\\,Y-(" +
+                            centre_y(kContactS) + "))\\,0\\,1)";
+    const double t_sound = kContactS + kDistanceM / kSpeedMps;
+    const std::string ts = std::to_string(t_sound);
+    const std::string burst = "if(gt(t\\," + ts + ")\\,0.6*sin(2*PI*1800*(t-" + ts + "))*exp(-(t-" +
+                              ts + ")*80)\\,0)+0.002*sin(2*PI*523*t)";
+    const std::string cmd =
+        "ffmpeg -nostdin -y -f lavfi -i "
+        "\"color=c=black:s=320x240:r=240:d=0.6,format=gray,geq=lum='" +
+        lum + "'\" -f lavfi -i \"aevalsrc=exprs='" + burst +
+        "':s=48000:d=0.6\" -c:v libx264 -preset ultrafast -crf 12 -pix_fmt yuv420p -c:a aac "
+        "-b:a 192k -shortest " +
+        path_;
+    ASSERT_EQ(fbd::testing::run_quiet(cmd), 0) << cmd;
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+
+  ClipChainResult run(const ClipChainOptions& o) {
+    io::MediaReader reader(path_);
+    const io::AudioTrack track = reader.read_audio(48000);
+    AutomaticMasks masks;
+    auto flow = vision::make_optical_flow({});
+    return run_clip_chain(reader, track, masks, *flow, o);
+  }
+
+  static fbd::testing::TempDir* dir_;
+  static std::string path_;
+};
+fbd::testing::TempDir* ClipChainTest::dir_ = nullptr;
+std::string ClipChainTest::path_;
+
+TEST_F(ClipChainTest, FindsTheContactWithoutADistance) {
+  ClipChainOptions o;
+  o.speed_of_sound_mps = kSpeedMps;
+  o.fps = {240, 30};
+  const ClipChainResult r = run(o);
+  ASSERT_EQ(r.windows.size(), 1u);
+  const ContactWindow& w = r.windows[0];
+  EXPECT_EQ(w.prior.kind, PriorKind::kMaxDistance);
+  EXPECT_NEAR(w.impact.t_onset_s(), kContactS + kDistanceM / kSpeedMps, 1e-3);
+  ASSERT_EQ(w.rates.size(), 2u);
+  for (const RateTiming& rate : w.rates) {
+    ASSERT_NE(rate.event(), nullptr) << rate.fps << " fps: " << rate.choice.reason;
+    const double error_ms = 1e3 * (rate.event()->t_video_s - kContactS);
+    std::printf("%d fps: contact error %.3f ms\n", rate.fps, error_ms);
+    EXPECT_LT(std::abs(error_ms), rate.fps == 240 ? 1.0 : 4.0) << rate.fps;
+    // The depth the delay gives, with no distance put in.
+    const double depth_m = (w.impact.t_onset_s() - rate.event()->t_video_s) * kSpeedMps;
+    EXPECT_NEAR(depth_m, kDistanceM, rate.fps == 240 ? 0.5 : 1.5) << rate.fps;
+  }
+  EXPECT_FALSE(w.masks.masks.empty());
+}
+
+TEST_F(ClipChainTest, AKnownDistanceGivesTheSameContactAndAWrongOneIsNamed) {
+  ClipChainOptions o;
+  o.speed_of_sound_mps = kSpeedMps;
+  o.fps = {240};
+  o.distance_m = kDistanceM;
+  const ClipChainResult right = run(o);
+  ASSERT_EQ(right.windows.size(), 1u);
+  const RateTiming& r = right.windows[0].rates[0];
+  ASSERT_NE(r.event(), nullptr) << r.choice.reason;
+  EXPECT_LT(std::abs(r.event()->t_video_s - kContactS), 1e-3);
+
+  // 20 m more puts the expected contact 58 ms before the real one: the
+  // detection is seen and refused, and the warning says by how much.
+  o.distance_m = kDistanceM + 20.0;
+  const ClipChainResult wrong = run(o);
+  ASSERT_EQ(wrong.windows.size(), 1u);
+  EXPECT_EQ(wrong.windows[0].rates[0].event(), nullptr);
+  ASSERT_FALSE(wrong.warnings.empty());
+  EXPECT_NE(wrong.warnings[0].find("outside the known-distance prior"), std::string::npos)
+      << wrong.warnings[0];
+  EXPECT_NE(wrong.warnings[0].find("+58"), std::string::npos) << wrong.warnings[0];
+}
+
+}  // namespace
+}  // namespace fbd::clip
