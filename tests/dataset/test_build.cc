@@ -53,6 +53,7 @@ class BuildTest : public ::testing::Test {
     c.manifest = *root_ / manifest;
     c.rig = *root_ / "day" / "rig.toml";
     c.out = *root_ / out;
+    c.keep_parts = true;  // the rerun and merge tests read them
     return c;
   }
   static fs::path* root_;
@@ -65,7 +66,7 @@ TEST_F(BuildTest, StoreHoldsSequencesPairsAndDepthSamplesByTheRules) {
   ASSERT_TRUE(summary_->failed.empty()) << summary_->failed.front();
   io::H5Store s = io::H5Store::open_read(*root_ / "store" / "store.h5");
   EXPECT_EQ(s.attr_string("/", "format"), "fbd-store");
-  EXPECT_EQ(s.attr_int("/", "schema_version"), 1);
+  EXPECT_EQ(s.attr_int("/", "schema_version"), 2);
   const auto ids = s.read_strings("/index/sequences");
   ASSERT_EQ(ids.size(), 6u);
   int pairs_expected = 0;
@@ -110,6 +111,9 @@ TEST_F(BuildTest, StoreHoldsSequencesPairsAndDepthSamplesByTheRules) {
     io::Dims d;
     s.read<uint8_t>(g + "/frames_crop", &d);
     EXPECT_EQ(d, (io::Dims{times.size(), 128, 128, 3}));
+    EXPECT_EQ(s.dims(g + "/frame_full").size(), 3u);
+    const int64_t full_frame = s.attr_int(g, "frame_full_index");
+    EXPECT_TRUE(full_frame >= 0 && static_cast<size_t>(full_frame) < times.size());
     EXPECT_EQ(s.dims(g + "/fps/240").at(0), times.size());
     EXPECT_NEAR(static_cast<double>(s.dims(g + "/fps/30").at(0)), times.size() / 8.0, 1.0);
     EXPECT_TRUE(s.exists(g + "/depth_map"));
@@ -128,6 +132,15 @@ TEST_F(BuildTest, StoreHoldsSequencesPairsAndDepthSamplesByTheRules) {
     const auto seq = s.read<int32_t>(g + "/sequence"),
                audio_seq = s.read<int32_t>(g + "/audio_sequence");
     EXPECT_EQ(s.dims(g + "/flow"), (io::Dims{label.size(), 128, 128, 2}));
+    EXPECT_DOUBLE_EQ(s.attr_double(g, "flow_scale_px"), 1.0 / 64);
+    // A pair's image is its sequence's crop at its frame, stored only there.
+    EXPECT_FALSE(s.exists(g + "/rgb"));
+    {
+      const auto frame = s.read<int32_t>(g + "/frame");
+      for (size_t i = 0; i < label.size(); ++i)
+        EXPECT_LT(static_cast<uint64_t>(frame[i]),
+                  s.dims("/sequences/" + ids[seq[i]] + "/frames_crop").at(0));
+    }
     EXPECT_EQ(s.dims(g + "/audio").at(1), 3200u);  // 66.7 ms at 48 kHz
     for (size_t i = 0; i < label.size(); ++i) {
       EXPECT_EQ(label[i] == 1, kind[i] == 0);
@@ -161,7 +174,7 @@ TEST_F(BuildTest, StoreHoldsSequencesPairsAndDepthSamplesByTheRules) {
     std::ofstream(*root_ / "check.py")
         << "import h5py, sys\n"
            "f = h5py.File(sys.argv[1], 'r')\n"
-           "assert f.attrs['schema_version'] == 1\n"
+           "assert f.attrs['schema_version'] == 2\n"
            "ids = [i.decode() if isinstance(i, bytes) else i for i in f['index/sequences'][:]]\n"
            "g = f['sequences/' + ids[0]]\n"
            "assert g['frames_crop'].shape[1:] == (128, 128, 3)\n"
@@ -228,6 +241,18 @@ TEST_F(BuildTest, RerunSkipsCompleteClips) {
   EXPECT_EQ(
       io::H5Store::open_read(*root_ / "store" / "store.h5").read_strings("/index/sequences").size(),
       6u);
+}
+
+TEST_F(BuildTest, PartFilesGoOnceTheStoreIsAssembled) {
+  const io::Manifest m = io::read_manifest(*root_ / "day" / "manifest.csv");
+  io::write_manifest(*root_ / "day" / "two.csv", {m.entries[0], m.entries[1]});
+  BuildConfig c = config("no_parts", "day/two.csv");
+  c.keep_parts = false;
+  const BuildSummary s = build_dataset(c);
+  EXPECT_TRUE(s.failed.empty());
+  EXPECT_FALSE(fs::exists(*root_ / "no_parts" / "parts"));
+  const io::H5Store store = io::H5Store::open_read(*root_ / "no_parts" / "store.h5");
+  EXPECT_EQ(store.read_strings("/index/sequences").size(), 2u);
 }
 
 TEST_F(BuildTest, ShardsMergeIntoTheSameStore) {

@@ -9,6 +9,7 @@
 #include "fbd/dataset/label_overrides.h"
 #include "fbd/dataset/pairs.h"
 #include "fbd/dataset/splits.h"
+#include "fbd/dataset/store_schema.h"
 
 namespace fbd::dataset {
 namespace {
@@ -69,6 +70,24 @@ TEST(BuildConfig, RejectsImpossibleValues) {
     set(bad);
     EXPECT_THROW(validate(bad), Error);
   }
+}
+
+TEST(StoreSchema, FlowQuantisesToSixtyFourthsOfAPixelAndSaturates) {
+  cv::Mat flow(2, 2, CV_32FC2);
+  flow.at<cv::Vec2f>(0, 0) = {0.01f, -0.02f};
+  flow.at<cv::Vec2f>(0, 1) = {3.14159f, -7.5f};
+  flow.at<cv::Vec2f>(1, 0) = {600.0f, -600.0f};  // beyond the range
+  flow.at<cv::Vec2f>(1, 1) = {0.0f, 511.0f};
+  const cv::Mat q = schema::quantise_flow(flow);
+  ASSERT_EQ(q.type(), CV_16SC2);
+  const cv::Mat back = schema::dequantise_flow(q);
+  ASSERT_EQ(back.type(), CV_32FC2);
+  for (const cv::Point p : {cv::Point(0, 0), cv::Point(1, 0), cv::Point(1, 1)})
+    for (int c = 0; c < 2; ++c)
+      EXPECT_NEAR(back.at<cv::Vec2f>(p)[c], flow.at<cv::Vec2f>(p)[c], 0.5 / 64 + 1e-6);
+  EXPECT_NEAR(back.at<cv::Vec2f>(0, 1)[0], 3.14159f, 0.5 / 64);
+  EXPECT_FLOAT_EQ(back.at<cv::Vec2f>(1, 0)[0], 32767 / 64.0f);
+  EXPECT_FLOAT_EQ(back.at<cv::Vec2f>(1, 0)[1], -32768 / 64.0f);
 }
 
 }  // namespace

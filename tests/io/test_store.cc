@@ -24,6 +24,7 @@ TEST(H5Store, RoundTripsTypedDatasetsAttributesAndEnums) {
     for (size_t i = 0; i < frames.size(); ++i) frames[i] = static_cast<uint8_t>(i);
     s.write("/sequences/clip0/frames", frames, {3, 8, 8, 3});
     s.write<double>("/sequences/clip0/t_video_s", {0.0, 1 / 240.0, 2 / 240.0}, {3});
+    s.write<int16_t>("/sequences/clip0/flow", {-32768, -1, 0, 1, 32767, 123}, {3, 2});
     s.write_strings("/sequences/clip0/labels", {"wood", "métal", ""});
     s.set_attr("/", "schema_version", int64_t{3});
     s.set_attr("/sequences/clip0", "distance_m", 12.5);
@@ -41,13 +42,17 @@ TEST(H5Store, RoundTripsTypedDatasetsAttributesAndEnums) {
   EXPECT_EQ(dims, (Dims{3, 8, 8, 3}));
   EXPECT_EQ(frames[500], static_cast<uint8_t>(500));
   EXPECT_DOUBLE_EQ(r.read<double>("/sequences/clip0/t_video_s")[2], 2 / 240.0);
-  EXPECT_EQ(r.read_strings("/sequences/clip0/labels"), (std::vector<std::string>{"wood", "métal", ""}));
+  EXPECT_EQ(r.read<int16_t>("/sequences/clip0/flow", &dims),
+            (std::vector<int16_t>{-32768, -1, 0, 1, 32767, 123}));
+  EXPECT_EQ(dims, (Dims{3, 2}));
+  EXPECT_EQ(r.read_strings("/sequences/clip0/labels"),
+            (std::vector<std::string>{"wood", "métal", ""}));
   EXPECT_EQ(r.attr_int("/", "schema_version"), 3);
   EXPECT_DOUBLE_EQ(r.attr_double("/sequences/clip0", "distance_m"), 12.5);
   EXPECT_EQ(r.attr_string("/sequences/clip0", "object"), "basketball");
   EXPECT_EQ(r.attr_enum("/sequences/clip0", "split"), "test");
   EXPECT_EQ(r.children("/sequences/clip0"),
-            (std::vector<std::string>{"audio", "frames", "labels", "t_video_s"}));
+            (std::vector<std::string>{"audio", "flow", "frames", "labels", "t_video_s"}));
   EXPECT_TRUE(r.exists("/sequences/clip0/audio"));
   EXPECT_FALSE(r.exists("/sequences/clip1/audio"));
   EXPECT_FALSE(r.has_attr("/sequences/clip0", "missing"));

@@ -53,6 +53,7 @@ struct BuildConfig {
   double max_distance_disagreement_m = 0.5;  // manifest vs LiDAR: warn above this
 
   bool keep_going = false;  // exit 0 even when some clips failed
+  bool keep_parts = false;  // keep parts/ after a successful assembly (a rerun then skips clips)
 };
 
 template <typename Visitor>
@@ -105,6 +106,8 @@ void visit_build_fields(Visitor&& v) {
   v("max_distance_disagreement_m", &BuildConfig::max_distance_disagreement_m,
     "Warn when manifest and LiDAR distances differ by more");
   v("keep_going", &BuildConfig::keep_going, "Exit 0 even when some clips failed");
+  v("keep_parts", &BuildConfig::keep_parts,
+    "Keep the per-clip part files after the store is assembled (a rerun then skips built clips)");
 }
 
 // Throws fbd::Error (input) naming the field for impossible values.

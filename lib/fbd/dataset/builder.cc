@@ -132,6 +132,12 @@ BuildSummary build_dataset(const BuildConfig& c, bool merge_only) {
   totals.hfov_deg = c.hfov_deg;
   totals.video_time_source = c.oracle_video_time ? "oracle" : "detected";
   write_report(c.out, reports, all_events, totals);
+  // The store holds everything the parts did; they only served resumption.
+  if (!c.keep_parts) {
+    std::error_code ec;
+    fs::remove_all(c.out / "parts", ec);
+    if (ec) log::warn((c.out / "parts").string(), ": could not remove: ", ec.message());
+  }
   log::info("store: ", (c.out / "store.h5").string(), " (", a.sequences, " sequences, ",
             a.pairs_train + a.pairs_test, " pairs, ", a.depth_train + a.depth_test,
             " depth samples); report: ", (c.out / "report.md").string());

@@ -154,15 +154,18 @@ EventRow event_row(const std::string& clip_id, int window, const clip::RateTimin
   return row;
 }
 
-// The window's frames as the store keeps them: a downscale of the whole
-// frame, and a square crop around the object with its mask.
+// The window's frames as the store keeps them: a square crop around the
+// object with its mask in every frame, and a downscale of the whole frame
+// nearest the collision (the scene is static; one frame serves the depth map).
 void add_frames(Sequence& s, const clip::ContactWindow& w, const BuildConfig& c,
                 cv::Size full_size) {
   s.t_video_s = w.frames.t_s;
   s.crop_box = vision::square_crop(w.masks.union_box, w.frames.bgr[0].size(), c.crop_size);
+  s.full_frame = static_cast<int>(w.frames.nearest_frame(w.prior.t_key_s()));
+  cv::resize(w.frames.bgr[static_cast<size_t>(s.full_frame)], s.full, full_size, 0, 0,
+             cv::INTER_AREA);
   for (size_t k = 0; k < w.frames.size(); ++k) {
-    cv::Mat full, crop, mask;
-    cv::resize(w.frames.bgr[k], full, full_size, 0, 0, cv::INTER_AREA);
+    cv::Mat crop, mask;
     cv::resize(w.frames.bgr[k](s.crop_box), crop, {c.crop_size, c.crop_size}, 0, 0, cv::INTER_AREA);
     if (w.masks.masks[k].empty()) {
       mask = cv::Mat::zeros(c.crop_size, c.crop_size, CV_8UC1);
@@ -172,7 +175,6 @@ void add_frames(Sequence& s, const clip::ContactWindow& w, const BuildConfig& c,
       mask = mask > 0;
       mask /= 255;
     }
-    s.full.push_back(full);
     s.crop.push_back(crop);
     s.crop_mask.push_back(mask);
   }
@@ -198,7 +200,6 @@ std::vector<Pair> make_pairs(const Sequence& s, const io::AudioTrack& track,
     Pair p;
     p.kind = kind;
     p.frame = frame;
-    p.rgb = in.rgb;
     p.flow = in.flow;
     p.label = kind == PairKind::kValid ? 1 : 0;
     p.mask = kind == PairKind::kValid ? s.crop_mask[static_cast<size_t>(frame)].clone()

@@ -126,6 +126,7 @@ struct MultiSequence {
 };
 
 struct MultiPair : Pair {
+  cv::Mat rgb;              // CV_8UC3 RGB composed crop (no sequence holds it)
   int multi_sequence = -1;  // index into MultiPairSet::sequences
   int impact = -1;          // impact whose clip is the audio; −1 when none of them
   int sequence = -1;        // base sequence (/index/sequences)

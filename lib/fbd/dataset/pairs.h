@@ -19,8 +19,7 @@ enum class PairKind : int32_t {
 
 struct Pair {
   PairKind kind = PairKind::kValid;
-  int frame = 0;             // index into the sequence's frames
-  cv::Mat rgb;               // CV_8UC3 RGB crop
+  int frame = 0;             // index into the sequence's frames (its crop is the pair's image)
   cv::Mat flow;              // CV_32FC2 flow from this frame to the previous one, crop pixels
   cv::Mat mask;              // CV_8UC1 0/1; zeros for invalid pairs
   std::vector<float> audio;  // empty for kOtherImpact until assembly

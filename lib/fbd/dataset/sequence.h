@@ -47,7 +47,8 @@ struct Sequence {
 
   // Frames (source rate) and what was derived from them.
   std::vector<double> t_video_s;
-  std::vector<cv::Mat> full;             // BGR downscale of the whole frame
+  cv::Mat full;                          // BGR downscale of the whole frame nearest the collision
+  int full_frame = 0;                    // which frame that is
   std::vector<cv::Mat> crop;             // BGR crop_size × crop_size around the moving object
   std::vector<cv::Mat> crop_mask;        // CV_8UC1 0/1 in crop coordinates (empty frames: zeros)
   cv::Rect crop_box;                     // in source pixels

@@ -14,6 +14,7 @@
 #include "fbd/core/progress.h"
 #include "fbd/dataset/multi_collision.h"
 #include "fbd/dataset/report.h"
+#include "fbd/dataset/store_schema.h"
 #include "fbd/io/csv.h"
 #include "fbd/io/h5_store.h"
 #include "fbd/io/versions.h"
@@ -58,19 +59,18 @@ std::string csv_line(const std::vector<std::string>& header,
 
 void write_sequence(H5Store& s, const std::string& g, const Sequence& q,
                     const std::vector<float>& a_impact) {
-  std::vector<cv::Mat> rgb_full, rgb_crop;
-  for (const auto& m : q.full) {
-    cv::Mat r;
-    cv::cvtColor(m, r, cv::COLOR_BGR2RGB);
-    rgb_full.push_back(r);
-  }
+  std::vector<cv::Mat> rgb_full(1), rgb_crop;
+  cv::cvtColor(q.full, rgb_full[0], cv::COLOR_BGR2RGB);
   for (const auto& m : q.crop) {
     cv::Mat r;
     cv::cvtColor(m, r, cv::COLOR_BGR2RGB);
     rgb_crop.push_back(r);
   }
   s.write(g + "/t_video_s", q.t_video_s, {q.t_video_s.size()});
-  s.write(g + "/frames_full", stack<uint8_t>(rgb_full), image_dims(rgb_full));
+  const Dims full_dims = image_dims(rgb_full);
+  s.write(g + "/" + schema::kFrameFull, stack<uint8_t>(rgb_full),
+          Dims(full_dims.begin() + 1, full_dims.end()));
+  s.set_attr(g, schema::kFrameFullIndexAttr, static_cast<int64_t>(q.full_frame));
   s.write(g + "/frames_crop", stack<uint8_t>(rgb_crop), image_dims(rgb_crop));
   s.write(g + "/mask_crop", stack<uint8_t>(q.crop_mask), image_dims(q.crop_mask));
   s.write(g + "/collision_label", q.collision_label, {q.collision_label.size()});
@@ -129,14 +129,15 @@ void write_clip_part(const fs::path& path, const ProcessedClip& clip) {
     write_sequence(s, g, q, clip.a_impact[i]);
     const auto& pairs = clip.pairs[i];
     if (pairs.empty()) continue;
-    std::vector<cv::Mat> rgb, flow, mask;
+    // A pair's image is its sequence's crop at `frame`: the store keeps it
+    // there only, and the pair refers to it.
+    std::vector<cv::Mat> flow, mask;
     std::vector<float> audio;
     std::vector<uint8_t> label;
     std::vector<int32_t> kind, frame;
     const size_t audio_len = clip.a_impact[i].size();
     for (const Pair& p : pairs) {
-      rgb.push_back(p.rgb);
-      flow.push_back(p.flow);
+      flow.push_back(schema::quantise_flow(p.flow));
       mask.push_back(p.mask);
       std::vector<float> a = p.audio;
       a.resize(audio_len, 0.0f);
@@ -146,8 +147,7 @@ void write_clip_part(const fs::path& path, const ProcessedClip& clip) {
       frame.push_back(p.frame);
     }
     const std::string pg = "/pairs/" + q.id;
-    s.write(pg + "/rgb", stack<uint8_t>(rgb), image_dims(rgb));
-    s.write(pg + "/flow", stack<float>(flow), image_dims(flow));
+    s.write(pg + "/flow", stack<int16_t>(flow), image_dims(flow));
     s.write(pg + "/mask", stack<uint8_t>(mask), image_dims(mask));
     s.write(pg + "/audio", audio, {pairs.size(), audio_len});
     s.write(pg + "/label", label, {label.size()});
@@ -271,7 +271,10 @@ int write_multi_pairs(H5Store& store, const std::vector<SequenceRef>& refs,
   }
   const uint64_t n = set.pairs.size();
   store.write(g + "/rgb", stack<uint8_t>(rgb), image_dims(rgb));
-  store.write(g + "/flow", stack<float>(fl), image_dims(fl));
+  std::vector<cv::Mat> fl_q;
+  for (const auto& f : fl) fl_q.push_back(schema::quantise_flow(f));
+  store.write(g + "/flow", stack<int16_t>(fl_q), image_dims(fl_q));
+  store.set_attr(g, schema::kFlowScaleAttr, schema::kFlowScalePx);
   store.write(g + "/mask", stack<uint8_t>(mask), image_dims(mask));
   store.write(g + "/audio", audio, {n, audio.size() / n});
   store.write(g + "/label", label, {n});
@@ -332,8 +335,8 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
   }
   AssemblySummary sum;
   H5Store store = H5Store::create(store_path);
-  store.set_attr("/", "format", std::string("fbd-store"));
-  store.set_attr("/", "schema_version", int64_t{kStoreSchemaVersion});
+  store.set_attr("/", "format", std::string(schema::kFormat));
+  store.set_attr("/", "schema_version", int64_t{schema::kSchemaVersion});
   store.set_attr("/", "tool", io::version_line());
   store.set_attr("/", "config", provenance_config);
   store.create_group("/sequences");
@@ -352,7 +355,7 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
       if (name == "fps") {
         for (const auto& f : p.children(from))
           copy_dataset<int32_t>(p, store, from + "/" + f, dst + "/fps/" + f);
-      } else if (name == "frames_full" || name == "frames_crop" || name == "mask_crop" ||
+      } else if (name == schema::kFrameFull || name == "frames_crop" || name == "mask_crop" ||
                  name == "collision_label") {
         copy_dataset<uint8_t>(p, store, from, dst + "/" + name);
       } else if (name == "t_video_s" || name == "onsets_s" || name == "video_time_s") {
@@ -369,8 +372,8 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
     for (const char* a : {"distance_m", "anchor_range_m", "anchor_spread_m", "device_fps",
                           "audio_t0_s", "a_impact_t0_s", "t_collision_est_s", "mask_iou"})
       store.set_attr(dst, a, p.attr_double(src, a));
-    for (const char* a :
-         {"window_index", "source_width", "source_height", "rotation_deg", "audio_rate_hz"})
+    for (const char* a : {"window_index", "source_width", "source_height", "rotation_deg",
+                          "audio_rate_hz", schema::kFrameFullIndexAttr})
       store.set_attr(dst, a, p.attr_int(src, a));
     const std::string vts = p.attr_enum(src, "video_time_source");
     store.set_enum_attr(dst, "video_time_source", vts, kVideoTimeSources);
@@ -422,8 +425,7 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
           dd[0] = kept;
           store.append(out + "/" + name, select(v, row), dd);
         };
-        rows("rgb", uint8_t{});
-        rows("flow", float{});
+        rows("flow", int16_t{});
         rows("mask", uint8_t{});
         rows("label", uint8_t{});
         rows("kind", int32_t{});
@@ -480,9 +482,11 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
     }
   }
   for (const char* split : {"train", "test"}) {
-    if (store.exists(std::string("/pairs/") + split))
+    if (store.exists(std::string("/pairs/") + split)) {
       store.set_attr(std::string("/pairs/") + split, "audio_rate_hz",
                      static_cast<int64_t>(c.audio_rate_hz));
+      store.set_attr(std::string("/pairs/") + split, schema::kFlowScaleAttr, schema::kFlowScalePx);
+    }
     if (store.exists(std::string("/depth/") + split)) {
       store.set_attr(std::string("/depth/") + split, "audio_rate_hz",
                      static_cast<int64_t>(c.audio_rate_hz));

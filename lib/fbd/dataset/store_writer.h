@@ -13,8 +13,6 @@
 
 namespace fbd::dataset {
 
-inline constexpr int kStoreSchemaVersion = 1;
-
 void write_clip_part(const std::filesystem::path& path, const ProcessedClip& clip);
 
 // The report row and event rows a part file carries (for resumed builds).

@@ -21,25 +21,39 @@ std::recursive_mutex& h5_mutex() {
 
 const H5::PredType& mem_type(H5Type t) {
   switch (t) {
-    case H5Type::kUInt8: return H5::PredType::NATIVE_UINT8;
-    case H5Type::kInt32: return H5::PredType::NATIVE_INT32;
-    case H5Type::kInt64: return H5::PredType::NATIVE_INT64;
-    case H5Type::kFloat32: return H5::PredType::NATIVE_FLOAT;
-    case H5Type::kFloat64: return H5::PredType::NATIVE_DOUBLE;
+    case H5Type::kUInt8:
+      return H5::PredType::NATIVE_UINT8;
+    case H5Type::kInt16:
+      return H5::PredType::NATIVE_INT16;
+    case H5Type::kInt32:
+      return H5::PredType::NATIVE_INT32;
+    case H5Type::kInt64:
+      return H5::PredType::NATIVE_INT64;
+    case H5Type::kFloat32:
+      return H5::PredType::NATIVE_FLOAT;
+    case H5Type::kFloat64:
+      return H5::PredType::NATIVE_DOUBLE;
   }
   return H5::PredType::NATIVE_UINT8;
 }
 
 size_t type_size(H5Type t) {
   switch (t) {
-    case H5Type::kUInt8: return 1;
+    case H5Type::kUInt8:
+      return 1;
+    case H5Type::kInt16:
+      return 2;
     case H5Type::kInt32:
-    case H5Type::kFloat32: return 4;
-    default: return 8;
+    case H5Type::kFloat32:
+      return 4;
+    default:
+      return 8;
   }
 }
 
-std::vector<hsize_t> to_h(const Dims& d) { return std::vector<hsize_t>(d.begin(), d.end()); }
+std::vector<hsize_t> to_h(const Dims& d) {
+  return std::vector<hsize_t>(d.begin(), d.end());
+}
 
 std::string parent_of(const std::string& p) {
   const auto slash = p.find_last_of('/');
@@ -137,7 +151,9 @@ H5Store H5Store::open_read(const fs::path& path) {
   return H5Store(std::move(s));
 }
 
-const fs::path& H5Store::path() const { return state_->final_path; }
+const fs::path& H5Store::path() const {
+  return state_->final_path;
+}
 
 void H5Store::commit() {
   if (!state_->temp) throw_internal_error(state_->final_path.string(), "store opened read-only");
@@ -242,8 +258,8 @@ void H5Store::write_raw(const std::string& p, H5Type type, const void* data, siz
     std::vector<hsize_t> chunk = h;
     uint64_t row_bytes = type_size(type);
     for (size_t i = 1; i < h.size(); ++i) row_bytes *= std::max<hsize_t>(h[i], 1);
-    chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(std::max<hsize_t>(h[0], 1),
-                                                      options.target_chunk_bytes / row_bytes));
+    chunk[0] = std::max<hsize_t>(
+        1, std::min<hsize_t>(std::max<hsize_t>(h[0], 1), options.target_chunk_bytes / row_bytes));
     for (auto& c : chunk) c = std::max<hsize_t>(c, 1);
     props.setChunk(static_cast<int>(chunk.size()), chunk.data());
     if (options.compression_level > 0) {
@@ -334,7 +350,8 @@ void H5Store::set_attr(const std::string& p, const std::string& name, int64_t va
 void H5Store::set_enum_attr(const std::string& p, const std::string& name, const std::string& value,
                             const std::vector<std::string>& labels) {
   const auto it = std::find(labels.begin(), labels.end(), value);
-  if (it == labels.end()) throw_internal_error(state_->where(p), "'" + value + "' is not a label of " + name);
+  if (it == labels.end())
+    throw_internal_error(state_->where(p), "'" + value + "' is not a label of " + name);
   guarded(state_->where(p), "cannot set attribute " + name, [&] {
     H5::EnumType type(H5::PredType::NATIVE_INT32);
     for (int32_t i = 0; i < static_cast<int32_t>(labels.size()); ++i) type.insert(labels[i], &i);
@@ -369,7 +386,8 @@ std::string H5Store::attr_string(const std::string& p, const std::string& name) 
 double H5Store::attr_double(const std::string& p, const std::string& name) const {
   return guarded(state_->where(p), "cannot read attribute " + name, [&] {
     double v = 0;
-    state_->with(p, [&](H5::H5Object& o) { o.openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v); });
+    state_->with(
+        p, [&](H5::H5Object& o) { o.openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v); });
     return v;
   });
 }
@@ -377,7 +395,8 @@ double H5Store::attr_double(const std::string& p, const std::string& name) const
 int64_t H5Store::attr_int(const std::string& p, const std::string& name) const {
   return guarded(state_->where(p), "cannot read attribute " + name, [&] {
     int64_t v = 0;
-    state_->with(p, [&](H5::H5Object& o) { o.openAttribute(name).read(H5::PredType::NATIVE_INT64, &v); });
+    state_->with(
+        p, [&](H5::H5Object& o) { o.openAttribute(name).read(H5::PredType::NATIVE_INT64, &v); });
     return v;
   });
 }

@@ -11,14 +11,34 @@
 
 namespace fbd::io {
 
-enum class H5Type { kUInt8, kInt32, kInt64, kFloat32, kFloat64 };
+enum class H5Type { kUInt8, kInt16, kInt32, kInt64, kFloat32, kFloat64 };
 
-template <typename T> struct H5TypeOf;
-template <> struct H5TypeOf<uint8_t> { static constexpr H5Type value = H5Type::kUInt8; };
-template <> struct H5TypeOf<int32_t> { static constexpr H5Type value = H5Type::kInt32; };
-template <> struct H5TypeOf<int64_t> { static constexpr H5Type value = H5Type::kInt64; };
-template <> struct H5TypeOf<float> { static constexpr H5Type value = H5Type::kFloat32; };
-template <> struct H5TypeOf<double> { static constexpr H5Type value = H5Type::kFloat64; };
+template <typename T>
+struct H5TypeOf;
+template <>
+struct H5TypeOf<uint8_t> {
+  static constexpr H5Type value = H5Type::kUInt8;
+};
+template <>
+struct H5TypeOf<int16_t> {
+  static constexpr H5Type value = H5Type::kInt16;
+};
+template <>
+struct H5TypeOf<int32_t> {
+  static constexpr H5Type value = H5Type::kInt32;
+};
+template <>
+struct H5TypeOf<int64_t> {
+  static constexpr H5Type value = H5Type::kInt64;
+};
+template <>
+struct H5TypeOf<float> {
+  static constexpr H5Type value = H5Type::kFloat32;
+};
+template <>
+struct H5TypeOf<double> {
+  static constexpr H5Type value = H5Type::kFloat64;
+};
 
 using Dims = std::vector<uint64_t>;
 
@@ -30,8 +50,8 @@ struct DatasetOptions {
 
 class H5Store {
  public:
-  static H5Store create(const std::filesystem::path& path);   // new store (replaces on commit)
-  static H5Store update(const std::filesystem::path& path);   // edit a copy of an existing store
+  static H5Store create(const std::filesystem::path& path);  // new store (replaces on commit)
+  static H5Store update(const std::filesystem::path& path);  // edit a copy of an existing store
   static H5Store open_read(const std::filesystem::path& path);
 
   H5Store(H5Store&&) noexcept;

@@ -1,0 +1,17 @@
+#include "fbd/dataset/store_schema.h"
+
+namespace fbd::dataset::schema {
+
+cv::Mat quantise_flow(const cv::Mat& flow_px) {
+  cv::Mat q;
+  flow_px.convertTo(q, CV_16SC2, 1.0 / kFlowScalePx);  // rounds and saturates
+  return q;
+}
+
+cv::Mat dequantise_flow(const cv::Mat& stored) {
+  cv::Mat f;
+  stored.convertTo(f, CV_32FC2, kFlowScalePx);
+  return f;
+}
+
+}  // namespace fbd::dataset::schema
