@@ -5,8 +5,6 @@
 #include <pcl/point_types.h>
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
-#include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include <Eigen/Core>
@@ -21,6 +19,7 @@
 #include "fbd/core/log.h"
 #include "fbd/core/stats.h"
 #include "fbd/lidar/anchor_centre.h"
+#include "fbd/lidar/euclidean_clusters.h"
 
 namespace fbd::lidar {
 namespace {
@@ -228,21 +227,15 @@ AnchorRange estimate_anchor_range(const io::PointCloud& cloud, const io::Rig& ri
     above_of_voxel[v] = static_cast<int>(above->size());
     above->push_back((*w.voxels)[v]);
   }
-  std::vector<pcl::PointIndices> clusters;
-  if (!above->empty()) {
-    pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
-    tree->setInputCloud(above);
-    pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
-    ec.setClusterTolerance(o.cluster_tolerance_m);
-    ec.setMinClusterSize(1);
-    ec.setMaxClusterSize(std::numeric_limits<int>::max());
-    ec.setSearchMethod(tree);
-    ec.setInputCloud(above);
-    ec.extract(clusters);
-  }
+  std::vector<Vector3d> above_xyz;
+  above_xyz.reserve(above->size());
+  for (const auto& q : *above) above_xyz.push_back(q.getVector3fMap().cast<double>());
+  const std::vector<std::vector<int>> clusters =
+      above_xyz.empty() ? std::vector<std::vector<int>>{}
+                        : euclidean_clusters(above_xyz, o.cluster_tolerance_m);
   std::vector<int> cluster_of_above(above->size(), -1);
   for (size_t k = 0; k < clusters.size(); ++k) {
-    for (int i : clusters[k].indices) cluster_of_above[i] = static_cast<int>(k);
+    for (int i : clusters[k]) cluster_of_above[static_cast<size_t>(i)] = static_cast<int>(k);
   }
 
   // Back to full resolution: each point joins its voxel's cluster if it is above the ground itself.
