@@ -27,6 +27,7 @@ TEST(MovingRegion, FollowsAMovingDiscNotTheStaticScene) {
   }
   const MovingRegion r = segment_moving_region(frames, 20);
   EXPECT_GE(r.found_frames, 36);
+  EXPECT_FALSE(r.tracked) << "a lone disc needs no tracker";
   for (size_t k = 0; k < frames.size(); ++k) {
     if (r.masks[k].empty()) continue;
     cv::Mat truth = cv::Mat::zeros(180, 320, CV_8UC1);
@@ -36,6 +37,33 @@ TEST(MovingRegion, FollowsAMovingDiscNotTheStaticScene) {
   // Nothing moves: nothing found.
   std::vector<cv::Mat> still(10, bg);
   EXPECT_EQ(segment_moving_region(still, 5).found_frames, 0);
+}
+
+TEST(MovingRegion, TracksOnlyWhereAnotherBlobFitsThePredictionToo) {
+  // Two equal discs side by side, 30 px apart, falling and bouncing
+  // together: either could be the next frame's object by motion alone.
+  std::vector<cv::Mat> frames, truth;
+  cv::Mat bg(180, 320, CV_8UC3);
+  cv::randu(bg, 60, 120);
+  cv::GaussianBlur(bg, bg, {7, 7}, 2);
+  for (int k = 0; k < 40; ++k) {
+    cv::Mat f = bg.clone(), t = cv::Mat::zeros(bg.size(), CV_8UC1);
+    const cv::Point c(100 + 2 * k, 40 + (k < 20 ? 4 * k : 160 - 4 * k));
+    cv::circle(f, c, 9, cv::Scalar(30, 200, 240), cv::FILLED);
+    cv::circle(f, c + cv::Point(30, 0), 9, cv::Scalar(200, 60, 40), cv::FILLED);
+    cv::circle(t, c, 9, 255, cv::FILLED);
+    frames.push_back(f);
+    truth.push_back(t);
+  }
+  const MovingRegion r = segment_moving_region(frames, 20);
+  EXPECT_TRUE(r.tracked);
+  int good = 0;
+  for (size_t k = 0; k < frames.size(); ++k)
+    good += !r.masks[k].empty() && mask_iou(r.masks[k], truth[k]) > 0.5;
+  EXPECT_GE(good, 30) << "of 40 frames on the disc it started from";
+  MovingRegionOptions off;
+  off.track = false;
+  EXPECT_FALSE(segment_moving_region(frames, 20, off).tracked);
 }
 
 // A hand-held recording: the world (textured wall and floor, a ball falling
@@ -115,8 +143,7 @@ TEST(MovingRegion, KeepsTheCollidingBallUnderCameraShakeAndADistractor) {
   ASSERT_GT(iou_n, 0);
   EXPECT_GT(iou_sum / iou_n, 0.6);
   EXPECT_GE(r.found_frames, 30);
-  EXPECT_TRUE((r.union_box & cv::boundingRect(s.walker_truth[0])).area() <
-              r.union_box.area() / 4);
+  EXPECT_TRUE((r.union_box & cv::boundingRect(s.walker_truth[0])).area() < r.union_box.area() / 4);
 }
 
 TEST(MovingRegion, StabilisingIsWhatCopesWithTheShake) {

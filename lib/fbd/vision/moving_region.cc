@@ -288,6 +288,87 @@ std::vector<cv::Rect> tracked_boxes(const Stabilised& s, size_t start, cv::Rect 
   return boxes;
 }
 
+// The object's masks frame by frame away from `start` (working resolution).
+struct MaskWalk {
+  std::vector<cv::Mat> masks;
+  bool lost = false;         // a run of frames without the object ended the walk early
+  int ambiguous_frames = 0;  // frames where another blob fitted the prediction too
+};
+
+// Where `track` has a box, the tracker says where and the foreground which
+// pixels — but only while the tracker agrees with the object's own motion
+// (CSRT can stick to a textured background behind a small object).
+// Otherwise the blob nearest where the object's velocity predicts it. A few
+// frames without either are bridged; after that the rest stays empty rather
+// than guessed.
+MaskWalk walk_masks(const Foreground& f, size_t start, const Blob& first,
+                    const std::vector<cv::Rect>& track, cv::Size work) {
+  const size_t n = f.labels.size();
+  MaskWalk out;
+  out.masks.resize(n);
+  auto take = [&](size_t k, const cv::Mat& m) {
+    cv::Mat filled = m.clone();
+    fill_holes(filled);
+    out.masks[k] = filled;
+  };
+  take(start, f.labels[start] == first.label);
+  constexpr int kMaxGap = 3;
+  for (int dir : {1, -1}) {
+    Blob prev = first;
+    cv::Point2d velocity(0, 0);  // per frame, in the walking direction
+    int gap = 0;
+    for (int ki = static_cast<int>(start) + dir; ki >= 0 && ki < static_cast<int>(n); ki += dir) {
+      const size_t k = static_cast<size_t>(ki);
+      const double steps = gap + 1.0;
+      const cv::Point2d predicted = prev.centre + steps * velocity;
+      const double reach =
+          1.5 * std::max(prev.box.width, prev.box.height) + 4 + steps * cv::norm(velocity);
+      auto compatible = [&](double area, cv::Point2d centre) {
+        const double size_ratio = area / prev.area;
+        return cv::norm(centre - predicted) < reach && size_ratio > 0.25 && size_ratio < 4.0;
+      };
+      cv::Mat m;
+      if (!track.empty() && !track[k].empty()) {
+        const cv::Rect roi = grown(track[k], 0.25, 2, work);
+        cv::Mat in_box = cv::Mat::zeros(work, CV_8UC1);
+        for (const Blob& b : f.blobs[k])
+          if ((b.box & roi).area() > 0) in_box(roi) |= f.labels[k](roi) == b.label;
+        const cv::Moments mo = cv::moments(in_box, true);
+        if (mo.m00 > 0 && compatible(mo.m00, {mo.m10 / mo.m00, mo.m01 / mo.m00})) m = in_box;
+      }
+      if (m.empty()) {
+        const Blob* next = nullptr;
+        double best_d = std::numeric_limits<double>::infinity();
+        int fitting = 0;
+        for (const Blob& b : f.blobs[k]) {
+          if (!compatible(b.area, b.centre)) continue;
+          ++fitting;
+          const double d = cv::norm(b.centre - predicted);
+          if (d < best_d) best_d = d, next = &b;
+        }
+        if (fitting > 1) ++out.ambiguous_frames;
+        if (next) m = f.labels[k] == next->label;
+      }
+      if (m.empty()) {
+        if (++gap > kMaxGap) {
+          out.lost = true;
+          break;
+        }
+        continue;
+      }
+      take(k, m);
+      const cv::Moments mo = cv::moments(out.masks[k], true);
+      const cv::Point2d centre(mo.m10 / mo.m00, mo.m01 / mo.m00);
+      velocity = (centre - prev.centre) / steps;
+      prev.box = cv::boundingRect(out.masks[k]);
+      prev.area = mo.m00;
+      prev.centre = centre;
+      gap = 0;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 MovingRegion segment_moving_region(const std::vector<cv::Mat>& frames, size_t key_frame,
@@ -317,68 +398,18 @@ MovingRegion segment_moving_region(const std::vector<cv::Mat>& frames, size_t ke
     if (faster || tie) best = b;
   }
   const Blob first = f.blobs[start][best];
-  const std::vector<cv::Rect> track = tracked_boxes(s, start, first.box, speed[best], work, o);
-
-  // Working-resolution masks, frame by frame away from the start.
-  std::vector<cv::Mat> work_masks(n);
-  auto take = [&](size_t k, const cv::Mat& m) {
-    cv::Mat filled = m.clone();
-    fill_holes(filled);
-    work_masks[k] = filled;
-  };
-  take(start, f.labels[start] == first.label);
-  // The tracker says where and the foreground which pixels — but only while
-  // the tracker agrees with the object's own motion (CSRT can stick to a
-  // textured background behind a small object). Otherwise the blob nearest
-  // where the object's velocity predicts it. A few frames without either are
-  // bridged; after that the rest stays empty rather than guessed.
-  constexpr int kMaxGap = 3;
-  for (int dir : {1, -1}) {
-    Blob prev = first;
-    cv::Point2d velocity(0, 0);  // per frame, in the walking direction
-    int gap = 0;
-    for (int ki = static_cast<int>(start) + dir; ki >= 0 && ki < static_cast<int>(n); ki += dir) {
-      const size_t k = static_cast<size_t>(ki);
-      const double steps = gap + 1.0;
-      const cv::Point2d predicted = prev.centre + steps * velocity;
-      const double reach =
-          1.5 * std::max(prev.box.width, prev.box.height) + 4 + steps * cv::norm(velocity);
-      auto compatible = [&](double area, cv::Point2d centre) {
-        const double size_ratio = area / prev.area;
-        return cv::norm(centre - predicted) < reach && size_ratio > 0.25 && size_ratio < 4.0;
-      };
-      cv::Mat m;
-      if (!track[k].empty()) {
-        const cv::Rect roi = grown(track[k], 0.25, 2, work);
-        cv::Mat in_box = cv::Mat::zeros(work, CV_8UC1);
-        for (const Blob& b : f.blobs[k])
-          if ((b.box & roi).area() > 0) in_box(roi) |= f.labels[k](roi) == b.label;
-        const cv::Moments mo = cv::moments(in_box, true);
-        if (mo.m00 > 0 && compatible(mo.m00, {mo.m10 / mo.m00, mo.m01 / mo.m00})) m = in_box;
-      }
-      if (m.empty()) {
-        const Blob* next = nullptr;
-        double best_d = std::numeric_limits<double>::infinity();
-        for (const Blob& b : f.blobs[k]) {
-          const double d = cv::norm(b.centre - predicted);
-          if (d < best_d && compatible(b.area, b.centre)) best_d = d, next = &b;
-        }
-        if (next) m = f.labels[k] == next->label;
-      }
-      if (m.empty()) {
-        if (++gap > kMaxGap) break;
-        continue;
-      }
-      take(k, m);
-      const cv::Moments mo = cv::moments(work_masks[k], true);
-      const cv::Point2d centre(mo.m10 / mo.m00, mo.m01 / mo.m00);
-      velocity = (centre - prev.centre) / steps;
-      prev.box = cv::boundingRect(work_masks[k]);
-      prev.area = mo.m00;
-      prev.centre = centre;
-      gap = 0;
-    }
+  // The object's own motion first: the blob where its velocity predicts it.
+  // CSRT (about ten times the cost of the rest) only when that walk is
+  // unsure — it lost the object, or another blob would have fitted as well.
+  MaskWalk walk = walk_masks(f, start, first, {}, work);
+  if (o.track && (walk.lost || walk.ambiguous_frames > 0)) {
+    log::debug("moving region: tracking (walk ", walk.lost ? "lost the object" : "unsure", ", ",
+               walk.ambiguous_frames, " ambiguous frames of ", n, ")");
+    walk =
+        walk_masks(f, start, first, tracked_boxes(s, start, first.box, speed[best], work, o), work);
   }
+  out.tracked = !walk.lost && walk.ambiguous_frames == 0 ? false : o.track;
+  const std::vector<cv::Mat>& work_masks = walk.masks;
 
   // Back to each frame's own coordinates and the source resolution.
   for (size_t k = 0; k < n; ++k) {

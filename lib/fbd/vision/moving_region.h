@@ -8,9 +8,11 @@
 //  3. Pick the object: the foreground blob moving fastest (dense optical flow
 //     relative to the background) just before the collision frame — the
 //     colliding object, not a walking person, a car or a swaying branch.
-//  4. Follow it with a CSRT tracker through the sequence, and in each frame
-//     keep the foreground components inside the tracked box (or, where the
-//     tracker is lost, the component nearest the last one), holes filled.
+//  4. Follow it through the sequence: in each frame the foreground component
+//     nearest where its velocity predicts it, holes filled. Only where that
+//     walk is unsure (it loses the object, or another component fits the
+//     prediction as well) is it walked again with a CSRT tracker, keeping the
+//     foreground inside the tracked box.
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -25,7 +27,7 @@ struct MovingRegionOptions {
   bool stabilize = true;             // remove the camera's own motion first
   double stabilize_ransac_px = 1.0;  // background corners agree with the fit to this
   int speed_frames = 3;              // frames before the collision that rank the blobs' speeds
-  bool track = true;                 // follow the object with CSRT (else blob to blob only)
+  bool track = true;                 // CSRT where the blob-to-blob walk is unsure (else never)
   int max_track_stride = 4;          // CSRT on every n-th frame (boxes interpolated) while the
                                      // object moves less than half its size in n frames
 };
@@ -36,6 +38,7 @@ struct MovingRegion {
   std::vector<cv::Rect> boxes;  // source-resolution boxes (empty when not found)
   cv::Rect union_box;           // of all found boxes
   int found_frames = 0;
+  bool tracked = false;  // the walk was unsure and the tracker was used
 };
 
 // `key_frame` is the frame nearest the collision (from the sound onset).

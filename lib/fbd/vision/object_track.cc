@@ -41,6 +41,21 @@ cv::Point2d object_centroid(const ObjectFrame& f) {
   return {f.bbox.x + 0.5 * f.bbox.width, f.bbox.y + 0.5 * f.bbox.height};
 }
 
+namespace {
+
+// CSRT's defaults search 33 scales with a 200 px template. The masks take
+// only the box's place from it (their pixels come from the foreground): 9
+// scales on a 100 px template cost a fraction and, on the 72 clips of
+// docs/results.md, keep the mask IoU and all but a few detections.
+cv::TrackerCSRT::Params csrt_params() {
+  cv::TrackerCSRT::Params p;
+  p.template_size = 100;
+  p.number_of_scales = 9;
+  return p;
+}
+
+}  // namespace
+
 std::vector<cv::Rect> track_object(const std::vector<cv::Mat>& frames_bgr, size_t start,
                                    cv::Rect initial_bbox) {
   if (start >= frames_bgr.size()) throw_input_error("track_object", "start frame out of range");
@@ -51,7 +66,7 @@ std::vector<cv::Rect> track_object(const std::vector<cv::Mat>& frames_bgr, size_
   boxes[start] = initial_bbox;
   // One pass each way from the start frame; a lost object stays lost.
   for (int dir : {+1, -1}) {
-    auto tracker = cv::TrackerCSRT::create();
+    auto tracker = cv::TrackerCSRT::create(csrt_params());
     tracker->init(frames_bgr[start], initial_bbox);
     for (int i = static_cast<int>(start) + dir; i >= 0 && i < static_cast<int>(frames_bgr.size());
          i += dir) {
