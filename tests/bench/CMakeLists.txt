@@ -28,3 +28,8 @@ add_test(NAME bench_build_dataset_smoke
          COMMAND bench_build_dataset --clips=1 --benchmark_min_time=0.01)
 set_tests_properties(bench_build_dataset_smoke PROPERTIES TIMEOUT 300)
 # ---- end build dataset ------------------------------------------------------
+
+# ---- clip chain: impact onsets ---------------------------------------------
+add_executable(impact_onsets_accuracy impact_onsets_accuracy.cc)
+target_compile_options(impact_onsets_accuracy PRIVATE -Wall -Wextra)
+target_link_libraries(impact_onsets_accuracy PRIVATE fbd::clip)

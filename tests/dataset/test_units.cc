@@ -65,7 +65,8 @@ TEST(BuildConfig, RejectsImpossibleValues) {
        {+[](BuildConfig& b) { b.event_track = "kalman"; },
         +[](BuildConfig& b) { b.event_fit = "cubic"; }, +[](BuildConfig& b) { b.flow = "lucas"; },
         +[](BuildConfig& b) { b.event_side_frames = -1; },
-        +[](BuildConfig& b) { b.event_max_offset_s = 0; }}) {
+        +[](BuildConfig& b) { b.event_max_offset_s = 0; },
+        +[](BuildConfig& b) { b.onset_highpass = "auto"; }}) {
     BuildConfig bad = c;
     set(bad);
     EXPECT_THROW(validate(bad), Error);

@@ -5,6 +5,8 @@
 #include <string>
 
 #include "fbd/audio/highpass.h"
+#include "fbd/audio/quiet_band.h"
+#include "fbd/core/enum_names.h"
 #include "fbd/core/error.h"
 #include "fbd/core/time_base.h"
 
@@ -107,6 +109,8 @@ void validate(const OnsetOptions& o, int sample_rate_hz) {
   require(o.onset_gap_ms > 0.0, "onset_gap_ms", "must be positive");
   require(o.rise_window_ms >= o.hop_ms, "rise_window_ms", "must be at least hop_ms");
   require(o.threshold_db > 0.0, "threshold_db", "must be positive");
+  require(o.min_highpass_hz > 0.0, "min_highpass_hz", "must be positive");
+  require(o.max_noise_gain_db >= 0.0, "max_noise_gain_db", "must not be negative");
   require(o.spread_factor >= 0.0, "spread_factor", "must not be negative");
   require(o.min_separation_s >= 0.0, "min_separation_s", "must not be negative");
   require(o.envelope_ms > 0.0, "envelope_ms", "must be positive");
@@ -117,14 +121,41 @@ void validate(const OnsetOptions& o, int sample_rate_hz) {
   require(std::isfinite(o.min_peak_dbfs), "min_peak_dbfs", "must be finite");
 }
 
+namespace {
+constexpr EnumNames<HighpassChoice, 2> kHighpassNames = {
+    {{HighpassChoice::kFixed, "fixed"}, {HighpassChoice::kFromQuietPart, "quiet-part"}}};
+}  // namespace
+
+std::string to_string(HighpassChoice choice) {
+  return enum_name(kHighpassNames, choice);
+}
+
+HighpassChoice parse_highpass_choice(const std::string& name) {
+  return parse_enum(kHighpassNames, name, "onset high-pass choice", "onset_highpass");
+}
+
+double chosen_highpass_hz(const std::vector<float>& samples, int sample_rate_hz,
+                          const OnsetOptions& o) {
+  if (o.highpass == HighpassChoice::kFixed || o.highpass_hz <= 0.0) return o.highpass_hz;
+  QuietBandOptions q;
+  q.max_hz = o.highpass_hz;
+  q.min_hz = std::min(o.min_highpass_hz, o.highpass_hz);
+  q.max_noise_gain_db = o.max_noise_gain_db;
+  q.order = o.highpass_order;
+  return highpass_from_quiet_part(samples, sample_rate_hz, q);
+}
+
 std::vector<ImpactOnset> detect_impact_onsets(const io::AudioTrack& track,
                                               const OnsetOptions& options) {
   return detect_impact_onsets(track.samples, track.sample_rate_hz, track.t_start_s, options);
 }
 
-std::vector<ImpactOnset> detect_impact_onsets(const std::vector<float>& samples, int sample_rate_hz,
-                                              double t_start_s, const OnsetOptions& o) {
-  validate(o, sample_rate_hz);
+namespace {
+
+// The detector with the high-pass at `cutoff_hz` (0: none).
+std::vector<ImpactOnset> detect_at_cutoff(const std::vector<float>& samples, int sample_rate_hz,
+                                          double t_start_s, const OnsetOptions& o,
+                                          double cutoff_hz) {
   const int fs = sample_rate_hz;
   const int64_t window = to_samples(o.window_ms, fs);
   const int64_t hop = to_samples(o.hop_ms, fs);
@@ -132,8 +163,7 @@ std::vector<ImpactOnset> detect_impact_onsets(const std::vector<float>& samples,
   if (n < window) return {};
 
   const std::vector<float> y =
-      o.highpass_hz > 0.0 ? highpass_butterworth(samples, fs, o.highpass_hz, o.highpass_order)
-                          : samples;
+      cutoff_hz > 0.0 ? highpass_butterworth(samples, fs, cutoff_hz, o.highpass_order) : samples;
   const PowerIndex power(y);
 
   // Frame k covers samples [k·hop, k·hop + window).
@@ -248,6 +278,44 @@ std::vector<ImpactOnset> detect_impact_onsets(const std::vector<float>& samples,
   std::sort(kept.begin(), kept.end(),
             [](const ImpactOnset& a, const ImpactOnset& b) { return a.t_onset_s < b.t_onset_s; });
   return kept;
+}
+
+}  // namespace
+
+std::vector<ImpactOnset> detect_impact_onsets(const std::vector<float>& samples, int sample_rate_hz,
+                                              double t_start_s, const OnsetOptions& o) {
+  validate(o, sample_rate_hz);
+  const double cutoff_hz = chosen_highpass_hz(samples, sample_rate_hz, o);
+  std::vector<ImpactOnset> out = detect_at_cutoff(samples, sample_rate_hz, t_start_s, o, cutoff_hz);
+  if (cutoff_hz >= o.highpass_hz) return out;
+  // A lower cutoff adds the impacts heard mostly below highpass_hz. Those
+  // the highpass_hz filter finds too keep its onset: without the slow low
+  // band the rise is steeper and the onset placed as the fixed detector
+  // always placed it; and none the fixed detector finds is lost.
+  const std::vector<ImpactOnset> high =
+      detect_at_cutoff(samples, sample_rate_hz, t_start_s, o, o.highpass_hz);
+  for (ImpactOnset& c : out) {
+    const ImpactOnset* same = nullptr;
+    for (const ImpactOnset& h : high)
+      if (std::fabs(h.t_onset_s - c.t_onset_s) < o.min_separation_s &&
+          (!same ||
+           std::fabs(h.t_onset_s - c.t_onset_s) < std::fabs(same->t_onset_s - c.t_onset_s)))
+        same = &h;
+    if (same) c = *same;
+  }
+  for (const ImpactOnset& h : high)
+    if (std::none_of(out.begin(), out.end(), [&](const ImpactOnset& c) {
+          return std::fabs(h.t_onset_s - c.t_onset_s) < o.min_separation_s;
+        }))
+      out.push_back(h);
+  std::sort(out.begin(), out.end(),
+            [](const ImpactOnset& a, const ImpactOnset& b) { return a.t_onset_s < b.t_onset_s; });
+  out.erase(std::unique(out.begin(), out.end(),
+                        [](const ImpactOnset& a, const ImpactOnset& b) {
+                          return a.onset_sample == b.onset_sample;
+                        }),
+            out.end());
+  return out;
 }
 
 }  // namespace fbd::audio

@@ -8,18 +8,33 @@
 // little after it touches); the onset here is a coarse, millisecond-level
 // window anchor. Method and defaults: docs/audio-events.md.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "fbd/io/media.h"
 
 namespace fbd::audio {
 
+enum class HighpassChoice {
+  kFixed,          // highpass_hz as given
+  kFromQuietPart,  // highpass_hz or lower, as far as the recording's quiet part allows
+};
+
+std::string to_string(HighpassChoice choice);
+// "fixed" or "quiet-part"; throws fbd::Error (input) listing them.
+HighpassChoice parse_highpass_choice(const std::string& name);
+
 struct OnsetOptions {
   // Removes wind, handling noise, traffic rumble and mains hum, where phone
   // recordings carry most of their noise; a tone below ~200 Hz also makes the
-  // 2 ms energy swing with its own waveform. Heel strikes (a dull thump under
-  // 200 Hz) want 100 Hz here, at the price of more wind and hum candidates.
-  double highpass_hz = 200.0;  // 0: no filter
+  // 2 ms energy swing with its own waveform. Soft impacts and heel strikes (a
+  // dull thump under 200 Hz) need a lower cutoff, which costs nothing where
+  // the background is quiet down there: kFromQuietPart measures that on the
+  // recording itself (audio/quiet_band.h).
+  HighpassChoice highpass = HighpassChoice::kFixed;
+  double highpass_hz = 200.0;      // the cutoff, or the highest one chosen; 0: no filter
+  double min_highpass_hz = 35.0;   // the lowest one chosen
+  double max_noise_gain_db = 1.0;  // a lower cutoff may raise the quiet part's noise this much
   int highpass_order = 4;
   // Short-time energy: 2 ms windows every 1 ms resolve two impacts a few ms
   // apart and still average enough samples (96 at 48 kHz) to be steady in noise.
@@ -82,5 +97,10 @@ std::vector<ImpactOnset> detect_impact_onsets(const std::vector<float>& samples,
 
 // Throws fbd::Error (input) naming the first option that makes no sense.
 void validate(const OnsetOptions& options, int sample_rate_hz);
+
+// The cutoff the detector filters with: highpass_hz when fixed (or 0), else
+// the one the quiet part allows.
+double chosen_highpass_hz(const std::vector<float>& samples, int sample_rate_hz,
+                          const OnsetOptions& options);
 
 }  // namespace fbd::audio

@@ -44,7 +44,12 @@ std::vector<ImpactGroup> group_impacts(std::vector<audio::ImpactOnset> onsets,
 
 Impacts find_impacts(const io::AudioTrack& track, const ImpactOptions& options) {
   Impacts out;
-  out.onsets = audio::detect_impact_onsets(track, options.onset);
+  // Chosen once, then fixed, so the choice is recorded and not made twice.
+  audio::OnsetOptions onset = options.onset;
+  out.highpass_hz = audio::chosen_highpass_hz(track.samples, track.sample_rate_hz, onset);
+  onset.highpass = audio::HighpassChoice::kFixed;
+  onset.highpass_hz = out.highpass_hz;
+  out.onsets = audio::detect_impact_onsets(track, onset);
   out.groups = group_impacts(out.onsets, options);
   return out;
 }

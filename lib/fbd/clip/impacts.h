@@ -25,6 +25,7 @@ struct ImpactOptions {
 };
 
 struct Impacts {
+  double highpass_hz = 0;                  // the detector's cutoff for this recording
   std::vector<audio::ImpactOnset> onsets;  // every candidate (quiet clips avoid all of them)
   std::vector<ImpactGroup> groups;         // time order
 };

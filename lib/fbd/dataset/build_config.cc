@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "fbd/audio/onset_detector.h"
 #include "fbd/core/error.h"
 #include "fbd/vision/motion_intersection.h"
 #include "fbd/vision/optical_flow.h"
@@ -32,6 +33,7 @@ void validate(const BuildConfig& c) {
   require(!c.out.empty(), "--out", "an output folder is required");
   require(c.train_share >= 0 && c.train_share <= 1, "train-share", "must lie in [0, 1]");
   parse_shard(c.shard);
+  audio::parse_highpass_choice(c.onset_highpass);
   require(c.window_before_s > 0 && c.window_after_s > 0, "window-before-s",
           "windows must be positive");
   require(c.min_window_gap_s >= 0, "min-window-gap-s", "must be non-negative");

@@ -22,8 +22,11 @@ struct BuildConfig {
   double window_before_s = 0.15;  // around each detected collision
   double window_after_s = 0.15;
   double min_window_gap_s = 0.3;  // onsets closer than this share one sequence
-  int full_width = 256;           // full-frame downscale width (height keeps the aspect)
-  int crop_size = 128;            // square crop around the moving region
+  // Impact onsets: the 200 Hz high-pass as is, or lowered where the
+  // recording's quiet part allows (finds soft impacts; audio/quiet_band.h).
+  std::string onset_highpass = "fixed";
+  int full_width = 256;  // full-frame downscale width (height keeps the aspect)
+  int crop_size = 128;   // square crop around the moving region
   std::vector<int> fps_variants = {240, 120, 60, 30};
   int audio_rate_hz = 48000;
 
@@ -73,6 +76,9 @@ void visit_build_fields(Visitor&& v) {
   v("window_after_s", &BuildConfig::window_after_s, "Sequence end after each collision");
   v("min_window_gap_s", &BuildConfig::min_window_gap_s,
     "Collisions closer than this share a sequence");
+  v("onset_highpass", &BuildConfig::onset_highpass,
+    "Impact onset high-pass: fixed (200 Hz) or quiet-part (lowered where the recording's quiet "
+    "part has little low-frequency noise: finds soft impacts and heel strikes)");
   v("full_width", &BuildConfig::full_width, "Width of the full-frame downscale");
   v("crop_size", &BuildConfig::crop_size, "Side of the square crop around the moving object");
   v("fps_variants", &BuildConfig::fps_variants, "Frame rates derived by decimation");

@@ -275,6 +275,7 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry,
   // for this clip, replace the detected onsets; hand boxes confine the masks.
   clip::ClipChainOptions co;
   co.impacts.group_gap_s = c.min_window_gap_s;
+  co.impacts.onset.highpass = audio::parse_highpass_choice(c.onset_highpass);
   co.distance_m = distance.distance_m;
   co.gate_s = c.event_max_offset_s;
   co.speed_of_sound_mps = speed_of_sound_mps(rig_ ? rig_->temperature_c : 20.0);
