@@ -5,6 +5,7 @@
 #include <string>
 
 #include "fbd/core/error.h"
+#include "fbd/core/seeded_draw.h"
 
 namespace fbd::audio {
 namespace {
@@ -19,15 +20,6 @@ int64_t clip_samples(double duration_s, int rate_hz, const char* what) {
     throw_input_error(what, "clip duration must be positive, got " + std::to_string(duration_s),
                       "duration_s");
   return std::max<int64_t>(1, std::llround(duration_s * rate_hz));
-}
-
-// SplitMix64: a small, portable generator, so the draws never depend on the
-// standard library's distributions.
-uint64_t next_random(uint64_t& state) {
-  uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
 }
 
 struct SampleRange {
@@ -111,15 +103,14 @@ std::vector<double> sample_quiet_clips(const io::AudioTrack& track,
   // One draw in each of `count` equal shares of the allowed positions; when
   // there are fewer positions than clips, each position once.
   const int64_t draws = std::min<int64_t>(count, total);
-  uint64_t state = seed;
+  SeededDraw draw(seed);
   std::vector<double> starts;
   starts.reserve(static_cast<size_t>(draws));
   for (int64_t d = 0; d < draws; ++d) {
     const int64_t share_begin = total * d / draws;
     const int64_t share_end = total * (d + 1) / draws;
-    int64_t pos =
-        share_begin +
-        static_cast<int64_t>(next_random(state) % static_cast<uint64_t>(share_end - share_begin));
+    int64_t pos = share_begin + static_cast<int64_t>(
+                                    draw.next() % static_cast<uint64_t>(share_end - share_begin));
     for (const SampleRange& r : allowed) {
       if (pos < r.end - r.begin) {
         starts.push_back(track.time_of_sample_s(r.begin + pos));

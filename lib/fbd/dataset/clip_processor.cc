@@ -12,6 +12,7 @@
 #include "fbd/core/acoustics.h"
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
+#include "fbd/core/seeded_draw.h"
 #include "fbd/core/time_base.h"
 #include "fbd/io/h5_store.h"
 #include "fbd/io/media_reader.h"
@@ -26,17 +27,6 @@ namespace fbd::dataset {
 namespace fs = std::filesystem;
 
 namespace {
-
-uint64_t mix(uint64_t a, uint64_t b) {
-  uint64_t x = a * 0x9E3779B97F4A7C15ull ^ (b + 0x632BE59BD9B4E019ull + (a << 6) + (a >> 2));
-  x ^= x >> 31;
-  return x * 0xBF58476D1CE4E5B9ull;
-}
-uint64_t hash_id(const std::string& s) {
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
 
 std::vector<float> audio_slice(const io::AudioTrack& track, double t0_s, double length_s) {
   return audio::extract_clip(track, t0_s, length_s).samples;
@@ -188,7 +178,7 @@ std::vector<Pair> make_pairs(const Sequence& s, const io::AudioTrack& track,
                              const std::vector<float>& a_impact, const BuildConfig& c,
                              vision::OpticalFlow& flow) {
   std::vector<Pair> pairs;
-  const uint64_t seed = mix(c.seed, hash_id(s.id));
+  const uint64_t seed = mix_seed(c.seed, hash_text(s.id));
   const int n = c.pairs_per_sequence;
   const FrameTimeline timeline(s.t_video_s);
   const double fps_est = s.t_video_s.size() > 1 ? 1.0 / timeline.median_period_s() : 240.0;

@@ -8,46 +8,16 @@
 #include "fbd/audio/impact_clip.h"
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
+#include "fbd/core/seeded_draw.h"
 #include "fbd/core/time_base.h"
 
 namespace fbd::dataset {
 namespace {
 
-// Our own draws (not std distributions) so a seed gives the same set with
-// every standard library.
-uint64_t splitmix(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
+using Draw = SeededDraw;
 uint64_t mix(uint64_t a, uint64_t b) {
-  return splitmix(a ^ splitmix(b));
+  return mix_seed(a, b);
 }
-uint64_t hash_text(const std::string& s) {
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
-
-class Draw {
- public:
-  explicit Draw(uint64_t seed) : state_(seed) {}
-  uint64_t next() { return splitmix(state_++); }
-  size_t index(size_t n) { return static_cast<size_t>(next() % n); }
-  double unit() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-  bool chance(double p) { return unit() < p; }
-  int in_range(int lo, int hi) {
-    return lo + static_cast<int>(index(static_cast<size_t>(hi - lo + 1)));
-  }
-  template <typename T>
-  void shuffle(std::vector<T>& v) {
-    for (size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[index(i)]);
-  }
-
- private:
-  uint64_t state_;
-};
 
 int sequence_of(const std::vector<MultiSource>& sources, int i) {
   const int s = sources[static_cast<size_t>(i)].sequence_index;

@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
+
+#include "fbd/core/seeded_draw.h"
 
 namespace fbd::dataset {
 
@@ -16,8 +17,7 @@ std::vector<int> sample_pair_frames(int frame_count, int collision_frame, int ha
   std::vector<int> pool;
   for (int f = lo; f <= hi; ++f) pool.push_back(f);
   if (pool.empty()) pool.push_back(std::min(1, frame_count - 1));
-  std::mt19937_64 rng(seed);
-  std::shuffle(pool.begin(), pool.end(), rng);
+  SeededDraw(seed).shuffle(pool);
   for (int i = 0; i < n; ++i) out.push_back(pool[static_cast<size_t>(i) % pool.size()]);
   std::sort(out.begin(), out.end());
   return out;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <random>
 #include <sstream>
 
 #include <opencv2/imgproc.hpp>
@@ -12,6 +11,7 @@
 #include "fbd/core/atomic_file.h"
 #include "fbd/core/error.h"
 #include "fbd/core/progress.h"
+#include "fbd/core/seeded_draw.h"
 #include "fbd/dataset/multi_collision.h"
 #include "fbd/dataset/report.h"
 #include "fbd/dataset/store_schema.h"
@@ -390,7 +390,7 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
       std::vector<size_t> partners;
       for (size_t j = 0; j < refs.size(); ++j)
         if (j != i && refs[j].split == r.split && refs[j].object != r.object) partners.push_back(j);
-      std::mt19937_64 rng(c.seed * 1000003ull + i);
+      SeededDraw draw(mix_seed(c.seed, hash_text(r.id)));
       std::vector<int32_t> audio_seq(kind.size(), static_cast<int32_t>(i));
       std::vector<uint8_t> keep(kind.size(), 1);
       for (size_t k = 0; k < kind.size(); ++k) {
@@ -399,8 +399,7 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
           keep[k] = 0;  // nobody else to borrow from: drop rather than mislabel
           continue;
         }
-        const size_t j =
-            partners[std::uniform_int_distribution<size_t>(0, partners.size() - 1)(rng)];
+        const size_t j = partners[draw.index(partners.size())];
         std::vector<float> a = refs[j].a_impact;
         a.resize(d[1], 0.0f);
         std::copy(a.begin(), a.end(), audio.begin() + static_cast<long>(k * d[1]));

@@ -5,20 +5,25 @@
 #include <cstdint>
 #include <random>
 
+#include "fbd/core/seeded_draw.h"
+
 namespace fbd::sim {
 
 using Rng = std::mt19937_64;
 
-inline uint64_t splitmix64(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
+using ::fbd::splitmix64;
 
 // Stream ids in use; add new ones at the end so old datasets stay reproducible.
 enum class RngStream : uint64_t {
-  kScenario = 1, kPhysics, kScene, kRender, kSound, kPropagation, kNoise, kLidar, kAvOffset
+  kScenario = 1,
+  kPhysics,
+  kScene,
+  kRender,
+  kSound,
+  kPropagation,
+  kNoise,
+  kLidar,
+  kAvOffset
 };
 
 inline Rng make_rng(uint64_t seed, uint64_t clip_index, RngStream stream) {
