@@ -25,7 +25,7 @@ struct Look {
 // A synthetic sequence: a disc or square crossing a plain or textured
 // background, its collision a third of a frame after frame 36, a click
 // `delay_s` later in the audio over a faint hum of its own phase.
-MultiSource make_source(int index, const std::string& split, const Look& look, double delay_s) {
+MultiSource make_source(int index, Split split, const Look& look, double delay_s) {
   MultiSource s;
   s.id = "s" + std::to_string(index);
   s.split = split;
@@ -96,8 +96,8 @@ std::unique_ptr<vision::OpticalFlow> flow() {
 
 // Base: a rubber ball on a plain background; donor: a wooden cube on texture.
 std::vector<MultiSource> two_sources() {
-  return {make_source(0, "train", {"ball", "rubber", false, false}, 0.020),
-          make_source(1, "train", {"cube", "wood", true, true}, 0.030)};
+  return {make_source(0, Split::kTrain, {"ball", "rubber", false, false}, 0.020),
+          make_source(1, Split::kTrain, {"cube", "wood", true, true}, 0.030)};
 }
 
 TEST(MultiCollision, PastesDonorPixelsKeepingItsMotion) {
@@ -181,7 +181,7 @@ TEST(MultiCollision, DonorAudioOverwritesApartAndAddsWhenOverlapping) {
 
 TEST(MultiCollision, RejectsDonorsOfAnotherSplit) {
   auto src = two_sources();
-  src[1].split = "test";
+  src[1].split = Split::kTest;
   EXPECT_THROW(compose_multi_sequence(src, 0, {1}, {20}, {cv::Point{}}, MultiOptions{}), Error);
   EXPECT_TRUE(donor_candidates(src, 0, {}, DonorLook::kDifferent).empty());
 }
@@ -194,10 +194,10 @@ std::vector<MultiSource> library() {
       {"can", "metal", false, false}};
   std::vector<MultiSource> src;
   for (size_t i = 0; i < looks.size(); ++i)
-    src.push_back(make_source(static_cast<int>(i), "train", looks[i], 0.015 + 0.004 * i));
+    src.push_back(make_source(static_cast<int>(i), Split::kTrain, looks[i], 0.015 + 0.004 * i));
   // A test-split sequence for every look: never to be mixed with the train ones.
   for (size_t i = 0; i < looks.size(); ++i)
-    src.push_back(make_source(static_cast<int>(i + looks.size()), "test", looks[i], 0.02));
+    src.push_back(make_source(static_cast<int>(i + looks.size()), Split::kTest, looks[i], 0.02));
   return src;
 }
 
@@ -211,7 +211,7 @@ TEST(MultiCollision, ThreeCollisionSequencesAndValidPairMasks) {
   o.keep_sequences = true;
   o.min_collision_gap_s = 0.02;
   auto f = flow();
-  const MultiPairSet set = synthesize_multi_pairs(src, "train", o, *f);
+  const MultiPairSet set = synthesize_multi_pairs(src, Split::kTrain, o, *f);
   ASSERT_EQ(set.pairs.size(), 60u);
   ASSERT_FALSE(set.sequences.empty());
   for (const MultiSequence& m : set.sequences) {
@@ -279,7 +279,7 @@ TEST(MultiCollision, SimilarLookingDonorsShareTheMaterial) {
   o.pair_count = 40;
   o.similar_share = 1.0;
   auto f = flow();
-  const MultiPairSet set = synthesize_multi_pairs(src, "train", o, *f);
+  const MultiPairSet set = synthesize_multi_pairs(src, Split::kTrain, o, *f);
   ASSERT_EQ(set.pairs.size(), 40u);
   int donors = 0;
   for (const MultiSequence& m : set.sequences) {
@@ -297,7 +297,7 @@ TEST(MultiCollision, SplitsNeverMixAndSameSeedSameSet) {
   o.seed = 3;
   o.pair_count = 30;
   auto f = flow();
-  for (const std::string split : {"train", "test"}) {
+  for (const Split split : kSplits) {
     const MultiPairSet a = synthesize_multi_pairs(src, split, o, *f);
     ASSERT_EQ(a.pairs.size(), 30u);
     for (const MultiSequence& m : a.sequences)
@@ -319,8 +319,8 @@ TEST(MultiCollision, SplitsNeverMixAndSameSeedSameSet) {
   }
   MultiOptions o2 = o;
   o2.seed = 4;
-  const MultiPairSet a = synthesize_multi_pairs(src, "train", o, *f);
-  const MultiPairSet c = synthesize_multi_pairs(src, "train", o2, *f);
+  const MultiPairSet a = synthesize_multi_pairs(src, Split::kTrain, o, *f);
+  const MultiPairSet c = synthesize_multi_pairs(src, Split::kTrain, o2, *f);
   bool differs = a.sequences.size() != c.sequences.size();
   for (size_t i = 0; !differs && i < a.sequences.size(); ++i)
     differs = a.sequences[i].base_source != c.sequences[i].base_source ||
@@ -333,11 +333,11 @@ TEST(MultiCollision, SplitsNeverMixAndSameSeedSameSet) {
 
 TEST(MultiCollision, TooFewSequencesGiveNoPairs) {
   auto src = two_sources();
-  src[1].split = "test";
+  src[1].split = Split::kTest;
   MultiOptions o;
   o.pair_count = 10;
   auto f = flow();
-  EXPECT_TRUE(synthesize_multi_pairs(src, "train", o, *f).pairs.empty());
+  EXPECT_TRUE(synthesize_multi_pairs(src, Split::kTrain, o, *f).pairs.empty());
 }
 
 }  // namespace

@@ -20,8 +20,8 @@ TEST(Splits, ByRecordingDeterministicAndManifestWins) {
   e[3].split = "test";
   const auto a = assign_splits(e, 0.8, 1), b = assign_splits(e, 0.8, 1);
   EXPECT_EQ(a, b);
-  EXPECT_EQ(a[3], "test");
-  const double train = std::count(a.begin(), a.end(), "train") / 200.0;
+  EXPECT_EQ(a[3], Split::kTest);
+  const double train = std::count(a.begin(), a.end(), Split::kTrain) / 200.0;
   EXPECT_NEAR(train, 0.8, 0.08);
   // Adding clips never moves existing ones.
   e.push_back(io::ManifestEntry{});
@@ -29,6 +29,14 @@ TEST(Splits, ByRecordingDeterministicAndManifestWins) {
   const auto c = assign_splits(e, 0.8, 1);
   for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], c[i]);
   EXPECT_NE(assign_splits(e, 0.8, 2), c);
+  // A split the store has no place for is the manifest's error, named by clip.
+  e[5].split = "val";
+  try {
+    assign_splits(e, 0.8, 1);
+    ADD_FAILURE() << "a 'val' split was accepted";
+  } catch (const Error& x) {
+    EXPECT_NE(std::string(x.what()).find("c5"), std::string::npos) << x.what();
+  }
 }
 
 TEST(Pairs, FramesNearTheCollision) {

@@ -331,7 +331,7 @@ TEST(SampleLibrary, MissingOrEmptyFolderIsInputError) {
 }
 
 TEST(SampleLibrary, RealDrumHitsFromHydrogen) {
-  const fs::path kit = "/usr/share/hydrogen/data/drumkits/ColomboAcousticDrumkit";
+  const fs::path kit = "/usr/share/hydrogen/data/drumkits/GMRockKit";  // in hydrogen-data
   if (!fs::is_directory(kit)) GTEST_SKIP() << "hydrogen-data not installed";
   SampleLibraryOptions o;
   o.max_files = 6;

@@ -25,6 +25,15 @@ std::pair<int, int> parse_shard(const std::string& shard) {
   throw_input_error(shard, "shard must be i/N with 0 <= i < N, e.g. 0/4", "shard");
 }
 
+BuildChoices parse_choices(const BuildConfig& c) {
+  BuildChoices b;
+  b.flow = vision::parse_flow_backend(c.flow);
+  b.event_track = vision::parse_track_source(c.event_track);
+  b.event_fit = vision::parse_fit_model(c.event_fit);
+  b.onset_highpass = audio::parse_highpass_choice(c.onset_highpass);
+  return b;
+}
+
 void validate(const BuildConfig& c) {
   auto require = [](bool ok, const std::string& field, const std::string& reason) {
     if (!ok) throw_input_error(field, reason);
@@ -33,7 +42,6 @@ void validate(const BuildConfig& c) {
   require(!c.out.empty(), "--out", "an output folder is required");
   require(c.train_share >= 0 && c.train_share <= 1, "train-share", "must lie in [0, 1]");
   parse_shard(c.shard);
-  audio::parse_highpass_choice(c.onset_highpass);
   require(c.window_before_s > 0 && c.window_after_s > 0, "window-before-s",
           "windows must be positive");
   require(c.min_window_gap_s >= 0, "min-window-gap-s", "must be non-negative");
@@ -56,9 +64,7 @@ void validate(const BuildConfig& c) {
   require(c.hfov_deg > 5 && c.hfov_deg < 150, "hfov-deg", "must lie in (5, 150)");
   require(c.max_distance_disagreement_m > 0, "max-distance-disagreement-m", "must be positive");
   // Names are checked here so a typo fails before any clip is read.
-  vision::parse_flow_backend(c.flow);
-  vision::parse_track_source(c.event_track);
-  vision::parse_fit_model(c.event_fit);
+  parse_choices(c);
   require(c.event_side_frames >= 0, "event-side-frames", "must be non-negative");
   require(c.event_max_offset_s > 0, "event-max-offset-s", "must be positive");
 }

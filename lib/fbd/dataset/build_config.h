@@ -6,6 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "fbd/audio/onset_detector.h"
+#include "fbd/vision/motion_intersection.h"
+#include "fbd/vision/optical_flow.h"
+
 namespace fbd::dataset {
 
 struct BuildConfig {
@@ -118,6 +122,16 @@ void visit_build_fields(Visitor&& v) {
 
 // Throws fbd::Error (input) naming the field for impossible values.
 void validate(const BuildConfig& config);
+
+// The options that are names, parsed into enums in this one place.
+struct BuildChoices {
+  vision::FlowBackend flow = vision::FlowBackend::kDis;
+  vision::TrackSource event_track = vision::TrackSource::kAuto;
+  vision::FitModel event_fit = vision::FitModel::kAuto;
+  audio::HighpassChoice onset_highpass = audio::HighpassChoice::kFixed;
+};
+// Throws fbd::Error (input) naming the option and its valid names.
+BuildChoices parse_choices(const BuildConfig& config);
 // "i/N" → (i, N); "" → (0, 1).
 std::pair<int, int> parse_shard(const std::string& shard);
 

@@ -48,7 +48,7 @@ BuildSummary build_dataset(const BuildConfig& c, bool merge_only) {
   if (!c.rig.empty()) rig = io::read_rig(c.rig);
   const auto [shard_i, shard_n] = parse_shard(c.shard);
   fs::create_directories(c.out / "parts");
-  const std::vector<std::string> splits = assign_splits(manifest.entries, c.train_share, c.seed);
+  const std::vector<Split> splits = assign_splits(manifest.entries, c.train_share, c.seed);
 
   BuildSummary summary;
   std::vector<size_t> mine;
@@ -91,7 +91,7 @@ BuildSummary build_dataset(const BuildConfig& c, bool merge_only) {
       log::error(manifest.entries[i].clip_id, ": ", why);
       summary.failed.push_back(manifest.entries[i].clip_id + ": " + why);
       reports[i].clip_id = manifest.entries[i].clip_id;
-      reports[i].status = "failed";
+      reports[i].status = ClipStatus::kFailed;
       reports[i].reason = why;
     }
   }
@@ -109,7 +109,7 @@ BuildSummary build_dataset(const BuildConfig& c, bool merge_only) {
       ok[i] = true;
     } else if (reports[i].clip_id.empty()) {
       reports[i].clip_id = manifest.entries[i].clip_id;
-      reports[i].status = "failed";
+      reports[i].status = ClipStatus::kFailed;
       reports[i].reason =
           merge_only ? "no complete part file (build its shard first)" : "not built";
       if (merge_only) summary.failed.push_back(reports[i].clip_id + ": " + reports[i].reason);
@@ -130,7 +130,8 @@ BuildSummary build_dataset(const BuildConfig& c, bool merge_only) {
   totals.multi_test = a.multi_test;
   totals.default_intrinsics = !rig.has_value();
   totals.hfov_deg = c.hfov_deg;
-  totals.video_time_source = c.oracle_video_time ? "oracle" : "detected";
+  totals.video_time_source =
+      c.oracle_video_time ? VideoTimeSource::kOracle : VideoTimeSource::kDetected;
   write_report(c.out, reports, all_events, totals);
   // The store holds everything the parts did; they only served resumption.
   if (!c.keep_parts) {

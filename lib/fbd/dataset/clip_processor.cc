@@ -226,8 +226,7 @@ ClipProcessor::ClipProcessor(const BuildConfig& config, const io::Manifest& mani
       labels_(std::move(labels)),
       boxes_(std::move(boxes)) {}
 
-ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry,
-                                     const std::string& split) const {
+ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, Split split) const {
   const BuildConfig& c = config_;
   ProcessedClip out;
   ClipReport& rep = out.report;
@@ -265,7 +264,8 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry,
   // for this clip, replace the detected onsets; hand boxes confine the masks.
   clip::ClipChainOptions co;
   co.impacts.group_gap_s = c.min_window_gap_s;
-  co.impacts.onset.highpass = audio::parse_highpass_choice(c.onset_highpass);
+  const BuildChoices choices = parse_choices(c);
+  co.impacts.onset.highpass = choices.onset_highpass;
   co.distance_m = distance.distance_m;
   co.gate_s = c.event_max_offset_s;
   co.speed_of_sound_mps = speed_of_sound_mps(rig_ ? rig_->temperature_c : 20.0);
@@ -273,11 +273,11 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry,
   co.window_after_s = c.window_after_s;
   co.fps = c.fps_variants;
   co.timing.side_frames = c.event_side_frames;
-  co.timing.events.flow.backend = vision::parse_flow_backend(c.flow);
+  co.timing.events.flow.backend = choices.flow;
   co.timing.events.fine.readout_s = camera.rolling_shutter_readout_s;
   co.timing.events.fine.exposure_s = camera.exposure_s;
-  co.timing.events.fine.track = vision::parse_track_source(c.event_track);
-  co.timing.events.fine.fit = vision::parse_fit_model(c.event_fit);
+  co.timing.events.fine.track = choices.event_track;
+  co.timing.events.fine.fit = choices.event_fit;
   const auto manual = labels_.find(entry.clip_id);
   if (manual != labels_.end()) {
     std::vector<audio::ImpactOnset> given;
@@ -346,15 +346,16 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry,
         log::debug(s.id, ": no video event at ", r.fps, " fps: ", r.choice.reason);
       }
     }
-    s.video_time_source = c.oracle_video_time ? "oracle" : "detected";
+    s.video_time_source =
+        c.oracle_video_time ? VideoTimeSource::kOracle : VideoTimeSource::kDetected;
     if (manual != labels_.end()) {
       for (const CollisionLabel& l : manual->second)
         if (l.t_video_s && std::abs(l.t_onset_s - onset) < c.min_window_gap_s) {
           for (int fps : c.fps_variants) s.video_time_s[fps] = *l.t_video_s;
-          s.video_time_source = "manual";
+          s.video_time_source = VideoTimeSource::kManual;
         }
     }
-    if (c.oracle_video_time && s.video_time_source != "manual") {
+    if (c.oracle_video_time && s.video_time_source != VideoTimeSource::kManual) {
       // The main object's contact nearest to the estimate from the sound.
       const io::TruthEvent* best = nullptr;
       for (const auto& e : truth->events)

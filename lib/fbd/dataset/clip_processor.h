@@ -12,6 +12,7 @@
 
 #include "fbd/dataset/build_config.h"
 #include "fbd/dataset/label_overrides.h"
+#include "fbd/dataset/names.h"
 #include "fbd/dataset/pairs.h"
 #include "fbd/dataset/sequence.h"
 #include "fbd/io/manifest.h"
@@ -21,9 +22,9 @@ namespace fbd::dataset {
 
 struct ClipReport {
   std::string clip_id;
-  std::string status = "ok";  // ok or failed
-  std::string reason;         // why it failed
-  std::string warnings;       // "; "-separated notes on a clip that was built (or failed)
+  ClipStatus status = ClipStatus::kOk;
+  std::string reason;    // why it failed
+  std::string warnings;  // "; "-separated notes on a clip that was built (or failed)
   int sequences = 0;
   int onsets = 0;
   std::string distance_source;
@@ -48,7 +49,7 @@ class ClipProcessor {
                 LabelOverrides labels = {}, BoxOverrides boxes = {});
   // Throws fbd::Error naming the clip's file and the reason when the clip
   // cannot be built; the caller records it and goes on with the others.
-  ProcessedClip process(const io::ManifestEntry& entry, const std::string& split) const;
+  ProcessedClip process(const io::ManifestEntry& entry, Split split) const;
 
  private:
   BuildConfig config_;

@@ -175,7 +175,8 @@ MultiSequence compose_multi_sequence(const std::vector<MultiSource>& sources, in
     check_source(s);
     const std::string what = "multi-collision donor " + s.id;
     if (s.split != b.split)
-      throw_input_error(what, "is in split " + s.split + ", the base " + b.id + " in " + b.split);
+      throw_input_error(what, "is in split " + to_string(s.split) + ", the base " + b.id + " in " +
+                                  to_string(b.split));
     if (s.crop.front().size() != b.crop.front().size())
       throw_input_error(what, "crop size differs from the base " + b.id);
     if (s.audio_rate_hz != rate)
@@ -426,9 +427,8 @@ cv::Point pick_offset(const MultiSequence& so_far, const MultiSource& d, int pat
 
 }  // namespace
 
-MultiPairSet synthesize_multi_pairs(const std::vector<MultiSource>& sources,
-                                    const std::string& split, const MultiOptions& o,
-                                    vision::OpticalFlow& flow) {
+MultiPairSet synthesize_multi_pairs(const std::vector<MultiSource>& sources, Split split,
+                                    const MultiOptions& o, vision::OpticalFlow& flow) {
   MultiPairSet set;
   set.split = split;
   std::vector<int> bases;
@@ -437,7 +437,7 @@ MultiPairSet synthesize_multi_pairs(const std::vector<MultiSource>& sources,
   if (o.pair_count <= 0 || bases.size() < 2) return set;
   for (int i : bases) check_source(sources[static_cast<size_t>(i)]);
 
-  Draw draw(mix(o.seed, hash_text("multi/" + split)));
+  Draw draw(mix(o.seed, hash_text("multi/" + to_string(split))));
   draw.shuffle(bases);
   const int give_up = 8 * static_cast<int>(bases.size()) + 16;
   int failures = 0;
@@ -498,8 +498,8 @@ MultiPairSet synthesize_multi_pairs(const std::vector<MultiSource>& sources,
   if (static_cast<int>(set.pairs.size()) > o.pair_count)
     set.pairs.resize(static_cast<size_t>(o.pair_count));
   if (static_cast<int>(set.pairs.size()) < o.pair_count)
-    log::warn("multi-collision ", split, ": made ", set.pairs.size(), " of ", o.pair_count,
-              " pairs (too few sequences that can be combined)");
+    log::warn("multi-collision ", to_string(split), ": made ", set.pairs.size(), " of ",
+              o.pair_count, " pairs (too few sequences that can be combined)");
   return set;
 }
 

@@ -44,6 +44,7 @@
 #include <string>
 #include <vector>
 
+#include "fbd/dataset/names.h"
 #include "fbd/dataset/pairs.h"
 #include "fbd/vision/optical_flow.h"
 
@@ -51,9 +52,9 @@ namespace fbd::dataset {
 
 // A light view of one stored sequence, filled by the assembly from a part file.
 struct MultiSource {
-  std::string id;           // sequence id (messages and provenance)
-  int sequence_index = -1;  // index into /index/sequences; −1: its position in the sources
-  std::string split;        // train or test: only sequences of one split are combined
+  std::string id;               // sequence id (messages and provenance)
+  int sequence_index = -1;      // index into /index/sequences; −1: its position in the sources
+  Split split = Split::kTrain;  // only sequences of one split are combined
   std::string object, material;
 
   std::vector<double> t_video_s;   // frame times (clip timeline)
@@ -108,7 +109,7 @@ struct MultiImpact {
 struct MultiSequence {
   int base_source = -1;
   int base_sequence = -1;
-  std::string split;
+  Split split = Split::kTrain;
   bool similar = false;
   std::vector<MultiImpact> impacts;  // [0] is the base's own collision
 
@@ -134,7 +135,7 @@ struct MultiPair : Pair {
 };
 
 struct MultiPairSet {
-  std::string split;
+  Split split = Split::kTrain;
   std::vector<MultiSequence> sequences;
   std::vector<MultiPair> pairs;
 };
@@ -167,8 +168,7 @@ std::vector<MultiPair> make_multi_pairs(const std::vector<MultiSource>& sources,
 // until options.pair_count pairs are made (exactly that many, fewer when the
 // split has no room: too few sequences, or none that fit). Deterministic for
 // options.seed and the sources' order.
-MultiPairSet synthesize_multi_pairs(const std::vector<MultiSource>& sources,
-                                    const std::string& split, const MultiOptions& options,
-                                    vision::OpticalFlow& flow);
+MultiPairSet synthesize_multi_pairs(const std::vector<MultiSource>& sources, Split split,
+                                    const MultiOptions& options, vision::OpticalFlow& flow);
 
 }  // namespace fbd::dataset

@@ -31,7 +31,7 @@ const std::vector<std::string>& report_columns() {
 
 std::vector<std::string> report_cells(const ClipReport& r) {
   return {r.clip_id,
-          r.status,
+          to_string(r.status),
           r.reason,
           r.warnings,
           std::to_string(r.sequences),
@@ -52,7 +52,7 @@ ClipReport report_from_cells(const std::vector<std::string>& header,
   for (size_t i = 0; i < header.size() && i < cells.size(); ++i) m[header[i]] = cells[i];
   ClipReport r;
   r.clip_id = m["clip_id"];
-  r.status = m["status"];
+  r.status = parse_clip_status(m["status"]);
   r.reason = m["reason"];
   r.warnings = m["warnings"];
   r.sequences = m["sequences"].empty() ? 0 : std::stoi(m["sequences"]);
@@ -123,8 +123,10 @@ void write_report(const std::filesystem::path& folder, const std::vector<ClipRep
      << "| audio-visual pairs | " << t.pairs_train << " | " << t.pairs_test << " |\n"
      << "| multi-collision pairs | " << t.multi_train << " | " << t.multi_test << " |\n"
      << "| depth samples | " << t.depth_train << " | " << t.depth_test << " |\n\n"
-     << "Video collision times of the depth samples: " << t.video_time_source
-     << (t.video_time_source == "oracle" ? " (taken from the simulator's truth, not detected)" : "")
+     << "Video collision times of the depth samples: " << to_string(t.video_time_source)
+     << (t.video_time_source == VideoTimeSource::kOracle
+             ? " (taken from the simulator's truth, not detected)"
+             : "")
      << ".\n\n";
   if (t.default_intrinsics)
     md << "No rig file was given: camera intrinsics were derived from each clip's resolution and a "
@@ -138,7 +140,7 @@ void write_report(const std::filesystem::path& folder, const std::vector<ClipRep
        << num(iou / n_iou, "%.3f") << " over " << n_iou << " clips.\n\n";
   bool any = false;
   for (const auto& r : rows) {
-    if (r.status == "ok" && r.reason.empty() && r.warnings.empty()) continue;
+    if (r.status == ClipStatus::kOk && r.reason.empty() && r.warnings.empty()) continue;
     if (!any)
       md << "## Failures and warnings\n\n| clip | status | reason | warnings "
             "|\n|---|---|---|---|\n";
@@ -148,7 +150,7 @@ void write_report(const std::filesystem::path& folder, const std::vector<ClipRep
         if (ch == '|' || ch == '\n') ch = ' ';
       return text;
     };
-    md << "| " << r.clip_id << " | " << r.status << " | " << cell(r.reason) << " | "
+    md << "| " << r.clip_id << " | " << to_string(r.status) << " | " << cell(r.reason) << " | "
        << cell(r.warnings) << " |\n";
   }
   md << "\nPer-clip details: report.csv; detected video collisions: events.csv.\n";

@@ -25,7 +25,7 @@ struct BuildTotals {
   int multi_train = 0, multi_test = 0;
   bool default_intrinsics = false;  // no rig: intrinsics from resolution + FOV
   double hfov_deg = 0;
-  std::string video_time_source;
+  VideoTimeSource video_time_source = VideoTimeSource::kDetected;
 };
 
 void write_report(const std::filesystem::path& folder, const std::vector<ClipReport>& rows,

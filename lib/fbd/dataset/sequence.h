@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "fbd/dataset/names.h"
 #include "fbd/io/manifest.h"
 
 namespace fbd::dataset {
@@ -32,7 +33,7 @@ struct Sequence {
   std::string id;  // "<clip_id>" or "<clip_id>_<k>" for the k-th window of a clip
   std::string clip_id;
   int window_index = 0;
-  std::string split;  // train or test
+  Split split = Split::kTrain;
   io::ManifestEntry entry;
 
   // Distance to the collision and where it came from.
@@ -66,7 +67,7 @@ struct Sequence {
   // Video collision time per fps variant: detected, or from truth when asked.
   std::vector<EventRow> events;
   std::map<int, double> video_time_s;  // fps → collision time used for depth samples
-  std::string video_time_source;       // detected or oracle
+  VideoTimeSource video_time_source = VideoTimeSource::kDetected;
 
   cv::Mat depth_map;  // CV_32FC1 sparse LiDAR depth at the full-frame downscale size; empty without
                       // a scan

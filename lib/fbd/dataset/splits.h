@@ -5,13 +5,15 @@
 #include <string>
 #include <vector>
 
+#include "fbd/dataset/names.h"
 #include "fbd/io/manifest.h"
 
 namespace fbd::dataset {
 
-// One "train"/"test" per manifest entry. Entries without a split are assigned
-// by a hash of (seed, clip_id), so adding clips never moves existing ones.
-std::vector<std::string> assign_splits(const std::vector<io::ManifestEntry>& entries,
-                                       double train_share, uint64_t seed);
+// One split per manifest entry. Entries without a split are assigned by a
+// hash of (seed, clip_id), so adding clips never moves existing ones. Throws
+// fbd::Error (input) naming the clip for a split other than train or test.
+std::vector<Split> assign_splits(const std::vector<io::ManifestEntry>& entries, double train_share,
+                                 uint64_t seed);
 
 }  // namespace fbd::dataset

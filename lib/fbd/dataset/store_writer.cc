@@ -27,8 +27,6 @@ using io::H5Store;
 
 namespace {
 
-const std::vector<std::string> kVideoTimeSources = {"detected", "oracle", "manual"};
-
 template <typename T>
 void append_mats(std::vector<T>& flat, const cv::Mat& m) {
   const cv::Mat c = m.isContinuous() ? m : m.clone();
@@ -93,7 +91,7 @@ void write_sequence(H5Store& s, const std::string& g, const Sequence& q,
   const auto& e = q.entry;
   s.set_attr(g, "clip_id", q.clip_id);
   s.set_attr(g, "window_index", static_cast<int64_t>(q.window_index));
-  s.set_attr(g, "split", q.split);
+  s.set_attr(g, "split", to_string(q.split));
   s.set_attr(g, "object", e.object);
   s.set_attr(g, "material", e.material);
   s.set_attr(g, "motion", e.motion);
@@ -115,7 +113,8 @@ void write_sequence(H5Store& s, const std::string& g, const Sequence& q,
   s.set_attr(g, "audio_t0_s", q.audio_t0_s);
   s.set_attr(g, "a_impact_t0_s", q.a_impact_t0_s);
   s.set_attr(g, "t_collision_est_s", q.t_collision_est_s);
-  s.set_enum_attr(g, "video_time_source", q.video_time_source, kVideoTimeSources);
+  s.set_enum_attr(g, "video_time_source", to_string(q.video_time_source),
+                  video_time_source_names());
   s.set_attr(g, "mask_iou", q.mask_iou);
 }
 
@@ -194,7 +193,8 @@ namespace {
 
 struct SequenceRef {
   fs::path part;
-  std::string id, split, object;
+  std::string id, object;
+  Split split = Split::kTrain;
   std::vector<float> a_impact;
 };
 
@@ -206,8 +206,8 @@ void copy_dataset(H5Store& from, H5Store& to, const std::string& src, const std:
 }
 
 // The multi-collision pairs of one split (docs/formats.md, /multi/<split>).
-int write_multi_pairs(H5Store& store, const std::vector<SequenceRef>& refs,
-                      const std::string& split, int pair_count, const BuildConfig& c) {
+int write_multi_pairs(H5Store& store, const std::vector<SequenceRef>& refs, Split split,
+                      int pair_count, const BuildConfig& c) {
   if (pair_count <= 0) return 0;
   std::vector<MultiSource> sources;
   for (size_t i = 0; i < refs.size(); ++i) {
@@ -247,11 +247,11 @@ int write_multi_pairs(H5Store& store, const std::vector<SequenceRef>& refs,
   o.seed = c.seed;
   o.pair_count = pair_count;
   vision::FlowOptions fo;
-  fo.backend = vision::parse_flow_backend(c.flow);
+  fo.backend = parse_choices(c).flow;
   auto flow = vision::make_optical_flow(fo);
   const MultiPairSet set = synthesize_multi_pairs(sources, split, o, *flow);
   if (set.pairs.empty()) return 0;
-  const std::string g = "/multi/" + split;
+  const std::string g = "/multi/" + to_string(split);
   std::vector<cv::Mat> rgb, fl, mask;
   std::vector<float> audio;
   std::vector<uint8_t> label;
@@ -327,7 +327,7 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
       SequenceRef r;
       r.part = part;
       r.id = id;
-      r.split = p.attr_string("/seq/" + id, "split");
+      r.split = parse_split(p.attr_string("/seq/" + id, "split"));
       r.object = p.attr_string("/seq/" + id, "object");
       r.a_impact = p.read<float>("/seq/" + id + "/a_impact");
       refs.push_back(std::move(r));
@@ -375,15 +375,15 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
     for (const char* a : {"window_index", "source_width", "source_height", "rotation_deg",
                           "audio_rate_hz", schema::kFrameFullIndexAttr})
       store.set_attr(dst, a, p.attr_int(src, a));
-    const std::string vts = p.attr_enum(src, "video_time_source");
-    store.set_enum_attr(dst, "video_time_source", vts, kVideoTimeSources);
+    const VideoTimeSource vts = parse_video_time_source(p.attr_enum(src, "video_time_source"));
+    store.set_enum_attr(dst, "video_time_source", to_string(vts), video_time_source_names());
     ++sum.sequences;
 
     // Pairs: the other-object impact clip comes from a sequence of the same
     // split showing a different object, drawn by seed.
     const std::string pg = "/pairs/" + r.id;
     if (p.exists(pg)) {
-      const std::string out = "/pairs/" + r.split;
+      const std::string out = "/pairs/" + to_string(r.split);
       Dims d;
       auto audio = p.read<float>(pg + "/audio", &d);
       const auto kind = p.read<int32_t>(pg + "/kind");
@@ -433,7 +433,7 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
         store.append(out + "/sequence",
                      select(std::vector<int32_t>(kind.size(), static_cast<int32_t>(i)), 1), {kept});
         store.append(out + "/audio_sequence", select(audio_seq, 1), {kept});
-        (r.split == "train" ? sum.pairs_train : sum.pairs_test) += static_cast<int>(kept);
+        (r.split == Split::kTrain ? sum.pairs_train : sum.pairs_test) += static_cast<int>(kept);
       }
     }
 
@@ -458,38 +458,37 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
         fps.push_back(vt_fps[k]);
         seq.push_back(static_cast<int32_t>(i));
         dist.push_back(static_cast<float>(p.attr_double(src, "distance_m")));
-        oracle.push_back(vts == "oracle" ? 1 : 0);
+        oracle.push_back(vts == VideoTimeSource::kOracle ? 1 : 0);
       }
-      const std::string dg = "/depth/" + r.split;
+      const std::string dg = "/depth/" + to_string(r.split);
       store.append(dg + "/audio", clips, {vt.size(), len});
       store.append(dg + "/video_sample", sample, {vt.size()});
       store.append(dg + "/fps", fps, {vt.size()});
       store.append(dg + "/sequence", seq, {vt.size()});
       store.append(dg + "/distance_m", dist, {vt.size()});
       store.append(dg + "/oracle_video_time", oracle, {vt.size()});
-      (r.split == "train" ? sum.depth_train : sum.depth_test) += static_cast<int>(vt.size());
+      (r.split == Split::kTrain ? sum.depth_train : sum.depth_test) += static_cast<int>(vt.size());
     }
     progress.advance();
   }
   progress.finish();
   if (c.multi_pair_share > 0) {
-    for (const char* split : {"train", "test"}) {
-      const int singles = std::string(split) == "train" ? sum.pairs_train : sum.pairs_test;
+    for (Split split : kSplits) {
+      const int singles = split == Split::kTrain ? sum.pairs_train : sum.pairs_test;
       const int made = write_multi_pairs(
           store, refs, split, static_cast<int>(std::lround(c.multi_pair_share * singles)), c);
-      (std::string(split) == "train" ? sum.multi_train : sum.multi_test) += made;
+      (split == Split::kTrain ? sum.multi_train : sum.multi_test) += made;
     }
   }
-  for (const char* split : {"train", "test"}) {
-    if (store.exists(std::string("/pairs/") + split)) {
-      store.set_attr(std::string("/pairs/") + split, "audio_rate_hz",
-                     static_cast<int64_t>(c.audio_rate_hz));
-      store.set_attr(std::string("/pairs/") + split, schema::kFlowScaleAttr, schema::kFlowScalePx);
+  for (Split split : kSplits) {
+    const std::string pg = schema::pairs(to_string(split)), dg = schema::depth(to_string(split));
+    if (store.exists(pg)) {
+      store.set_attr(pg, "audio_rate_hz", static_cast<int64_t>(c.audio_rate_hz));
+      store.set_attr(pg, schema::kFlowScaleAttr, schema::kFlowScalePx);
     }
-    if (store.exists(std::string("/depth/") + split)) {
-      store.set_attr(std::string("/depth/") + split, "audio_rate_hz",
-                     static_cast<int64_t>(c.audio_rate_hz));
-      store.set_attr(std::string("/depth/") + split, "video_sample_meaning",
+    if (store.exists(dg)) {
+      store.set_attr(dg, "audio_rate_hz", static_cast<int64_t>(c.audio_rate_hz));
+      store.set_attr(dg, "video_sample_meaning",
                      std::string("index in audio of the video collision time"));
     }
   }
