@@ -7,12 +7,13 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "fbd/clip/depth_clip.h"
 #include "fbd/core/atomic_file.h"
 #include "fbd/core/error.h"
 #include "fbd/core/progress.h"
 #include "fbd/core/seeded_draw.h"
-#include "fbd/dataset/multi_collision.h"
+#include "fbd/dataset/depth_samples.h"
+#include "fbd/dataset/image_rows.h"
+#include "fbd/dataset/multi_pair_set.h"
 #include "fbd/dataset/report.h"
 #include "fbd/dataset/store_schema.h"
 #include "fbd/io/csv.h"
@@ -26,27 +27,6 @@ using io::Dims;
 using io::H5Store;
 
 namespace {
-
-template <typename T>
-void append_mats(std::vector<T>& flat, const cv::Mat& m) {
-  const cv::Mat c = m.isContinuous() ? m : m.clone();
-  const T* p = reinterpret_cast<const T*>(c.data);
-  flat.insert(flat.end(), p, p + c.total() * c.channels());
-}
-
-template <typename T>
-std::vector<T> stack(const std::vector<cv::Mat>& mats) {
-  std::vector<T> flat;
-  for (const auto& m : mats) append_mats(flat, m);
-  return flat;
-}
-
-Dims image_dims(const std::vector<cv::Mat>& mats) {
-  const cv::Mat& m = mats.front();
-  Dims d{mats.size(), static_cast<uint64_t>(m.rows), static_cast<uint64_t>(m.cols)};
-  if (m.channels() > 1) d.push_back(static_cast<uint64_t>(m.channels()));
-  return d;
-}
 
 std::string csv_line(const std::vector<std::string>& header,
                      const std::vector<std::string>& cells) {
@@ -191,126 +171,11 @@ PartSummary read_part_summary(const fs::path& path) {
 
 namespace {
 
-struct SequenceRef {
-  fs::path part;
-  std::string id, object;
-  Split split = Split::kTrain;
-  std::vector<float> a_impact;
-};
-
 template <typename T>
 void copy_dataset(H5Store& from, H5Store& to, const std::string& src, const std::string& dst) {
   Dims d;
   auto v = from.read<T>(src, &d);
   to.write(dst, v, d);
-}
-
-// The multi-collision pairs of one split (docs/formats.md, /multi/<split>).
-int write_multi_pairs(H5Store& store, const std::vector<SequenceRef>& refs, Split split,
-                      int pair_count, const BuildConfig& c) {
-  if (pair_count <= 0) return 0;
-  std::vector<MultiSource> sources;
-  for (size_t i = 0; i < refs.size(); ++i) {
-    const SequenceRef& r = refs[i];
-    if (r.split != split) continue;
-    H5Store p = H5Store::open_read(r.part);
-    const std::string g = "/seq/" + r.id;
-    MultiSource m;
-    m.id = r.id;
-    m.sequence_index = static_cast<int>(i);
-    m.split = r.split;
-    m.object = r.object;
-    m.material = p.attr_string(g, "material");
-    m.t_video_s = p.read<double>(g + "/t_video_s");
-    Dims d;
-    const auto crops = p.read<uint8_t>(g + "/frames_crop", &d);
-    const auto masks = p.read<uint8_t>(g + "/mask_crop");
-    const int side = static_cast<int>(d[1]);
-    const size_t px = static_cast<size_t>(side) * side;
-    for (size_t k = 0; k < d[0]; ++k) {
-      m.crop.push_back(
-          cv::Mat(side, side, CV_8UC3, const_cast<uint8_t*>(crops.data() + k * px * 3)).clone());
-      m.crop_mask.push_back(
-          cv::Mat(side, side, CV_8UC1, const_cast<uint8_t*>(masks.data() + k * px)).clone());
-    }
-    const auto vt = p.read<double>(g + "/video_time_s");
-    m.t_collision_s = vt.empty() ? p.attr_double(g, "t_collision_est_s") : vt.front();
-    m.audio = p.read<float>(g + "/audio");
-    m.audio_rate_hz = static_cast<int>(p.attr_int(g, "audio_rate_hz"));
-    m.audio_t0_s = p.attr_double(g, "audio_t0_s");
-    m.a_impact = r.a_impact;
-    m.a_impact_t0_s = p.attr_double(g, "a_impact_t0_s");
-    m.onsets_s = p.read<double>(g + "/onsets_s");
-    sources.push_back(std::move(m));
-  }
-  MultiOptions o;
-  o.seed = c.seed;
-  o.pair_count = pair_count;
-  vision::FlowOptions fo;
-  fo.backend = parse_choices(c).flow;
-  auto flow = vision::make_optical_flow(fo);
-  const MultiPairSet set = synthesize_multi_pairs(sources, split, o, *flow);
-  if (set.pairs.empty()) return 0;
-  const std::string g = "/multi/" + to_string(split);
-  std::vector<cv::Mat> rgb, fl, mask;
-  std::vector<float> audio;
-  std::vector<uint8_t> label;
-  std::vector<int32_t> kind, frame, seq, audio_seq, multi, impact;
-  for (const MultiPair& mp : set.pairs) {
-    rgb.push_back(mp.rgb);
-    fl.push_back(mp.flow);
-    mask.push_back(mp.mask);
-    audio.insert(audio.end(), mp.audio.begin(), mp.audio.end());
-    label.push_back(mp.label);
-    kind.push_back(static_cast<int32_t>(mp.kind));
-    frame.push_back(mp.frame);
-    seq.push_back(mp.sequence);
-    audio_seq.push_back(mp.audio_sequence);
-    multi.push_back(mp.multi_sequence);
-    impact.push_back(mp.impact);
-  }
-  const uint64_t n = set.pairs.size();
-  store.write(g + "/rgb", stack<uint8_t>(rgb), image_dims(rgb));
-  std::vector<cv::Mat> fl_q;
-  for (const auto& f : fl) fl_q.push_back(schema::quantise_flow(f));
-  store.write(g + "/flow", stack<int16_t>(fl_q), image_dims(fl_q));
-  store.set_attr(g, schema::kFlowScaleAttr, schema::kFlowScalePx);
-  store.write(g + "/mask", stack<uint8_t>(mask), image_dims(mask));
-  store.write(g + "/audio", audio, {n, audio.size() / n});
-  store.write(g + "/label", label, {n});
-  store.write(g + "/kind", kind, {n});
-  store.write(g + "/frame", frame, {n});
-  store.write(g + "/sequence", seq, {n});
-  store.write(g + "/audio_sequence", audio_seq, {n});
-  store.write(g + "/multi_sequence", multi, {n});
-  store.write(g + "/impact", impact, {n});
-  const uint64_t m = set.sequences.size();
-  constexpr uint64_t kK = 3;
-  std::vector<int32_t> base(m), count(m), imp_seq(m * kK, -1);
-  std::vector<uint8_t> similar(m), overlapped(m * kK, 0);
-  std::vector<double> t_col(m * kK, std::nan("")), t_on(m * kK, std::nan(""));
-  for (size_t i = 0; i < m; ++i) {
-    const MultiSequence& ms = set.sequences[i];
-    base[i] = ms.base_sequence;
-    count[i] = static_cast<int32_t>(ms.impacts.size());
-    similar[i] = ms.similar;
-    for (size_t k = 0; k < ms.impacts.size() && k < kK; ++k) {
-      imp_seq[i * kK + k] = ms.impacts[k].sequence;
-      t_col[i * kK + k] = ms.impacts[k].t_video_collision_s;
-      t_on[i * kK + k] = ms.impacts[k].t_onset_s;
-      overlapped[i * kK + k] = ms.impacts[k].overlapped;
-    }
-  }
-  store.write(g + "/seq_base", base, {m});
-  store.write(g + "/seq_collisions", count, {m});
-  store.write(g + "/seq_similar", similar, {m});
-  store.write(g + "/seq_impact_sequence", imp_seq, {m, kK});
-  store.write(g + "/seq_t_collision_s", t_col, {m, kK});
-  store.write(g + "/seq_t_onset_s", t_on, {m, kK});
-  store.write(g + "/seq_overlapped", overlapped, {m, kK});
-  store.set_attr(g, "audio_rate_hz", static_cast<int64_t>(c.audio_rate_hz));
-  store.set_attr(g, "pair_count_target", static_cast<int64_t>(pair_count));
-  return static_cast<int>(n);
 }
 
 }  // namespace
@@ -437,38 +302,10 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
       }
     }
 
-    // Depth samples: per frame rate with a video collision time, the audio
-    // from depth_lead before that time, and the time's sample index in it.
-    const auto vt_fps = p.read<int32_t>(src + "/video_time_fps");
-    const auto vt = p.read<double>(src + "/video_time_s");
-    if (!vt.empty()) {
-      const auto seq_audio = p.read<float>(src + "/audio");
-      const double t0 = p.attr_double(src, "audio_t0_s");
-      const int rate = static_cast<int>(p.attr_int(src, "audio_rate_hz"));
-      const uint64_t len = static_cast<uint64_t>(std::llround(c.depth_clip_s * rate));
-      std::vector<float> clips;
-      std::vector<int32_t> fps, seq, sample;
-      std::vector<float> dist;
-      std::vector<uint8_t> oracle;
-      for (size_t k = 0; k < vt.size(); ++k) {
-        const clip::DepthClip dc =
-            clip::cut_depth_clip(seq_audio, t0, rate, vt[k], c.depth_clip_s, c.depth_lead_s);
-        clips.insert(clips.end(), dc.samples.begin(), dc.samples.end());
-        sample.push_back(dc.contact_sample);
-        fps.push_back(vt_fps[k]);
-        seq.push_back(static_cast<int32_t>(i));
-        dist.push_back(static_cast<float>(p.attr_double(src, "distance_m")));
-        oracle.push_back(vts == VideoTimeSource::kOracle ? 1 : 0);
-      }
-      const std::string dg = "/depth/" + to_string(r.split);
-      store.append(dg + "/audio", clips, {vt.size(), len});
-      store.append(dg + "/video_sample", sample, {vt.size()});
-      store.append(dg + "/fps", fps, {vt.size()});
-      store.append(dg + "/sequence", seq, {vt.size()});
-      store.append(dg + "/distance_m", dist, {vt.size()});
-      store.append(dg + "/oracle_video_time", oracle, {vt.size()});
-      (r.split == Split::kTrain ? sum.depth_train : sum.depth_test) += static_cast<int>(vt.size());
-    }
+    // Depth samples: their own stage (depth_samples.h).
+    const DepthSamples ds = depth_samples_of(p, src, static_cast<int32_t>(i), vts, c);
+    append_depth_samples(store, r.split, ds);
+    (r.split == Split::kTrain ? sum.depth_train : sum.depth_test) += static_cast<int>(ds.size());
     progress.advance();
   }
   progress.finish();
