@@ -20,9 +20,10 @@ ContactPrior make_prior(const ClipChainOptions& o, double t_onset_s) {
                                        o.slack_s);
 }
 
-ClipChainResult run_clip_chain(io::MediaReader& reader, const io::AudioTrack& track,
-                               const MaskSource& masks, vision::OpticalFlow& flow,
-                               const ClipChainOptions& o) {
+ClipChainResult run_clip_chain(
+    io::MediaReader& reader, const io::AudioTrack& track, const MaskSource& masks,
+    vision::OpticalFlow& flow, const ClipChainOptions& o,
+    const std::function<void(ContactWindow&&, const ClipChainResult&)>& on_window) {
   ClipChainResult out;
   std::vector<ImpactGroup> groups;
   if (o.given_onsets) {
@@ -58,7 +59,10 @@ ClipChainResult run_clip_chain(io::MediaReader& reader, const io::AudioTrack& tr
       w.rates.push_back(std::move(r));
     }
     w.impact = std::move(g);
-    out.windows.push_back(std::move(w));
+    if (on_window)
+      on_window(std::move(w), out);
+    else
+      out.windows.push_back(std::move(w));
   }
   return out;
 }

@@ -3,6 +3,7 @@
 // per impact → the decoded window and the object's masks → the contact time
 // at each frame rate. The builder runs it with a known distance; evaluation
 // and the measuring command run it with only a largest plausible distance.
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -56,9 +57,12 @@ struct ClipChainResult {
 ContactPrior make_prior(const ClipChainOptions& options, double t_onset_s);
 
 // Throws fbd::Error (input) for bad options; a recording without impacts
-// gives no windows and no error.
-ClipChainResult run_clip_chain(io::MediaReader& reader, const io::AudioTrack& track,
-                               const MaskSource& masks, vision::OpticalFlow& flow,
-                               const ClipChainOptions& options);
+// gives no windows and no error. With `on_window`, each window is handed
+// over as soon as it is timed (with the result so far: onsets, groups and
+// warnings) and not kept, so only one window's frames are in memory at a time.
+ClipChainResult run_clip_chain(
+    io::MediaReader& reader, const io::AudioTrack& track, const MaskSource& masks,
+    vision::OpticalFlow& flow, const ClipChainOptions& options,
+    const std::function<void(ContactWindow&&, const ClipChainResult&)>& on_window = {});
 
 }  // namespace fbd::clip

@@ -305,14 +305,10 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, Split split
                       "no truth file for --oracle-video-time (only simulated datasets have one)");
 
   auto flow = vision::make_optical_flow(co.timing.events.flow);
-  const clip::ClipChainResult chain = clip::run_clip_chain(reader, track, *masks, *flow, co);
-  rep.onsets = static_cast<int>(chain.onsets.size());
-  if (chain.onsets.empty()) throw_input_error(video.string(), "no impact sound found in the audio");
-  for (const auto& w : chain.warnings) warn(rep, w);
-
   double iou_sum = 0;
   int iou_n = 0;
-  for (const clip::ContactWindow& w : chain.windows) {
+  // One stored sequence per window, made as each window is timed.
+  auto add_sequence = [&](clip::ContactWindow&& w, const clip::ClipChainResult& chain) {
     const int g = w.group_index;
     const double onset = w.impact.t_onset_s();
     const double t_contact_est = w.prior.t_key_s();
@@ -391,7 +387,12 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, Split split
     out.sequences.push_back(std::move(s));
     out.pairs.push_back(std::move(pairs));
     out.a_impact.push_back(a_impact);
-  }
+  };
+  const clip::ClipChainResult chain =
+      clip::run_clip_chain(reader, track, *masks, *flow, co, add_sequence);
+  rep.onsets = static_cast<int>(chain.onsets.size());
+  if (chain.onsets.empty()) throw_input_error(video.string(), "no impact sound found in the audio");
+  for (const auto& w : chain.warnings) warn(rep, w);
   rep.sequences = static_cast<int>(out.sequences.size());
   rep.mask_iou = iou_n > 0 ? iou_sum / iou_n : -1;
   if (out.sequences.empty())
