@@ -86,6 +86,23 @@ TEST_F(ClipChainTest, FindsTheContactWithoutADistance) {
     EXPECT_NEAR(depth_m, kDistanceM, rate.fps == 240 ? 0.5 : 1.5) << rate.fps;
   }
   EXPECT_FALSE(w.masks.masks.empty());
+
+  // Handed over window by window: the same contact, nothing kept.
+  io::MediaReader reader(path_);
+  const io::AudioTrack track = reader.read_audio(48000);
+  AutomaticMasks masks;
+  auto flow = vision::make_optical_flow({});
+  std::vector<double> handed;
+  const ClipChainResult streamed = run_clip_chain(
+      reader, track, masks, *flow, o, [&](ContactWindow&& cw, const ClipChainResult& so_far) {
+        EXPECT_EQ(so_far.groups, 1);
+        EXPECT_FALSE(so_far.onsets.empty());
+        ASSERT_NE(cw.rates[0].event(), nullptr);
+        handed.push_back(cw.rates[0].event()->t_video_s);
+      });
+  EXPECT_TRUE(streamed.windows.empty());
+  ASSERT_EQ(handed.size(), 1u);
+  EXPECT_DOUBLE_EQ(handed[0], w.rates[0].event()->t_video_s);
 }
 
 TEST_F(ClipChainTest, AKnownDistanceGivesTheSameContactAndAWrongOneIsNamed) {
