@@ -126,6 +126,28 @@ ClipDistance measure_distance(const io::ManifestEntry& entry, const io::Manifest
   return out;
 }
 
+// The builder's settings as the clip chain's: the known distance is the prior.
+clip::ClipChainOptions chain_options(const BuildConfig& c, const io::CameraIntrinsics& camera,
+                                     double distance_m, double speed_mps) {
+  const BuildChoices choices = parse_choices(c);
+  clip::ClipChainOptions co;
+  co.impacts.group_gap_s = c.min_window_gap_s;
+  co.impacts.onset.highpass = choices.onset_highpass;
+  co.distance_m = distance_m;
+  co.gate_s = c.event_max_offset_s;
+  co.speed_of_sound_mps = speed_mps;
+  co.window_before_s = c.window_before_s;
+  co.window_after_s = c.window_after_s;
+  co.fps = c.fps_variants;
+  co.timing.side_frames = c.event_side_frames;
+  co.timing.events.flow.backend = choices.flow;
+  co.timing.events.fine.readout_s = camera.rolling_shutter_readout_s;
+  co.timing.events.fine.exposure_s = camera.exposure_s;
+  co.timing.events.fine.track = choices.event_track;
+  co.timing.events.fine.fit = choices.event_fit;
+  return co;
+}
+
 EventRow event_row(const std::string& clip_id, int window, const clip::RateTiming& r) {
   const vision::VideoEvent& e = *r.event();
   EventRow row;
@@ -262,22 +284,8 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, Split split
 
   // The clip chain with the distance as its prior. Hand labels, when given
   // for this clip, replace the detected onsets; hand boxes confine the masks.
-  clip::ClipChainOptions co;
-  co.impacts.group_gap_s = c.min_window_gap_s;
-  const BuildChoices choices = parse_choices(c);
-  co.impacts.onset.highpass = choices.onset_highpass;
-  co.distance_m = distance.distance_m;
-  co.gate_s = c.event_max_offset_s;
-  co.speed_of_sound_mps = speed_of_sound_mps(rig_ ? rig_->temperature_c : 20.0);
-  co.window_before_s = c.window_before_s;
-  co.window_after_s = c.window_after_s;
-  co.fps = c.fps_variants;
-  co.timing.side_frames = c.event_side_frames;
-  co.timing.events.flow.backend = choices.flow;
-  co.timing.events.fine.readout_s = camera.rolling_shutter_readout_s;
-  co.timing.events.fine.exposure_s = camera.exposure_s;
-  co.timing.events.fine.track = choices.event_track;
-  co.timing.events.fine.fit = choices.event_fit;
+  clip::ClipChainOptions co = chain_options(c, camera, distance.distance_m,
+                                            speed_of_sound_mps(rig_ ? rig_->temperature_c : 20.0));
   const auto manual = labels_.find(entry.clip_id);
   if (manual != labels_.end()) {
     std::vector<audio::ImpactOnset> given;
