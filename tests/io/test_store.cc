@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <fstream>
 
@@ -41,6 +43,12 @@ TEST(H5Store, RoundTripsTypedDatasetsAttributesAndEnums) {
   const auto frames = r.read<uint8_t>("/sequences/clip0/frames", &dims);
   EXPECT_EQ(dims, (Dims{3, 8, 8, 3}));
   EXPECT_EQ(frames[500], static_cast<uint8_t>(500));
+  // Rows of the first dimension alone, clipped to the dataset.
+  const auto middle = r.read_rows<uint8_t>("/sequences/clip0/frames", 1, 1, &dims);
+  EXPECT_EQ(dims, (Dims{1, 8, 8, 3}));
+  EXPECT_TRUE(std::equal(middle.begin(), middle.end(), frames.begin() + 8 * 8 * 3));
+  EXPECT_EQ(r.read_rows<uint8_t>("/sequences/clip0/frames", 2, 5, &dims).size(), 8u * 8 * 3);
+  EXPECT_EQ(dims[0], 1u);
   EXPECT_DOUBLE_EQ(r.read<double>("/sequences/clip0/t_video_s")[2], 2 / 240.0);
   EXPECT_EQ(r.read<int16_t>("/sequences/clip0/flow", &dims),
             (std::vector<int16_t>{-32768, -1, 0, 1, 32767, 123}));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <opencv2/imgproc.hpp>
 
@@ -40,20 +41,31 @@ void warn(ClipReport& rep, const std::string& what) {
 double truth_mask_iou(const fs::path& mask_file, const std::vector<double>& t,
                       const std::vector<cv::Mat>& masks) {
   io::H5Store store = io::H5Store::open_read(mask_file);
-  io::Dims dims;
   const std::vector<double> truth_t = store.read<double>("/t_s");
   const io::Dims d = store.dims("/mask");
-  const auto all = store.read<uint8_t>("/mask", &dims);
   const int h = static_cast<int>(d[1]), w = static_cast<int>(d[2]);
-  double sum = 0;
-  int n = 0;
+  // The truth frame of each window frame (−1: none at that time).
+  std::vector<int64_t> match(t.size(), -1);
+  int64_t lo = std::numeric_limits<int64_t>::max(), hi = -1;
   for (size_t i = 0; i < t.size(); ++i) {
     const auto it = std::min_element(truth_t.begin(), truth_t.end(), [&](double a, double b) {
       return std::abs(a - t[i]) < std::abs(b - t[i]);
     });
     if (it == truth_t.end() || std::abs(*it - t[i]) > 1e-4) continue;
-    const size_t k = static_cast<size_t>(it - truth_t.begin());
-    cv::Mat truth(h, w, CV_8UC1, const_cast<uint8_t*>(all.data() + k * static_cast<size_t>(w) * h));
+    match[i] = it - truth_t.begin();
+    lo = std::min(lo, match[i]), hi = std::max(hi, match[i]);
+  }
+  if (hi < 0) return -1.0;
+  // Only the window's frames: the clip's whole mask stack is tens of MB.
+  const auto rows = store.read_rows<uint8_t>("/mask", static_cast<uint64_t>(lo),
+                                             static_cast<uint64_t>(hi - lo + 1));
+  double sum = 0;
+  int n = 0;
+  for (size_t i = 0; i < t.size(); ++i) {
+    if (match[i] < 0) continue;
+    const size_t k = static_cast<size_t>(match[i] - lo);
+    cv::Mat truth(h, w, CV_8UC1,
+                  const_cast<uint8_t*>(rows.data() + k * static_cast<size_t>(w) * h));
     const cv::Mat ours = masks[i].empty() ? cv::Mat::zeros(h, w, CV_8UC1) : masks[i];
     if (ours.size() != truth.size()) continue;
     if (cv::countNonZero(truth) == 0 && cv::countNonZero(ours) == 0) continue;

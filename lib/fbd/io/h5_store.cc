@@ -272,6 +272,24 @@ void H5Store::write_raw(const std::string& p, H5Type type, const void* data, siz
   });
 }
 
+void H5Store::read_rows_raw(const std::string& p, H5Type type, void* data, uint64_t first,
+                            uint64_t count) const {
+  guarded(state_->where(p), "cannot read rows of dataset", [&] {
+    if (count == 0) return 0;
+    H5::DataSet ds = state_->file_ptr->openDataSet(p);
+    H5::DataSpace file_space = ds.getSpace();
+    std::vector<hsize_t> d(static_cast<size_t>(file_space.getSimpleExtentNdims()));
+    file_space.getSimpleExtentDims(d.data());
+    std::vector<hsize_t> offset(d.size(), 0), extent = d;
+    offset[0] = first;
+    extent[0] = count;
+    file_space.selectHyperslab(H5S_SELECT_SET, extent.data(), offset.data());
+    H5::DataSpace mem(static_cast<int>(extent.size()), extent.data());
+    ds.read(data, mem_type(type), mem, file_space);
+    return 0;
+  });
+}
+
 void H5Store::read_raw(const std::string& p, H5Type type, void* data, size_t count) const {
   guarded(state_->where(p), "cannot read dataset", [&] {
     if (count > 0) state_->file_ptr->openDataSet(p).read(data, mem_type(type));

@@ -3,6 +3,7 @@
 // compressed datasets, appendable datasets, string/number/enum attributes.
 // Writing modes work on a temporary copy renamed into place by commit(), so an
 // interrupted run never leaves a half-written store under the final name.
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -90,6 +91,24 @@ class H5Store {
     return out;
   }
 
+  // Rows [first, first + count) along the first dimension, clipped to the
+  // dataset; `dims_out` gets the dimensions of what was read.
+  template <typename T>
+  std::vector<T> read_rows(const std::string& dataset_path, uint64_t first, uint64_t count,
+                           Dims* dims_out = nullptr) const {
+    Dims d = dims(dataset_path);
+    if (d.empty()) return read<T>(dataset_path, dims_out);
+    first = std::min<uint64_t>(first, d[0]);
+    count = std::min<uint64_t>(count, d[0] - first);
+    uint64_t row = 1;
+    for (size_t i = 1; i < d.size(); ++i) row *= d[i];
+    std::vector<T> out(count * row);
+    read_rows_raw(dataset_path, H5TypeOf<T>::value, out.data(), first, count);
+    d[0] = count;
+    if (dims_out) *dims_out = d;
+    return out;
+  }
+
   void write_strings(const std::string& dataset_path, const std::vector<std::string>& values);
   std::vector<std::string> read_strings(const std::string& dataset_path) const;
 
@@ -111,6 +130,8 @@ class H5Store {
   void write_raw(const std::string& path, H5Type type, const void* data, size_t count,
                  const Dims& dims, const DatasetOptions& options, bool append);
   void read_raw(const std::string& path, H5Type type, void* data, size_t count) const;
+  void read_rows_raw(const std::string& path, H5Type type, void* data, uint64_t first,
+                     uint64_t count) const;
   std::unique_ptr<State> state_;
 };
 
