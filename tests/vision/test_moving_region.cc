@@ -39,28 +39,56 @@ TEST(MovingRegion, FollowsAMovingDiscNotTheStaticScene) {
   EXPECT_EQ(segment_moving_region(still, 5).found_frames, 0);
 }
 
-TEST(MovingRegion, TracksOnlyWhereAnotherBlobFitsThePredictionToo) {
+// Frames of a textured scene with discs drawn at given centres; the truth
+// mask is the first disc's.
+void draw_discs(const cv::Mat& bg, const std::vector<std::pair<cv::Point, cv::Scalar>>& discs,
+                std::vector<cv::Mat>& frames, std::vector<cv::Mat>& truth) {
+  cv::Mat f = bg.clone(), t = cv::Mat::zeros(bg.size(), CV_8UC1);
+  for (const auto& [c, colour] : discs) cv::circle(f, c, 9, colour, cv::FILLED);
+  cv::circle(t, discs.front().first, 9, 255, cv::FILLED);
+  frames.push_back(f);
+  truth.push_back(t);
+}
+
+int frames_on_truth(const MovingRegion& r, const std::vector<cv::Mat>& truth) {
+  int good = 0;
+  for (size_t k = 0; k < truth.size(); ++k)
+    good += !r.masks[k].empty() && mask_iou(r.masks[k], truth[k]) > 0.5;
+  return good;
+}
+
+TEST(MovingRegion, AnotherBlobFarFromThePredictionNeedsNoTracker) {
   // Two equal discs side by side, 30 px apart, falling and bouncing
-  // together: either could be the next frame's object by motion alone.
-  std::vector<cv::Mat> frames, truth;
+  // together: the prediction always lies far nearer the followed one.
   cv::Mat bg(180, 320, CV_8UC3);
   cv::randu(bg, 60, 120);
   cv::GaussianBlur(bg, bg, {7, 7}, 2);
+  std::vector<cv::Mat> frames, truth;
   for (int k = 0; k < 40; ++k) {
-    cv::Mat f = bg.clone(), t = cv::Mat::zeros(bg.size(), CV_8UC1);
     const cv::Point c(100 + 2 * k, 40 + (k < 20 ? 4 * k : 160 - 4 * k));
-    cv::circle(f, c, 9, cv::Scalar(30, 200, 240), cv::FILLED);
-    cv::circle(f, c + cv::Point(30, 0), 9, cv::Scalar(200, 60, 40), cv::FILLED);
-    cv::circle(t, c, 9, 255, cv::FILLED);
-    frames.push_back(f);
-    truth.push_back(t);
+    draw_discs(bg, {{c, {30, 200, 240}}, {c + cv::Point(30, 0), {200, 60, 40}}}, frames, truth);
+  }
+  const MovingRegion r = segment_moving_region(frames, 20);
+  EXPECT_FALSE(r.tracked);
+  EXPECT_GE(frames_on_truth(r, truth), 30) << "of 40 frames on the disc it started from";
+}
+
+TEST(MovingRegion, TracksWhereAnotherBlobIsAboutAsNearThePrediction) {
+  // A fast disc bounces on the floor beside a slow one rolling towards it:
+  // just after the bounce the walk's prediction (still falling) lies
+  // almost as near the rolling disc (27 px) as the bounced one (16 px).
+  cv::Mat bg(200, 320, CV_8UC3);
+  cv::randu(bg, 60, 120);
+  cv::GaussianBlur(bg, bg, {7, 7}, 2);
+  std::vector<cv::Mat> frames, truth;
+  for (int k = 0; k < 40; ++k) {
+    const cv::Point fast(100 + 2 * k, k < 20 ? 8 * k : 320 - 8 * k);
+    const cv::Point slow(189 - k, 160);
+    draw_discs(bg, {{fast, {30, 200, 240}}, {slow, {200, 60, 40}}}, frames, truth);
   }
   const MovingRegion r = segment_moving_region(frames, 20);
   EXPECT_TRUE(r.tracked);
-  int good = 0;
-  for (size_t k = 0; k < frames.size(); ++k)
-    good += !r.masks[k].empty() && mask_iou(r.masks[k], truth[k]) > 0.5;
-  EXPECT_GE(good, 30) << "of 40 frames on the disc it started from";
+  EXPECT_GE(frames_on_truth(r, truth), 30) << "of 40 frames on the bouncing disc";
   MovingRegionOptions off;
   off.track = false;
   EXPECT_FALSE(segment_moving_region(frames, 20, off).tracked);

@@ -292,7 +292,7 @@ std::vector<cv::Rect> tracked_boxes(const Stabilised& s, size_t start, cv::Rect 
 struct MaskWalk {
   std::vector<cv::Mat> masks;
   bool lost = false;         // a run of frames without the object ended the walk early
-  int ambiguous_frames = 0;  // frames where another blob fitted the prediction too
+  int ambiguous_frames = 0;  // frames where another blob lay about as near the prediction
 };
 
 // Where `track` has a box, the tracker says where and the foreground which
@@ -339,14 +339,21 @@ MaskWalk walk_masks(const Foreground& f, size_t start, const Blob& first,
       if (m.empty()) {
         const Blob* next = nullptr;
         double best_d = std::numeric_limits<double>::infinity();
-        int fitting = 0;
+        double second_d = std::numeric_limits<double>::infinity();
         for (const Blob& b : f.blobs[k]) {
           if (!compatible(b.area, b.centre)) continue;
-          ++fitting;
           const double d = cv::norm(b.centre - predicted);
-          if (d < best_d) best_d = d, next = &b;
+          if (d < best_d) {
+            second_d = best_d;
+            best_d = d, next = &b;
+          } else {
+            second_d = std::min(second_d, d);
+          }
         }
-        if (fitting > 1) ++out.ambiguous_frames;
+        // Unsure when another blob lies about as near the prediction as the
+        // chosen one (feature matching's ratio test: the runner-up less than
+        // twice as far, a pixel of slack for a near-perfect prediction).
+        if (next && second_d < 2.0 * best_d + 1.0) ++out.ambiguous_frames;
         if (next) m = f.labels[k] == next->label;
       }
       if (m.empty()) {
@@ -402,13 +409,13 @@ MovingRegion segment_moving_region(const std::vector<cv::Mat>& frames, size_t ke
   // CSRT (about ten times the cost of the rest) only when that walk is
   // unsure — it lost the object, or another blob would have fitted as well.
   MaskWalk walk = walk_masks(f, start, first, {}, work);
-  if (o.track && (walk.lost || walk.ambiguous_frames > 0)) {
+  out.tracked = o.track && (walk.lost || walk.ambiguous_frames > 0);
+  if (out.tracked) {
     log::debug("moving region: tracking (walk ", walk.lost ? "lost the object" : "unsure", ", ",
                walk.ambiguous_frames, " ambiguous frames of ", n, ")");
     walk =
         walk_masks(f, start, first, tracked_boxes(s, start, first.box, speed[best], work, o), work);
   }
-  out.tracked = !walk.lost && walk.ambiguous_frames == 0 ? false : o.track;
   const std::vector<cv::Mat>& work_masks = walk.masks;
 
   // Back to each frame's own coordinates and the source resolution.

@@ -10,9 +10,9 @@
 //     colliding object, not a walking person, a car or a swaying branch.
 //  4. Follow it through the sequence: in each frame the foreground component
 //     nearest where its velocity predicts it, holes filled. Only where that
-//     walk is unsure (it loses the object, or another component fits the
-//     prediction as well) is it walked again with a CSRT tracker, keeping the
-//     foreground inside the tracked box.
+//     walk is unsure (it loses the object, or another component lies about
+//     as near the prediction) is it walked again with a CSRT tracker,
+//     keeping the foreground inside the tracked box.
 #include <opencv2/core.hpp>
 #include <vector>
 
