@@ -12,12 +12,18 @@
 namespace fbd::vision {
 namespace {
 
+// A textured background with no edges of its own to follow.
+cv::Mat textured_background(int rows, int cols) {
+  cv::Mat bg(rows, cols, CV_8UC3);
+  cv::randu(bg, 60, 120);
+  cv::GaussianBlur(bg, bg, {7, 7}, 2);
+  return bg;
+}
+
 TEST(MovingRegion, FollowsAMovingDiscNotTheStaticScene) {
   std::vector<cv::Mat> frames;
   std::vector<cv::Point> centres;
-  cv::Mat bg(180, 320, CV_8UC3);
-  cv::randu(bg, 60, 120);
-  cv::GaussianBlur(bg, bg, {7, 7}, 2);
+  const cv::Mat bg = textured_background(180, 320);
   for (int k = 0; k < 40; ++k) {
     cv::Mat f = bg.clone();
     const cv::Point c(60 + 5 * k, 40 + (k < 20 ? 4 * k : 160 - 4 * k));
@@ -60,9 +66,7 @@ int frames_on_truth(const MovingRegion& r, const std::vector<cv::Mat>& truth) {
 TEST(MovingRegion, AnotherBlobFarFromThePredictionNeedsNoTracker) {
   // Two equal discs side by side, 30 px apart, falling and bouncing
   // together: the prediction always lies far nearer the followed one.
-  cv::Mat bg(180, 320, CV_8UC3);
-  cv::randu(bg, 60, 120);
-  cv::GaussianBlur(bg, bg, {7, 7}, 2);
+  const cv::Mat bg = textured_background(180, 320);
   std::vector<cv::Mat> frames, truth;
   for (int k = 0; k < 40; ++k) {
     const cv::Point c(100 + 2 * k, 40 + (k < 20 ? 4 * k : 160 - 4 * k));
@@ -77,9 +81,7 @@ TEST(MovingRegion, TracksWhereAnotherBlobIsAboutAsNearThePrediction) {
   // A fast disc bounces on the floor beside a slow one rolling towards it:
   // just after the bounce the walk's prediction (still falling) lies
   // almost as near the rolling disc (27 px) as the bounced one (16 px).
-  cv::Mat bg(200, 320, CV_8UC3);
-  cv::randu(bg, 60, 120);
-  cv::GaussianBlur(bg, bg, {7, 7}, 2);
+  const cv::Mat bg = textured_background(200, 320);
   std::vector<cv::Mat> frames, truth;
   for (int k = 0; k < 40; ++k) {
     const cv::Point fast(100 + 2 * k, k < 20 ? 8 * k : 320 - 8 * k);

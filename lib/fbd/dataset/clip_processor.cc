@@ -139,9 +139,9 @@ ClipDistance measure_distance(const io::ManifestEntry& entry, const io::Manifest
 }
 
 // The builder's settings as the clip chain's: the known distance is the prior.
-clip::ClipChainOptions chain_options(const BuildConfig& c, const io::CameraIntrinsics& camera,
-                                     double distance_m, double speed_mps) {
-  const BuildChoices choices = parse_choices(c);
+clip::ClipChainOptions chain_options(const BuildConfig& c, const BuildChoices& choices,
+                                     const io::CameraIntrinsics& camera, double distance_m,
+                                     double speed_mps) {
   clip::ClipChainOptions co;
   co.impacts.group_gap_s = c.min_window_gap_s;
   co.impacts.onset.highpass = choices.onset_highpass;
@@ -255,6 +255,7 @@ std::vector<Pair> make_pairs(const Sequence& s, const io::AudioTrack& track,
 ClipProcessor::ClipProcessor(const BuildConfig& config, const io::Manifest& manifest,
                              std::optional<io::Rig> rig, LabelOverrides labels, BoxOverrides boxes)
     : config_(config),
+      choices_(parse_choices(config)),
       manifest_(manifest),
       rig_(std::move(rig)),
       labels_(std::move(labels)),
@@ -296,7 +297,7 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, Split split
 
   // The clip chain with the distance as its prior. Hand labels, when given
   // for this clip, replace the detected onsets; hand boxes confine the masks.
-  clip::ClipChainOptions co = chain_options(c, camera, distance.distance_m,
+  clip::ClipChainOptions co = chain_options(c, choices_, camera, distance.distance_m,
                                             speed_of_sound_mps(rig_ ? rig_->temperature_c : 20.0));
   const auto manual = labels_.find(entry.clip_id);
   if (manual != labels_.end()) {

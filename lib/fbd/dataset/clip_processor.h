@@ -53,6 +53,7 @@ class ClipProcessor {
 
  private:
   BuildConfig config_;
+  BuildChoices choices_;  // the config's names, parsed once
   io::Manifest manifest_;
   std::optional<io::Rig> rig_;
   LabelOverrides labels_;

@@ -29,7 +29,11 @@ VideoTimeSource parse_video_time_source(const std::string& name) {
   return parse_enum(kVideoTimeNames, name, "video time source", "video_time_source");
 }
 const std::vector<std::string>& video_time_source_names() {
-  static const std::vector<std::string> names = {"detected", "oracle", "manual"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& [value, name] : kVideoTimeNames) n.push_back(name);
+    return n;
+  }();
   return names;
 }
 
