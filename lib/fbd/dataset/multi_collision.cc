@@ -14,11 +14,6 @@
 namespace fbd::dataset {
 namespace {
 
-using Draw = SeededDraw;
-uint64_t mix(uint64_t a, uint64_t b) {
-  return mix_seed(a, b);
-}
-
 int sequence_of(const std::vector<MultiSource>& sources, int i) {
   const int s = sources[static_cast<size_t>(i)].sequence_index;
   return s >= 0 ? s : i;
@@ -243,7 +238,7 @@ std::vector<MultiPair> make_multi_pairs(const std::vector<MultiSource>& sources,
   const MultiSource& b = sources.at(static_cast<size_t>(m.base_source));
   const size_t clip_len = b.a_impact.size();
   const cv::Size crop_size = m.crop.front().size();
-  Draw draw(seed);
+  SeededDraw draw(seed);
 
   std::map<int, cv::Mat> flows;
   auto to_bgr = [&](int k) {
@@ -310,7 +305,7 @@ std::vector<MultiPair> make_multi_pairs(const std::vector<MultiSource>& sources,
   track.t_start_s = m.audio_t0_s;
   const double clip_s = static_cast<double>(clip_len) / m.audio_rate_hz;
   const auto quiet = audio::sample_quiet_clips(track, onsets, n_valid / 2, clip_s,
-                                               o.quiet_min_gap_s, mix(seed, 1));
+                                               o.quiet_min_gap_s, mix_seed(seed, 1));
   for (double t : quiet) {
     MultiPair p = make(draw.in_range(1, n_frames - 1), PairKind::kQuietAudio);
     p.audio = slice(m.audio, sample_of(t, m.audio_t0_s, m.audio_rate_hz), clip_len);
@@ -390,7 +385,7 @@ std::vector<int> allowed_patch_frames(const MultiSource& b, const MultiSource& d
 // A shift inside the crop that keeps most of the donor object in view and off
 // the objects already there, over the frames it is pasted into.
 cv::Point pick_offset(const MultiSequence& so_far, const MultiSource& d, int patch_frame,
-                      const MultiOptions& o, Draw& draw) {
+                      const MultiOptions& o, SeededDraw& draw) {
   const int c = so_far.crop.front().cols;
   const int reach = static_cast<int>(std::lround(o.max_shift_fraction * c));
   const double tc = collision_time_s(d);
@@ -437,7 +432,7 @@ MultiPairSet synthesize_multi_pairs(const std::vector<MultiSource>& sources, Spl
   if (o.pair_count <= 0 || bases.size() < 2) return set;
   for (int i : bases) check_source(sources[static_cast<size_t>(i)]);
 
-  Draw draw(mix(o.seed, hash_text("multi/" + to_string(split))));
+  SeededDraw draw(mix_seed(o.seed, hash_text("multi/" + to_string(split))));
   draw.shuffle(bases);
   const int give_up = 8 * static_cast<int>(bases.size()) + 16;
   int failures = 0;
@@ -481,7 +476,7 @@ MultiPairSet synthesize_multi_pairs(const std::vector<MultiSource>& sources, Spl
     }
     m.similar = similar;
     const int index = static_cast<int>(set.sequences.size());
-    auto pairs = make_multi_pairs(sources, m, index, o, flow, mix(draw.next(), attempt));
+    auto pairs = make_multi_pairs(sources, m, index, o, flow, mix_seed(draw.next(), attempt));
     if (pairs.empty()) {
       ++failures;
       continue;
