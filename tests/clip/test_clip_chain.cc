@@ -20,10 +20,33 @@ constexpr double kContactS = 0.2013;  // between frames at every rate
 constexpr double kDistanceM = 10.0;
 constexpr double kSpeedMps = 343.2;
 
-std::string centre_y(double tc) {
+// Disc centre row at time T: in at v_in px/s, out at 2/3 of it, `g` px/s²
+// downward on both sides of the contact at tc (a geq expression).
+std::string centre_y(double tc, double v_in, double g) {
   const std::string d = "(T-" + std::to_string(tc) + ")";
-  return "if(lt(T\\," + std::to_string(tc) + ")\\,150+600*" + d + "+1000*" + d + "*" + d +
-         "\\,150-400*" + d + "+1000*" + d + "*" + d + ")";
+  const std::string half_g = std::to_string(0.5 * g);
+  return "if(lt(T\\," + std::to_string(tc) + ")\\,150+" + std::to_string(v_in) + "*" + d + "+" +
+         half_g + "*" + d + "*" + d + "\\,150-" + std::to_string(v_in * 2 / 3) + "*" + d + "+" +
+         half_g + "*" + d + "*" + d + ")";
+}
+
+// A bounce at `contact_s` whose sound (a decaying 1.8 kHz burst) arrives one
+// flight over kDistanceM later, `fps` frames a second for `duration_s`.
+void make_bounce_clip(const std::string& path, int fps, double duration_s, double contact_s,
+                      double v_in, double g) {
+  const std::string lum = "60+20*sin(X/7)*cos(Y/5)+150*clip(12.5-hypot(X-(100+80*T)\\,Y-(" +
+                          centre_y(contact_s, v_in, g) + "))\\,0\\,1)";
+  const std::string ts = std::to_string(contact_s + kDistanceM / kSpeedMps);
+  const std::string burst = "if(gt(t\\," + ts + ")\\,0.6*sin(2*PI*1800*(t-" + ts + "))*exp(-(t-" +
+                            ts + ")*80)\\,0)+0.002*sin(2*PI*523*t)";
+  const std::string d = std::to_string(duration_s);
+  const std::string cmd = "ffmpeg -nostdin -y -f lavfi -i \"color=c=black:s=320x240:r=" +
+                          std::to_string(fps) + ":d=" + d + ",format=gray,geq=lum='" + lum +
+                          "'\" -f lavfi -i \"aevalsrc=exprs='" + burst + "':s=48000:d=" + d +
+                          "\" -c:v libx264 -preset ultrafast -crf 12 -pix_fmt yuv420p -c:a aac "
+                          "-b:a 192k -shortest " +
+                          path;
+  ASSERT_EQ(fbd::testing::run_quiet(cmd), 0) << cmd;
 }
 
 class ClipChainTest : public ::testing::Test {
@@ -32,20 +55,7 @@ class ClipChainTest : public ::testing::Test {
     ASSERT_TRUE(fbd::testing::have_program("ffmpeg")) << "scripts/install-deps.sh installs ffmpeg";
     dir_ = new fbd::testing::TempDir();
     path_ = (*dir_ / "bounce.mp4").string();
-    const std::string lum = "60+20*sin(X/7)*cos(Y/5)+150*clip(12.5-hypot(X-(100+80*T)\\,Y-(" +
-                            centre_y(kContactS) + "))\\,0\\,1)";
-    const double t_sound = kContactS + kDistanceM / kSpeedMps;
-    const std::string ts = std::to_string(t_sound);
-    const std::string burst = "if(gt(t\\," + ts + ")\\,0.6*sin(2*PI*1800*(t-" + ts + "))*exp(-(t-" +
-                              ts + ")*80)\\,0)+0.002*sin(2*PI*523*t)";
-    const std::string cmd =
-        "ffmpeg -nostdin -y -f lavfi -i "
-        "\"color=c=black:s=320x240:r=240:d=0.6,format=gray,geq=lum='" +
-        lum + "'\" -f lavfi -i \"aevalsrc=exprs='" + burst +
-        "':s=48000:d=0.6\" -c:v libx264 -preset ultrafast -crf 12 -pix_fmt yuv420p -c:a aac "
-        "-b:a 192k -shortest " +
-        path_;
-    ASSERT_EQ(fbd::testing::run_quiet(cmd), 0) << cmd;
+    make_bounce_clip(path_, 240, 0.6, kContactS, 600, 2000);
   }
   static void TearDownTestSuite() {
     delete dir_;
@@ -126,6 +136,33 @@ TEST_F(ClipChainTest, AKnownDistanceGivesTheSameContactAndAWrongOneIsNamed) {
   EXPECT_NE(wrong.warnings[0].find("outside the known-distance prior"), std::string::npos)
       << wrong.warnings[0];
   EXPECT_NE(wrong.warnings[0].find("+58"), std::string::npos) << wrong.warnings[0];
+}
+
+// A 15 fps phone: the default 0.15 s on each side of the prior would hold two
+// frames a side. The window widens to hold enough of the source's own frames.
+TEST(ClipChainLowRateTest, A15FpsSourceWidensItsWindowInsteadOfSkippingIt) {
+  ASSERT_TRUE(fbd::testing::have_program("ffmpeg")) << "scripts/install-deps.sh installs ffmpeg";
+  fbd::testing::TempDir dir;
+  const std::string path = (dir / "bounce15.mp4").string();
+  const double contact_s = 0.6333;  // between frames 9 and 10
+  make_bounce_clip(path, 15, 1.4, contact_s, 150, 250);
+  io::MediaReader reader(path);
+  const io::AudioTrack track = reader.read_audio(48000);
+  AutomaticMasks masks;
+  auto flow = vision::make_optical_flow({});
+  ClipChainOptions o;
+  o.speed_of_sound_mps = kSpeedMps;
+  o.distance_m = kDistanceM;
+  const ClipChainResult r = run_clip_chain(reader, track, masks, *flow, o);
+  ASSERT_EQ(r.windows.size(), 1u) << (r.warnings.empty() ? "" : r.warnings[0]);
+  const ContactWindow& w = r.windows[0];
+  EXPECT_GE(w.frames.size(), 2u * static_cast<size_t>(o.timing.side_frames));
+  ASSERT_EQ(w.rates.size(), 1u);
+  EXPECT_EQ(w.rates[0].fps, 15);
+  ASSERT_NE(w.rates[0].event(), nullptr) << w.rates[0].choice.reason;
+  const double error_ms = 1e3 * (w.rates[0].event()->t_video_s - contact_s);
+  std::printf("15 fps: contact error %.3f ms\n", error_ms);
+  EXPECT_LT(std::abs(error_ms), 0.5e3 / 15);  // within half a frame
 }
 
 }  // namespace

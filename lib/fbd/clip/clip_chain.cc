@@ -1,5 +1,6 @@
 #include "fbd/clip/clip_chain.h"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace fbd::clip {
@@ -9,6 +10,15 @@ std::string seconds(double t) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3f s", t);
   return buf;
+}
+
+// The source's frame period in real time, from the container's average rate
+// (0 when it gives none).
+double source_period_s(io::MediaReader& reader) {
+  const auto& info = reader.info();
+  if (!info.video) return 0;
+  const double fps = info.video->nominal_frame_rate.to_double();
+  return fps > 0 ? info.time_mapping.video_scale / fps : 0;
 }
 
 }  // namespace
@@ -36,12 +46,15 @@ ClipChainResult run_clip_chain(
   }
   const std::vector<int> rates = o.fps.empty() ? std::vector<int>{0} : o.fps;
   out.groups = static_cast<int>(groups.size());
+  const double side_s = (o.timing.side_frames + 0.5) * source_period_s(reader);
+  const double before_s = std::max(o.window_before_s, side_s);
+  const double after_s = std::max(o.window_after_s, side_s);
   for (size_t gi = 0; gi < groups.size(); ++gi) {
     ImpactGroup& g = groups[gi];
     ContactWindow w;
     w.group_index = static_cast<int>(gi);
     w.prior = make_prior(o, g.t_onset_s());
-    w.span = window_around(w.prior, o.window_before_s, o.window_after_s);
+    w.span = window_around(w.prior, before_s, after_s);
     w.frames = decode_window(reader, w.span.t0_s, w.span.t1_s);
     if (static_cast<int>(w.frames.size()) < o.min_window_frames) {
       out.warnings.push_back("window at " + seconds(g.t_onset_s()) + " has only " +

@@ -32,7 +32,9 @@ struct ClipChainOptions {
 
   double window_before_s = 0.15;  // decoded before the prior's earliest contact
   double window_after_s = 0.15;   // and after its latest
-  int min_window_frames = 8;      // a window with fewer is skipped (with a warning)
+  // A slow source (15 fps holds 4 frames in 0.3 s) widens each side to hold
+  // timing.side_frames of its frames, so the contact has lines on both sides.
+  int min_window_frames = 8;  // a window with fewer (a clip too short) is skipped, with a warning
   std::vector<int> fps;           // rates to time; empty: the source's own
   ContactTimingOptions timing;
 };
