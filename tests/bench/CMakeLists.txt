@@ -33,3 +33,8 @@ set_tests_properties(bench_build_dataset_smoke PROPERTIES TIMEOUT 300)
 add_executable(impact_onsets_accuracy impact_onsets_accuracy.cc)
 target_compile_options(impact_onsets_accuracy PRIVATE -Wall -Wextra)
 target_link_libraries(impact_onsets_accuracy PRIVATE fbd::clip)
+
+# ---- clip chain on clips with truth, no distance ----------------------------
+add_executable(clip_chain_accuracy clip_chain_accuracy.cc)
+target_compile_options(clip_chain_accuracy PRIVATE -Wall -Wextra)
+target_link_libraries(clip_chain_accuracy PRIVATE fbd::clip)

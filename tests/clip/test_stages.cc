@@ -80,6 +80,19 @@ TEST(EventChoice, MaxDistancePrefersTheBetterQualityDetection) {
   EXPECT_NE(c.reason.find("2 video events"), std::string::npos) << c.reason;
 }
 
+TEST(EventChoice, MaxDistanceTakesTheDelayThatAlsoExplainsTheOtherSounds) {
+  ContactPrior p = prior_from_max_distance(0.95, 68.6, 343.0, 0.005);
+  p.onsets_s = {0.95, 1.25};
+  // 0.80 s is 150 ms before its sound, and 1.10 s is too before the second
+  // one: one distance for both. 0.93 s (a hand, a wobble) explains nothing.
+  const EventChoice c = choose_event({event_at(0.80), event_at(0.93), event_at(1.10)}, p);
+  ASSERT_TRUE(c.found());
+  EXPECT_EQ(c.index, 0);
+  // With nothing else to go by, the contact nearest before its sound.
+  p.onsets_s = {0.95};
+  EXPECT_EQ(choose_event({event_at(0.80), event_at(0.90)}, p).index, 1);
+}
+
 TEST(Impacts, GroupsCloseOnsetsAndDropsQuietOnes) {
   ImpactOptions o;
   o.group_gap_s = 0.3;

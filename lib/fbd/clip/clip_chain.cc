@@ -54,6 +54,8 @@ ClipChainResult run_clip_chain(
     ContactWindow w;
     w.group_index = static_cast<int>(gi);
     w.prior = make_prior(o, g.t_onset_s());
+    if (w.prior.kind == PriorKind::kMaxDistance)
+      for (const auto& onset : out.onsets) w.prior.onsets_s.push_back(onset.t_onset_s);
     w.span = window_around(w.prior, before_s, after_s);
     w.frames = decode_window(reader, w.span.t0_s, w.span.t1_s);
     if (static_cast<int>(w.frames.size()) < o.min_window_frames) {

@@ -6,6 +6,7 @@
 // the largest plausible distance bounds it. Every later stage reads the prior
 // instead of a distance, so the same code runs with and without one.
 #include <string>
+#include <vector>
 
 namespace fbd::clip {
 
@@ -23,6 +24,10 @@ struct ContactPrior {
   // known distance); a detection up to gate_s outside still counts.
   double t_earliest_s = 0, t_latest_s = 0;
   double gate_s = 0;
+  // Every impact onset of the recording (max-distance prior): the delay that
+  // puts the contact before this onset must put the window's other contacts
+  // before theirs too, which tells the colliding contact from the others.
+  std::vector<double> onsets_s;
 
   // The middle of the expected span: the key frame for segmentation.
   double t_key_s() const { return 0.5 * (t_earliest_s + t_latest_s); }

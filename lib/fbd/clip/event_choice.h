@@ -18,8 +18,11 @@ struct EventChoice {
 };
 
 // Known distance: the admitted detection nearest the expected time. Maximum
-// distance: the admitted detection of the best quality, then the nearest
-// the middle of the span. The reason names the rejected detections' offsets.
+// distance: the admitted detection whose delay to the onset also explains
+// most of the other detections (an onset of the recording one same delay
+// after each), then the one of the best quality, then the latest (the
+// nearest contact before its sound). The reason names the rejected
+// detections' offsets.
 EventChoice choose_event(const std::vector<vision::VideoEvent>& detections,
                          const ContactPrior& prior);
 

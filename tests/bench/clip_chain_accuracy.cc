@@ -1,0 +1,233 @@
+// The clip chain as a new user meets it: every clip of a dataset with truth
+// (any generator that writes truth/<id>.json and truth/<id>_mask.h5), run
+// through fbd::clip::run_clip_chain at the clip's own frame rate with
+// automatic masks, no rig and no distance (the largest-distance prior, as the
+// measuring command runs it). Each impact window's chosen event is matched
+// to the true contacts.
+//   clip_chain_accuracy <dataset> <out_dir> [prior=max|known] [camera=none|truth] [match_ms=5]
+// camera=truth gives the stage the clip's true readout and exposure, as a rig
+// file would (default none: an unknown camera, taken as global shutter).
+// A window belongs to the audible contact whose sound arrival lies within
+// match_ms of its key onset. A contact is found when its window's event lies
+// within one frame period of it; a window's event farther than a frame from
+// every true contact is a false detection. Writes contacts.csv,
+// windows.csv and summary.md (per frame rate: contacts found, median and p75
+// error, false detections, mean mask IoU against the contact's own body).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "fbd/clip/clip_chain.h"
+#include "fbd/core/error.h"
+#include "fbd/core/log.h"
+#include "fbd/core/stats.h"
+#include "fbd/io/csv.h"
+#include "fbd/io/h5_store.h"
+#include "fbd/io/manifest.h"
+#include "fbd/io/media_reader.h"
+#include "fbd/io/truth.h"
+#include "fbd/vision/optical_flow.h"
+
+namespace fs = std::filesystem;
+using namespace fbd;
+
+namespace {
+
+struct TruthMasks {
+  std::vector<uint8_t> labels;  // [frames, rows, cols], body index + 1
+  io::Dims dims;
+  std::vector<double> t_s;
+  cv::Mat frame(size_t k) const {
+    return cv::Mat(static_cast<int>(dims[1]), static_cast<int>(dims[2]), CV_8UC1,
+                   const_cast<uint8_t*>(labels.data()) + k * dims[1] * dims[2]);
+  }
+};
+
+TruthMasks read_masks(const fs::path& file) {
+  TruthMasks m;
+  if (!fs::exists(file)) return m;
+  const io::H5Store store = io::H5Store::open_read(file);
+  m.labels = store.read<uint8_t>("/mask", &m.dims);
+  m.t_s = store.read<double>("/t_s");
+  return m;
+}
+
+// Mean IoU of the window's masks against `body`'s truth over the frames where
+// either is set (a missed frame counts 0); −1 without truth masks.
+double window_iou(const clip::ContactWindow& w, const TruthMasks& truth, int body, double period) {
+  if (truth.labels.empty()) return -1;
+  double sum = 0;
+  int frames = 0;
+  for (size_t k = 0; k < w.frames.size(); ++k) {
+    size_t best = 0;
+    double best_dt = 1e9;
+    for (size_t j = 0; j < truth.t_s.size(); ++j)
+      if (std::abs(truth.t_s[j] - w.frames.t_s[k]) < best_dt)
+        best_dt = std::abs(truth.t_s[j] - w.frames.t_s[k]), best = j;
+    if (best_dt > 0.5 * period) continue;
+    const cv::Mat own = truth.frame(best) == body + 1;
+    const cv::Mat& ours = k < w.masks.masks.size() ? w.masks.masks[k] : cv::Mat();
+    const bool have_ours = !ours.empty() && cv::countNonZero(ours) > 0;
+    if (cv::countNonZero(own) == 0 && !have_ours) continue;
+    sum += have_ours ? vision::mask_iou(ours, own) : 0.0;
+    ++frames;
+  }
+  return frames ? sum / frames : -1;
+}
+
+struct RateSummary {
+  int contacts = 0, heard = 0, found = 0, windows = 0, with_event = 0, false_events = 0;
+  std::vector<double> abs_err_ms, iou;
+};
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr,
+                 "usage: %s <dataset> <out_dir> [prior=max|known] [camera=none|truth] "
+                 "[match_ms=5]\n",
+                 argv[0]);
+    return 2;
+  }
+  log::set_level(log::Level::kWarn);
+  const fs::path data = argv[1], out = argv[2];
+  bool known = false, camera = false;
+  double match_s = 0.005;
+  for (int i = 3; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "prior=max" || a == "prior=known") {
+      known = a == "prior=known";
+    } else if (a == "camera=none" || a == "camera=truth") {
+      camera = a == "camera=truth";
+    } else if (a.rfind("match_ms=", 0) == 0) {
+      match_s = std::stod(a.substr(9)) / 1e3;
+    } else {
+      std::fprintf(stderr, "error: %s: unknown option (prior=, camera=, match_ms=)\n", a.c_str());
+      return 2;
+    }
+  }
+  fs::create_directories(out);
+  const io::Manifest manifest = io::read_manifest(data / "manifest.csv");
+  std::ofstream contacts(out / "contacts.csv"), windows(out / "windows.csv");
+  contacts << "clip_id,fps,readout_s,exposure_s,object,material,motion,distance_m,event,body,kind,"
+              "t_contact_s,heard,found,t_video_s,error_ms,reason\n";
+  windows << "clip_id,fps,t_onset_s,contact,t_video_s,error_ms,false_event,mask_iou,reason\n";
+  std::map<int, RateSummary> by_fps;
+  auto flow = vision::make_optical_flow({});
+  const clip::AutomaticMasks masks;
+  for (const auto& entry : manifest.entries) {
+    try {
+      const io::ClipTruth truth = io::read_truth(data / "truth" / (entry.clip_id + ".json"));
+      const TruthMasks tm =
+          truth.mask_file.empty() ? TruthMasks{} : read_masks(data / "truth" / truth.mask_file);
+      const int fps = static_cast<int>(std::lround(truth.fps));
+      const double period = 1.0 / truth.fps;
+      io::MediaReader reader(data / entry.video);
+      const io::AudioTrack track = reader.read_audio(48000);
+      clip::ClipChainOptions o;
+      o.speed_of_sound_mps = truth.speed_of_sound_mps;
+      if (known) o.distance_m = truth.distance_m;
+      if (camera) {
+        o.timing.events.fine.readout_s = truth.readout_s;
+        o.timing.events.fine.exposure_s = truth.exposure_s;
+      }
+      const clip::ClipChainResult r = run_clip_chain(reader, track, masks, *flow, o);
+      RateSummary& s = by_fps[fps];
+      // Which window (if any) belongs to each audible contact.
+      std::vector<int> window_of(truth.events.size(), -1);
+      for (size_t wi = 0; wi < r.windows.size(); ++wi) {
+        const clip::ContactWindow& w = r.windows[wi];
+        int contact = -1;
+        for (size_t e = 0; e < truth.events.size(); ++e) {
+          const auto& te = truth.events[e];
+          const double d = std::abs(te.t_audio_arrival_s - w.impact.t_onset_s());
+          if (te.audible && d < match_s &&
+              (contact < 0 ||
+               d < std::abs(truth.events[contact].t_audio_arrival_s - w.impact.t_onset_s())))
+            contact = static_cast<int>(e);
+        }
+        if (contact >= 0 && window_of[contact] < 0) window_of[contact] = static_cast<int>(wi);
+        const vision::VideoEvent* ev = w.rates.empty() ? nullptr : w.rates[0].event();
+        double err_ms = NAN;
+        bool false_event = false;
+        if (ev) {
+          double nearest = 1e9;
+          for (const auto& te : truth.events)
+            if (std::abs(ev->t_video_s - te.t_contact_s) < std::abs(nearest))
+              nearest = ev->t_video_s - te.t_contact_s;
+          false_event = std::abs(nearest) > period;
+          err_ms = 1e3 * nearest;
+          ++s.with_event;
+          s.false_events += false_event;
+        }
+        ++s.windows;
+        const int body = contact >= 0 ? truth.events[contact].body : 0;
+        const double iou = window_iou(w, tm, body, period);
+        if (iou >= 0) s.iou.push_back(iou);
+        const std::string reason = w.rates.empty() ? "" : w.rates[0].choice.reason;
+        windows << entry.clip_id << ',' << fps << ',' << w.impact.t_onset_s() << ',' << contact
+                << ',' << (ev ? ev->t_video_s : NAN) << ',' << err_ms << ',' << false_event << ','
+                << iou << ',' << io::CsvWriter::quote(reason) << '\n';
+      }
+      for (size_t e = 0; e < truth.events.size(); ++e) {
+        const auto& te = truth.events[e];
+        if (!te.audible) continue;
+        ++s.contacts;
+        const int wi = window_of[e];
+        const vision::VideoEvent* ev =
+            wi >= 0 && !r.windows[wi].rates.empty() ? r.windows[wi].rates[0].event() : nullptr;
+        const bool found = ev && std::abs(ev->t_video_s - te.t_contact_s) <= period;
+        s.heard += wi >= 0;
+        s.found += found;
+        if (found) s.abs_err_ms.push_back(1e3 * std::abs(ev->t_video_s - te.t_contact_s));
+        std::string reason;
+        if (wi < 0)
+          reason = "no impact window for its sound";
+        else if (!ev)
+          reason = r.windows[wi].rates.empty() ? "" : r.windows[wi].rates[0].choice.reason;
+        else if (!found)
+          reason = "event more than a frame away";
+        contacts << entry.clip_id << ',' << fps << ',' << truth.readout_s << ','
+                 << truth.exposure_s << ',' << entry.object << ',' << entry.material << ','
+                 << entry.motion << ',' << te.distance_m << ',' << e << ',' << te.body << ','
+                 << te.kind << ',' << te.t_contact_s << ',' << (wi >= 0) << ',' << found << ','
+                 << (ev ? ev->t_video_s : NAN) << ','
+                 << (ev ? 1e3 * (ev->t_video_s - te.t_contact_s) : NAN) << ','
+                 << io::CsvWriter::quote(reason) << '\n';
+      }
+      std::fprintf(stderr, "%s: %d fps, %zu windows\n", entry.clip_id.c_str(), fps,
+                   r.windows.size());
+    } catch (const Error& e) {
+      std::fprintf(stderr, "error: %s: %s\n", entry.clip_id.c_str(), e.what());
+    }
+  }
+  std::ofstream md(out / "summary.md");
+  md << "# Clip chain on " << data.filename().string() << " (prior: "
+     << (known ? "known distance" : "largest distance, no distance given")
+     << "; automatic masks; " << (camera ? "true readout and exposure" : "no rig") << ")\n\n"
+     << "| fps | contacts | heard | found (of heard) | median err ms | p75 err ms | windows | "
+        "false events | mean mask IoU |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [fps, s] : by_fps) {
+    md << "| " << fps << " | " << s.contacts << " | " << s.heard << " | " << s.found << " ("
+       << fmt("%.0f", s.heard ? 100.0 * s.found / s.heard : 0.0) << " %) | "
+       << (s.abs_err_ms.empty() ? "–" : fmt("%.3f", median(s.abs_err_ms))) << " | "
+       << (s.abs_err_ms.empty() ? "–" : fmt("%.3f", percentile(s.abs_err_ms, 75))) << " | "
+       << s.windows << " | " << s.false_events << " ("
+       << fmt("%.0f", s.windows ? 100.0 * s.false_events / s.windows : 0.0) << " %) | "
+       << (s.iou.empty() ? "–" : fmt("%.3f", mean(s.iou))) << " |\n";
+  }
+  md.close();
+  std::ifstream in(out / "summary.md");
+  std::printf("%s", std::string(std::istreambuf_iterator<char>(in), {}).c_str());
+  return 0;
+}
