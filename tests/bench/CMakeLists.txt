@@ -37,4 +37,4 @@ target_link_libraries(impact_onsets_accuracy PRIVATE fbd::clip)
 # ---- clip chain on clips with truth, no distance ----------------------------
 add_executable(clip_chain_accuracy clip_chain_accuracy.cc)
 target_compile_options(clip_chain_accuracy PRIVATE -Wall -Wextra)
-target_link_libraries(clip_chain_accuracy PRIVATE fbd::clip)
+target_link_libraries(clip_chain_accuracy PRIVATE fbd::clip opencv_imgcodecs)

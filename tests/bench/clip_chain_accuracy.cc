@@ -5,6 +5,10 @@
 // measuring command runs it). Each impact window's chosen event is matched
 // to the true contacts.
 //   clip_chain_accuracy <dataset> <out_dir> [prior=max|known] [camera=none|truth] [match_ms=5]
+// dump=DIR writes, per window, a strip of frames around the key frame with
+// our mask in red and the truth's body in green (for looking at failures).
+// sides=3 (or 3,6,12) sets the coarse stage's line lengths; work_width=,
+// close_px= and noise_sigmas= the segmentation's (vision/moving_region.h).
 // camera=truth gives the stage the clip's true readout and exposure, as a rig
 // file would (default none: an unknown camera, taken as global shutter).
 // A window belongs to the audible contact whose sound arrival lies within
@@ -19,6 +23,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 #include "fbd/clip/clip_chain.h"
 #include "fbd/core/error.h"
@@ -30,6 +35,8 @@
 #include "fbd/io/media_reader.h"
 #include "fbd/io/truth.h"
 #include "fbd/vision/optical_flow.h"
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace fs = std::filesystem;
 using namespace fbd;
@@ -89,19 +96,51 @@ std::string fmt(const char* f, double v) {
   return b;
 }
 
+// Eight frames around the prior's key frame, our mask red, the truth green.
+void dump_strip(const fs::path& file, const clip::ContactWindow& w, const TruthMasks& truth,
+                int body) {
+  const size_t key = w.frames.nearest_frame(w.prior.t_key_s());
+  const size_t n = w.frames.size(), step = std::max<size_t>(1, n / 16);
+  std::vector<cv::Mat> tiles;
+  for (int j = -4; j < 4; ++j) {
+    const long k = static_cast<long>(key) + j * static_cast<long>(step);
+    if (k < 0 || k >= static_cast<long>(n)) continue;
+    cv::Mat img = w.frames.bgr[k].clone();
+    std::vector<std::vector<cv::Point>> c;
+    if (k < static_cast<long>(w.masks.masks.size()) && !w.masks.masks[k].empty()) {
+      cv::findContours(w.masks.masks[k].clone(), c, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+      cv::drawContours(img, c, -1, {0, 0, 255}, 1);
+    }
+    for (size_t t = 0; t < truth.t_s.size(); ++t)
+      if (std::abs(truth.t_s[t] - w.frames.t_s[k]) < 1e-3) {
+        cv::findContours(truth.frame(t) == body + 1, c, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+        cv::drawContours(img, c, -1, {0, 255, 0}, 1);
+        break;
+      }
+    tiles.push_back(img);
+  }
+  if (tiles.empty()) return;
+  cv::Mat strip;
+  cv::vconcat(tiles, strip);
+  cv::imwrite(file.string(), strip);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr,
                  "usage: %s <dataset> <out_dir> [prior=max|known] [camera=none|truth] "
-                 "[match_ms=5]\n",
+                 "[sides=3,6,12] [dump=DIR] [match_ms=5]\n",
                  argv[0]);
     return 2;
   }
   log::set_level(log::Level::kWarn);
   const fs::path data = argv[1], out = argv[2];
   bool known = false, camera = false;
+  fs::path dump;
+  std::vector<int> sides = vision::CoarseOptions{}.sides;
+  vision::MovingRegionOptions region;
   double match_s = 0.005;
   for (int i = 3; i < argc; ++i) {
     const std::string a = argv[i];
@@ -109,6 +148,19 @@ int main(int argc, char** argv) {
       known = a == "prior=known";
     } else if (a == "camera=none" || a == "camera=truth") {
       camera = a == "camera=truth";
+    } else if (a.rfind("dump=", 0) == 0) {
+      dump = a.substr(5);
+      fs::create_directories(dump);
+    } else if (a.rfind("sides=", 0) == 0) {  // the coarse stage's line lengths, e.g. 3 or 3,6,12
+      sides.clear();
+      std::stringstream list(a.substr(6));
+      for (std::string item; std::getline(list, item, ',');) sides.push_back(std::stoi(item));
+    } else if (a.rfind("work_width=", 0) == 0) {  // segmentation options
+      region.work_width = std::stoi(a.substr(11));
+    } else if (a.rfind("close_px=", 0) == 0) {
+      region.close_px = std::stoi(a.substr(9));
+    } else if (a.rfind("noise_sigmas=", 0) == 0) {
+      region.noise_sigmas = std::stod(a.substr(13));
     } else if (a.rfind("match_ms=", 0) == 0) {
       match_s = std::stod(a.substr(9)) / 1e3;
     } else {
@@ -124,7 +176,7 @@ int main(int argc, char** argv) {
   windows << "clip_id,fps,t_onset_s,contact,t_video_s,error_ms,false_event,mask_iou,reason\n";
   std::map<int, RateSummary> by_fps;
   auto flow = vision::make_optical_flow({});
-  const clip::AutomaticMasks masks;
+  const clip::AutomaticMasks masks(region);
   for (const auto& entry : manifest.entries) {
     try {
       const io::ClipTruth truth = io::read_truth(data / "truth" / (entry.clip_id + ".json"));
@@ -137,6 +189,7 @@ int main(int argc, char** argv) {
       clip::ClipChainOptions o;
       o.speed_of_sound_mps = truth.speed_of_sound_mps;
       if (known) o.distance_m = truth.distance_m;
+      o.timing.events.coarse.sides = sides;
       if (camera) {
         o.timing.events.fine.readout_s = truth.readout_s;
         o.timing.events.fine.exposure_s = truth.exposure_s;
@@ -175,6 +228,8 @@ int main(int argc, char** argv) {
         const double iou = window_iou(w, tm, body, period);
         if (iou >= 0) s.iou.push_back(iou);
         const std::string reason = w.rates.empty() ? "" : w.rates[0].choice.reason;
+        if (!dump.empty())
+          dump_strip(dump / (entry.clip_id + "_" + std::to_string(wi) + ".png"), w, tm, body);
         windows << entry.clip_id << ',' << fps << ',' << w.impact.t_onset_s() << ',' << contact
                 << ',' << (ev ? ev->t_video_s : NAN) << ',' << err_ms << ',' << false_event << ','
                 << iou << ',' << io::CsvWriter::quote(reason) << '\n';

@@ -43,6 +43,33 @@ Track bouncing(double fps, int frames, double floor_y, double e, std::vector<dou
   return tr;
 }
 
+// A far ball at 240 fps: 0.4 px a frame in, 0.25 px out, its centroid
+// jittering by 0.15 px. Over three frames the bounce is lost in the jitter;
+// lines through more frames find it.
+TEST(CollisionWindowTest, ASlowObjectIsFoundWithLongerLines) {
+  const double fps = 240, contact_s = 0.2004;
+  Track tr;
+  uint64_t state = 12345;
+  auto jitter = [&] {  // uniform in ±0.26 px: σ ≈ 0.15 px
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return 0.52 * (static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5);
+  };
+  for (int k = 0; k < 96; ++k) {
+    const double t = k / fps, d = (t - contact_s) * fps;
+    const double y = 100 + (d < 0 ? 0.4 * d : -0.25 * d);
+    tr.p.push_back({50 + 0.05 * k + jitter(), y + jitter()});
+    tr.t.push_back(t);
+    tr.valid.push_back(true);
+  }
+  CoarseOptions three;
+  three.sides = {3};
+  EXPECT_TRUE(find_collision_windows(tr.p, tr.t, tr.valid, three).windows.empty());
+  const CoarseResult r = find_collision_windows(tr.p, tr.t, tr.valid);
+  ASSERT_EQ(r.windows.size(), 1u) << r.reason;
+  EXPECT_GT(r.windows[0].side_frames, 3);
+  EXPECT_NEAR(tr.t[r.windows[0].frame_after], contact_s, 1.5 / fps);
+}
+
 TEST(CollisionWindowTest, FindsEachBounceBetweenTheRightFrames) {
   std::vector<double> contacts;
   const Track tr = bouncing(240, 240, 150, 0.6, &contacts);
@@ -100,6 +127,12 @@ TEST(CollisionWindowTest, StopOnContactIsMarkedAsRest) {
     tr.t.push_back(t);
     tr.p.push_back({50, y});
     tr.valid.push_back(true);
+  }
+  for (int side : {6, 12}) {
+    CoarseOptions o;
+    o.sides = {side};
+    const CoarseResult q = find_collision_windows(tr.p, tr.t, tr.valid, o);
+    std::printf("side %d: %zu windows, %s\n", side, q.windows.size(), q.reason.c_str());
   }
   const CoarseResult r = find_collision_windows(tr.p, tr.t, tr.valid);
   ASSERT_EQ(r.windows.size(), 1u) << r.reason;

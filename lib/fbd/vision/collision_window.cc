@@ -66,18 +66,48 @@ cv::Point2d steady_acceleration(const std::vector<cv::Point2d>& p, const std::ve
   return {median(ax), median(ay)};
 }
 
-}  // namespace
+// Median change of slope between the lines through neighbouring runs of
+// `side` frames, over their mid-times' distance (px/s²); zero when fewer
+// than three runs.
+cv::Point2d steady_acceleration_of_lines(const std::vector<cv::Point2d>& p,
+                                         const std::vector<double>& t,
+                                         const std::vector<bool>& valid, int side) {
+  auto slope = [&](int a, int b, cv::Point2d* v) {
+    const int m = b - a + 1;
+    double st = 0, stt = 0;
+    cv::Point2d sp(0, 0), stp(0, 0);
+    for (int j = a; j <= b; ++j) {
+      if (!valid[j]) return false;
+      st += t[j], stt += t[j] * t[j], sp += p[j], stp += t[j] * p[j];
+    }
+    *v = (m * stp - st * sp) / (m * stt - st * st);
+    return true;
+  };
+  std::vector<double> ax, ay;
+  const int n = static_cast<int>(p.size());
+  for (int j = side; j + side <= n; ++j) {
+    cv::Point2d v0, v1;
+    if (!slope(j - side, j - 1, &v0) || !slope(j, j + side - 1, &v1)) continue;
+    const double dt = 0.5 * (t[j + side - 1] + t[j]) - 0.5 * (t[j - 1] + t[j - side]);
+    ax.push_back((v1.x - v0.x) / dt);
+    ay.push_back((v1.y - v0.y) / dt);
+  }
+  if (ax.size() < 3) return {0, 0};
+  return {median(ax), median(ay)};
+}
 
-CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
-                                    const std::vector<double>& t_s, const std::vector<bool>& valid,
-                                    const CoarseOptions& options) {
+// The search with lines through `side` frames on each side of a split. The
+// floors below which a change or a speed is noise are the options' (set for
+// three frames) scaled to the side: a line's slope through s frames is
+// √(s(s²−1)/24) times surer than through three, and a slow object moves
+// enough over more frames.
+CoarseResult search_at_side(const std::vector<cv::Point2d>& positions,
+                            const std::vector<double>& t_s, const std::vector<bool>& valid,
+                            const CoarseOptions& options, const int side) {
   const int n = static_cast<int>(positions.size());
-  if (t_s.size() != positions.size() || valid.size() != positions.size())
-    throw_input_error("find_collision_windows", "positions, times and flags differ in length");
-  for (int i = 1; i < n; ++i)
-    if (!(t_s[i] > t_s[i - 1]))
-      throw_input_error("find_collision_windows", "frame times are not increasing");
-
+  const double min_delta_px =
+      options.min_delta_a_px * std::sqrt(24.0 / (side * (side * side - 1.0)));
+  const double min_speed_px = options.min_speed_px_per_frame * 3.0 / side;
   CoarseResult result;
   result.delta_a_px.assign(n, 0.0);
   auto all_valid = [&](int a, int b) {
@@ -104,11 +134,13 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
     return result;
   }
 
+  // Mean speed per frame over runs of `side` frames.
   double max_speed = 0.0;
-  for (int i = 1; i < n; ++i)
-    if (valid[i] && valid[i - 1])
-      max_speed = std::max(max_speed, cv::norm(positions[i] - positions[i - 1]));
-  if (max_speed < options.min_speed_px_per_frame) {
+  for (int i = side - 1; i < n; ++i)
+    if (all_valid(i - side + 1, i))
+      max_speed =
+          std::max(max_speed, cv::norm(positions[i] - positions[i - side + 1]) / (side - 1));
+  if (max_speed < min_speed_px) {
     result.reason = "the object does not move";
     return result;
   }
@@ -118,8 +150,12 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
   // so they do not move the median. The split scores below work on positions
   // with it taken out; otherwise free fall alone bends the lines at 30 fps
   // (a velocity change of g·3T over three frames) as much as a contact.
+  // With longer lines (a slow object, whose second differences are mostly
+  // jitter) from the change of slope between neighbouring runs of `side`
+  // frames instead: jitter in the acceleration bends every long line.
   const cv::Point2d accel =
-      steady_acceleration(positions, t_s, valid, options.min_speed_px_per_frame);
+      side == 3 ? steady_acceleration(positions, t_s, valid, min_speed_px)
+                : steady_acceleration_of_lines(positions, t_s, valid, side);
   const double t_mid = t_s[n / 2];
   std::vector<cv::Point2d> level(positions);
   for (int k = 0; k < n; ++k) level[k] -= 0.5 * (t_s[k] - t_mid) * (t_s[k] - t_mid) * accel;
@@ -135,7 +171,6 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
     return (m * stp - st * sp) / (m * stt - st * st);
   };
   auto slope = [&](int a, int b) { return line_slope(level, a, b); };
-  const int side = 3;
   auto split_end = [&](int j) {  // last frame after the split used by the line after it
     int b = j + 1;
     while (b < std::min(n - 1, j + side - 1) && valid[b + 1]) ++b;
@@ -150,7 +185,7 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
     // at the end of a clip must not raise the noise level.
     if (cv::norm(line_slope(positions, j - side, j - 1)) * (t_s[j - 1] - t_s[j - side]) /
             (side - 1) <
-        options.min_speed_px_per_frame)
+        min_speed_px)
       continue;
     const double period = t_s[j] - t_s[j - 1];
     change[j] = cv::norm(slope(j, split_end(j)) - slope(j - side, j - 1)) * period;
@@ -163,7 +198,7 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
     std::nth_element(changes.begin(), changes.begin() + q, changes.end());
     noise = changes[q];
   }
-  const double change_threshold = std::max(options.min_delta_a_px, options.noise_factor * noise);
+  const double change_threshold = std::max(min_delta_px, options.noise_factor * noise);
 
   std::string last_reason = "no change of motion found (largest change below " +
                             std::to_string(change_threshold) + " px per frame)";
@@ -180,7 +215,7 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
     if (i + 1 >= n || !valid[i + 1]) {
       // One frame after: a contact here cannot be timed, but say so.
       const cv::Point2d pred = level[i - 1] + v_in * (t_s[i] - t_s[i - 1]);
-      if (cv::norm(level[i] - pred) > change_threshold && step_in >= options.min_speed_px_per_frame)
+      if (cv::norm(level[i] - pred) > change_threshold && step_in >= min_speed_px)
         last_reason = "too few frames after the contact between frames " + std::to_string(i - 1) +
                       " and " + std::to_string(i) +
                       " (the object leaves the view or the clip ends)";
@@ -190,7 +225,7 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
     const double c = change[i];
     const bool peak =
         c >= change_threshold && c >= change[i - 1] && (i + 1 >= n || c >= change[i + 1]);
-    if (!peak || step_in < options.min_speed_px_per_frame ||
+    if (!peak || step_in < min_speed_px ||
         c < options.min_change_ratio * step_in) {
       ++i;  // smooth motion, a lift-off or the jitter of a slow object
       continue;
@@ -241,6 +276,7 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
     w.delta_a_px = change[i];
     w.speed_in_px_s = speed_in;
     w.steady_accel_px_s2 = accel;
+    w.side_frames = side;
     // Rest frames: the object barely moves from one to the next.
     const double rest_step = options.rest_ratio * w.speed_in_px_s;
     int last_rest = i - 1;
@@ -269,6 +305,33 @@ CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
   }
   if (result.windows.empty()) result.reason = last_reason;
   return result;
+}
+
+}  // namespace
+
+CoarseResult find_collision_windows(const std::vector<cv::Point2d>& positions,
+                                    const std::vector<double>& t_s, const std::vector<bool>& valid,
+                                    const CoarseOptions& options) {
+  const int n = static_cast<int>(positions.size());
+  if (t_s.size() != positions.size() || valid.size() != positions.size())
+    throw_input_error("find_collision_windows", "positions, times and flags differ in length");
+  for (int i = 1; i < n; ++i)
+    if (!(t_s[i] > t_s[i - 1]))
+      throw_input_error("find_collision_windows", "frame times are not increasing");
+  // Three frames a side first (the study's); an object too slow for its
+  // change of motion to stand out of the noise there (a far object at a high
+  // rate moves a fraction of a pixel a frame) is searched with longer lines.
+  CoarseResult first;
+  for (int side : options.sides) {
+    if (side < 3 || (side > options.sides.front() && n < 2 * side + 2)) continue;
+    CoarseResult r = search_at_side(positions, t_s, valid, options, side);
+    if (first.delta_a_px.empty()) first = r;
+    if (!r.windows.empty()) {
+      r.delta_a_px = first.delta_a_px;
+      return r;
+    }
+  }
+  return first;
 }
 
 }  // namespace fbd::vision

@@ -24,6 +24,9 @@ struct CollisionWindow {
   // unknown): the fine stage's model of free flight where one side of the
   // contact has too few frames to measure it (a rest after a low hop).
   cv::Point2d steady_accel_px_s2{0, 0};
+  // Frames a side of the lines that found it: more than three for an object
+  // too slow to show its contact over three (the fine stage follows as many).
+  int side_frames = 3;
 };
 
 struct CoarseOptions {
@@ -39,6 +42,9 @@ struct CoarseOptions {
   // impulse) is a lift-off or a push, not a passive contact. Raise it to time
   // struck bodies (a kicked ball leaves faster than it came).
   double max_restitution = 1.2;
+  // Frames a side of the split's lines, tried in turn until one finds a
+  // contact (the floors above are for three and scale with the side).
+  std::vector<int> sides{3, 6, 12};
   int min_frames_before = 3;  // consistent frames needed before a contact
   int min_frames_after = 2;   // frames needed after it
 };

@@ -309,7 +309,10 @@ TrackSource auto_track(const std::vector<ObjectFrame>& frames, MaskMoments& mome
 }  // namespace
 
 FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const CollisionWindow& window,
-                            OpticalFlow& flow, const FineOptions& requested) {
+                            OpticalFlow& flow, const FineOptions& asked) {
+  // A contact the coarse stage found with longer lines is followed as far.
+  FineOptions requested = asked;
+  requested.k = std::max(asked.k, window.side_frames);
   FineResult result;
   const int n = static_cast<int>(frames.size());
   const int e = window.frame_before, s = window.frame_after;
@@ -418,7 +421,7 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
     if (!fit_path(tr.tb, tr.pb, degree_b, &tr.path_b)) continue;
     tr.speed_b = cv::norm(tr.path_b.velocity(tr.tb.front()));
     // A pixel that does not move before the contact carries no timing.
-    if (tr.speed_b * period < 0.3) continue;
+    if (tr.speed_b * period * options.k < 0.9) continue;  // under 0.9 px over the k frames
     tracks.push_back(std::move(tr));
   }
   const int moving = static_cast<int>(tracks.size());

@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# The clip chain (impacts → prior → masks → contact time) on clips from two
+# sources: tests/independent/make_clips.py, which shares nothing with our
+# simulator, and fbd-simulate. Each is measured as the measuring command runs
+# (automatic masks, no rig, no distance) and, for reference, with the true
+# camera and the known distance (what the builder has).
+#   scripts/bench-clip-chain.sh [independent_clips=40] [simulated_clips_per_rate=12]
+# Builds nothing: expects build/bin/fbd-simulate and build/tests/bench/clip_chain_accuracy.
+# Writes results/clip-chain/<source>-<setting>/{contacts,windows}.csv and
+# summary.md, and results/clip-chain/summary.md with all of them.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+independent="${1:-40}"
+per_rate="${2:-12}"
+build="${FBD_BUILD_DIR:-build}"
+out=results/clip-chain
+tool="$build/tests/bench/clip_chain_accuracy"
+for exe in "$build/bin/fbd-simulate" "$tool"; do
+  [[ -x "$exe" ]] || { echo "error: $exe not built (run scripts/build.sh first)" >&2; exit 2; }
+done
+rm -rf "$out"
+mkdir -p "$out"
+
+echo "independent generator: $independent clips (15-240 fps)" >&2
+/usr/bin/python3 tests/independent/make_clips.py --out "$out/independent" --clips "$independent" \
+  --seed 7 --quiet
+# The simulator renders one rate a run: one dataset per rate.
+for fps in 240 120 60 30; do
+  echo "fbd-simulate: $per_rate clips at $fps fps" >&2
+  "$build/bin/fbd-simulate" --profile quick --out "$out/simulated-$fps" --clips "$per_rate" \
+    --seed 5 --fps "$fps" --lidar=false --quiet || echo "some clips failed to simulate" >&2
+done
+
+summary="$out/summary.md"
+echo "# Clip chain accuracy (scripts/bench-clip-chain.sh)" >"$summary"
+for setting in "prior=max camera=none" "prior=known camera=truth"; do
+  name="${setting// /-}"
+  name="${name//=/-}"
+  "$tool" "$out/independent" "$out/independent-$name" $setting 2>/dev/null >/dev/null
+  { echo; tail -n +1 "$out/independent-$name/summary.md"; } >>"$summary"
+  for fps in 240 120 60 30; do
+    "$tool" "$out/simulated-$fps" "$out/simulated-$fps-$name" $setting 2>/dev/null >/dev/null
+  done
+  {
+    echo
+    echo "# Clip chain on fbd-simulate --profile quick, one dataset per rate ($setting)"
+    echo
+    sed -n 3,4p "$out/simulated-240-$name/summary.md"
+    for fps in 240 120 60 30; do tail -n 1 "$out/simulated-$fps-$name/summary.md"; done
+  } >>"$summary"
+done
+rm -rf "$out/independent/clips" "$out"/simulated-*/clips  # the tables are what is kept
+cat "$summary"
