@@ -20,7 +20,10 @@ function(fbd_add_test name)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   target_link_libraries(${name} PRIVATE ${ARG_LINKS} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE FBD_BINARY_DIR="${PROJECT_BINARY_DIR}" FBD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # LibTorch's OpenMP threads spin while they wait; with ctest running two
+  # programs on two cores that spinning slows a training test tenfold.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+                       ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 endfunction()
 
 # fbd_add_app(NAME SOURCES ... LINKS ...): one thin command.
@@ -30,4 +33,14 @@ function(fbd_add_app name)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   target_link_libraries(${name} PRIVATE ${ARG_LINKS})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endfunction()
+
+# fbd_use_pch_with_ccache(TARGET): ccache refuses sources compiled against a
+# precompiled header unless told that the header's macros and __TIME__ cannot
+# change behind its back; without this every build recompiles them.
+function(fbd_use_pch_with_ccache target)
+  if(CCACHE_PROGRAM)
+    set_target_properties(${target} PROPERTIES CXX_COMPILER_LAUNCHER
+      "${CMAKE_COMMAND};-E;env;CCACHE_SLOPPINESS=pch_defines,time_macros;${CCACHE_PROGRAM}")
+  endif()
 endfunction()
