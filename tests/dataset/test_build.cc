@@ -191,7 +191,13 @@ TEST_F(BuildTest, StoreHoldsSequencesPairsAndDepthSamplesByTheRules) {
     EXPECT_EQ(rep.cell(r, "status"), "ok");
     EXPECT_FALSE(rep.cell(r, "anchor_range_m").empty());
     EXPECT_FALSE(rep.cell(r, "mask_iou").empty());
+    EXPECT_FALSE(rep.cell(r, "material").empty());
   }
+  // The mask IoU broken down by material, motion and distance.
+  const std::string md = read_text_file(*root_ / "store" / "report.md");
+  for (const char* table : {"| material | clips | mean mask IoU |", "| motion | clips |",
+                            "| distance | clips |"})
+    EXPECT_NE(md.find(table), std::string::npos) << table;
   const io::CsvTable events = io::CsvTable::read(*root_ / "store" / "events.csv");
   EXPECT_GT(events.rows(), 0u);
   for (size_t r = 0; r < events.rows(); ++r) {

@@ -37,9 +37,10 @@ void warn(ClipReport& rep, const std::string& what) {
   rep.warnings += (rep.warnings.empty() ? "" : "; ") + what;
 }
 
-// Mean IoU of our masks against the simulator's truth masks at the same frame times.
+// Mean IoU of our masks against the truth mask of `body` (the masks label
+// each body index + 1) at the same frame times.
 double truth_mask_iou(const fs::path& mask_file, const std::vector<double>& t,
-                      const std::vector<cv::Mat>& masks) {
+                      const std::vector<cv::Mat>& masks, int body) {
   io::H5Store store = io::H5Store::open_read(mask_file);
   const std::vector<double> truth_t = store.read<double>("/t_s");
   const io::Dims d = store.dims("/mask");
@@ -64,8 +65,9 @@ double truth_mask_iou(const fs::path& mask_file, const std::vector<double>& t,
   for (size_t i = 0; i < t.size(); ++i) {
     if (match[i] < 0) continue;
     const size_t k = static_cast<size_t>(match[i] - lo);
-    cv::Mat truth(h, w, CV_8UC1,
-                  const_cast<uint8_t*>(rows.data() + k * static_cast<size_t>(w) * h));
+    const cv::Mat labels(h, w, CV_8UC1,
+                         const_cast<uint8_t*>(rows.data() + k * static_cast<size_t>(w) * h));
+    const cv::Mat truth = labels == body + 1;
     const cv::Mat ours = masks[i].empty() ? cv::Mat::zeros(h, w, CV_8UC1) : masks[i];
     if (ours.size() != truth.size()) continue;
     if (cv::countNonZero(truth) == 0 && cv::countNonZero(ours) == 0) continue;
@@ -266,6 +268,8 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, Split split
   ProcessedClip out;
   ClipReport& rep = out.report;
   rep.clip_id = entry.clip_id;
+  rep.material = entry.material;
+  rep.motion = entry.motion;
   const fs::path video = manifest_.resolve(entry.video);
   io::MediaReader reader(video);
   if (!reader.has_audio())
@@ -400,7 +404,14 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, Split split
     if (truth && !truth->mask_file.empty()) {
       const fs::path mask_file = truth_path.parent_path() / truth->mask_file;
       if (fs::exists(mask_file)) {
-        s.mask_iou = truth_mask_iou(mask_file, s.t_video_s, w.masks.masks);
+        // Against the body whose sound made this window, not every body.
+        const io::TruthEvent* heard = nullptr;
+        for (const auto& e : truth->events)
+          if (e.audible && (!heard || std::abs(e.t_audio_arrival_s - onset) <
+                                          std::abs(heard->t_audio_arrival_s - onset)))
+            heard = &e;
+        s.mask_iou =
+            truth_mask_iou(mask_file, s.t_video_s, w.masks.masks, heard ? heard->body : 0);
         if (s.mask_iou >= 0) iou_sum += s.mask_iou, ++iou_n;
       }
     }

@@ -33,6 +33,7 @@ struct ClipReport {
   double manifest_distance_m = -1;  // −1 when the manifest has none
   std::string windows;              // "t0–t1;…" seconds
   double mask_iou = -1;             // mean over sequences, when truth masks exist
+  std::string material, motion;     // the manifest's, for the report's breakdowns
   std::string camera;               // intrinsics used: rig camera name or "default"
 };
 

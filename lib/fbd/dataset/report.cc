@@ -1,6 +1,7 @@
 #include "fbd/dataset/report.h"
 
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <sstream>
 
@@ -17,6 +18,32 @@ std::string num(double v, const char* fmt = "%.4f") {
 double to_d(const std::string& s) {
   return s.empty() ? 0.0 : std::stod(s);
 }
+// Mean mask IoU by material, by motion and by distance, one table each.
+void write_iou_breakdown(std::ostream& md, const std::vector<ClipReport>& rows) {
+  auto distance_bin = [](double d) -> std::string {
+    if (d < 10) return "under 10 m";
+    if (d < 20) return "10-20 m";
+    if (d < 40) return "20-40 m";
+    return "40 m and more";
+  };
+  const std::vector<std::pair<std::string, std::function<std::string(const ClipReport&)>>> by = {
+      {"material", [](const ClipReport& r) { return r.material.empty() ? "-" : r.material; }},
+      {"motion", [](const ClipReport& r) { return r.motion.empty() ? "-" : r.motion; }},
+      {"distance", [&](const ClipReport& r) { return distance_bin(r.distance_m); }}};
+  for (const auto& [name, key] : by) {
+    std::map<std::string, std::pair<double, int>> groups;
+    for (const auto& r : rows)
+      if (r.mask_iou >= 0) {
+        auto& g = groups[key(r)];
+        g.first += r.mask_iou, ++g.second;
+      }
+    md << "| " << name << " | clips | mean mask IoU |\n|---|---|---|\n";
+    for (const auto& [k, g] : groups)
+      md << "| " << k << " | " << g.second << " | " << num(g.first / g.second, "%.3f") << " |\n";
+    md << "\n";
+  }
+}
+
 }  // namespace
 
 const std::vector<std::string>& report_columns() {
@@ -25,7 +52,8 @@ const std::vector<std::string>& report_columns() {
       "warnings",        "sequences",       "onsets",
       "distance_source", "distance_m",      "manifest_distance_m",
       "anchor_range_m",  "anchor_spread_m", "windows_s",
-      "mask_iou",        "camera"};
+      "mask_iou",        "camera",          "material",
+      "motion"};
   return k;
 }
 
@@ -43,7 +71,9 @@ std::vector<std::string> report_cells(const ClipReport& r) {
           r.distance_source == "lidar" ? num(r.anchor_spread_m) : "",
           r.windows,
           r.mask_iou < 0 ? "" : num(r.mask_iou, "%.3f"),
-          r.camera};
+          r.camera,
+          r.material,
+          r.motion};
 }
 
 ClipReport report_from_cells(const std::vector<std::string>& header,
@@ -65,6 +95,8 @@ ClipReport report_from_cells(const std::vector<std::string>& header,
   r.windows = m["windows_s"];
   r.mask_iou = m["mask_iou"].empty() ? -1 : to_d(m["mask_iou"]);
   r.camera = m["camera"];
+  r.material = m["material"];
+  r.motion = m["motion"];
   return r;
 }
 
@@ -135,9 +167,12 @@ void write_report(const std::filesystem::path& folder, const std::vector<ClipRep
   int n_iou = 0;
   for (const auto& r : rows)
     if (r.mask_iou >= 0) iou += r.mask_iou, ++n_iou;
-  if (n_iou > 0)
-    md << "Automatic object masks against the simulator's truth masks: mean IoU "
+  if (n_iou > 0) {
+    md << "Automatic object masks against the truth mask of the body that made each window's "
+          "sound: mean IoU "
        << num(iou / n_iou, "%.3f") << " over " << n_iou << " clips.\n\n";
+    write_iou_breakdown(md, rows);
+  }
   bool any = false;
   for (const auto& r : rows) {
     if (r.status == ClipStatus::kOk && r.reason.empty() && r.warnings.empty()) continue;
