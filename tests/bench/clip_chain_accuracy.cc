@@ -175,6 +175,7 @@ int main(int argc, char** argv) {
               "t_contact_s,heard,found,t_video_s,error_ms,reason\n";
   windows << "clip_id,fps,t_onset_s,contact,t_video_s,error_ms,false_event,mask_iou,reason\n";
   std::map<int, RateSummary> by_fps;
+  std::map<std::string, std::vector<double>> iou_by_object;  // the manifest's object
   auto flow = vision::make_optical_flow({});
   const clip::AutomaticMasks masks(region);
   for (const auto& entry : manifest.entries) {
@@ -226,7 +227,7 @@ int main(int argc, char** argv) {
         ++s.windows;
         const int body = contact >= 0 ? truth.events[contact].body : 0;
         const double iou = window_iou(w, tm, body, period);
-        if (iou >= 0) s.iou.push_back(iou);
+        if (iou >= 0) s.iou.push_back(iou), iou_by_object[entry.object].push_back(iou);
         const std::string reason = w.rates.empty() ? "" : w.rates[0].choice.reason;
         if (!dump.empty())
           dump_strip(dump / (entry.clip_id + "_" + std::to_string(wi) + ".png"), w, tm, body);
@@ -281,6 +282,9 @@ int main(int argc, char** argv) {
        << fmt("%.0f", s.windows ? 100.0 * s.false_events / s.windows : 0.0) << " %) | "
        << (s.iou.empty() ? "–" : fmt("%.3f", mean(s.iou))) << " |\n";
   }
+  md << "\n| object | windows | mean mask IoU |\n|---|---|---|\n";
+  for (const auto& [object, v] : iou_by_object)
+    md << "| " << object << " | " << v.size() << " | " << fmt("%.3f", mean(v)) << " |\n";
   md.close();
   std::ifstream in(out / "summary.md");
   std::printf("%s", std::string(std::istreambuf_iterator<char>(in), {}).c_str());
