@@ -4,19 +4,23 @@
 // automatic masks, no rig and no distance (the largest-distance prior, as the
 // measuring command runs it). Each impact window's chosen event is matched
 // to the true contacts.
-//   clip_chain_accuracy <dataset> <out_dir> [prior=max|known] [camera=none|truth] [match_ms=5]
-// dump=DIR writes, per window, a strip of frames around the key frame with
-// our mask in red and the truth's body in green (for looking at failures).
-// sides=3 (or 3,6,12) sets the coarse stage's line lengths; work_width=,
-// close_px= and noise_sigmas= the segmentation's (vision/moving_region.h).
+//   clip_chain_accuracy <dataset> <out_dir> [prior=max|known] [camera=none|truth]
+//                       [sides=3,6,12] [window_s=S] [work_width=PX] [close_px=PX]
+//                       [noise_sigmas=K] [dump=DIR] [match_ms=5]
 // camera=truth gives the stage the clip's true readout and exposure, as a rig
 // file would (default none: an unknown camera, taken as global shutter).
+// sides= sets the coarse stage's line lengths, window_s= the span decoded on
+// each side of the prior, work_width=, close_px= and noise_sigmas= the
+// segmentation's options (vision/moving_region.h). dump=DIR writes, per
+// window, a strip of frames around the key frame with our mask in red and the
+// truth's body in green.
 // A window belongs to the audible contact whose sound arrival lies within
 // match_ms of its key onset. A contact is found when its window's event lies
 // within one frame period of it; a window's event farther than a frame from
 // every true contact is a false detection. Writes contacts.csv,
 // windows.csv and summary.md (per frame rate: contacts found, median and p75
-// error, false detections, mean mask IoU against the contact's own body).
+// error, false detections, mean mask IoU against the contact's own body; the
+// IoU by object).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -131,7 +135,8 @@ int main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr,
                  "usage: %s <dataset> <out_dir> [prior=max|known] [camera=none|truth] "
-                 "[sides=3,6,12] [dump=DIR] [match_ms=5]\n",
+                 "[sides=3,6,12] [window_s=S] [work_width=PX] [close_px=PX] [noise_sigmas=K] "
+                 "[dump=DIR] [match_ms=5]\n",
                  argv[0]);
     return 2;
   }
@@ -141,6 +146,7 @@ int main(int argc, char** argv) {
   fs::path dump;
   std::vector<int> sides = vision::CoarseOptions{}.sides;
   vision::MovingRegionOptions region;
+  double window_s = clip::ClipChainOptions{}.window_before_s;
   double match_s = 0.005;
   for (int i = 3; i < argc; ++i) {
     const std::string a = argv[i];
@@ -159,12 +165,14 @@ int main(int argc, char** argv) {
       region.work_width = std::stoi(a.substr(11));
     } else if (a.rfind("close_px=", 0) == 0) {
       region.close_px = std::stoi(a.substr(9));
+    } else if (a.rfind("window_s=", 0) == 0) {  // decoded before and after the prior's span
+      window_s = std::stod(a.substr(9));
     } else if (a.rfind("noise_sigmas=", 0) == 0) {
       region.noise_sigmas = std::stod(a.substr(13));
     } else if (a.rfind("match_ms=", 0) == 0) {
       match_s = std::stod(a.substr(9)) / 1e3;
     } else {
-      std::fprintf(stderr, "error: %s: unknown option (prior=, camera=, match_ms=)\n", a.c_str());
+      std::fprintf(stderr, "error: %s: unknown option (see the usage line)\n", a.c_str());
       return 2;
     }
   }
@@ -191,6 +199,7 @@ int main(int argc, char** argv) {
       o.speed_of_sound_mps = truth.speed_of_sound_mps;
       if (known) o.distance_m = truth.distance_m;
       o.timing.events.coarse.sides = sides;
+      o.window_before_s = o.window_after_s = window_s;
       if (camera) {
         o.timing.events.fine.readout_s = truth.readout_s;
         o.timing.events.fine.exposure_s = truth.exposure_s;
