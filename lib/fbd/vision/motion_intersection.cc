@@ -78,6 +78,7 @@ class MaskMoments {
     return *m_[j];
   }
   cv::Point2d centroid(int j) {
+    if (frames_[j].has_position()) return frames_[j].position;
     const cv::Moments& mo = at(j);
     return mo.m00 > 0 ? cv::Point2d(mo.m10 / mo.m00, mo.m01 / mo.m00) : object_centroid(frames_[j]);
   }

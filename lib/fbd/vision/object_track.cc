@@ -33,6 +33,7 @@ bool object_in_view(const ObjectFrame& f, int min_pixels) {
 }
 
 cv::Point2d object_centroid(const ObjectFrame& f) {
+  if (f.has_position()) return f.position;
   if (!f.mask.empty()) {
     const cv::Moments m = cv::moments(f.mask, true);
     if (m.m00 > 0) return {m.m10 / m.m00, m.m01 / m.m00};

@@ -1,6 +1,8 @@
 #pragma once
 // Where the sounding object is in each frame: a mask (from the dataset's masks
 // or a segmenter) or a bounding box (from a tracker), with its centroid.
+#include <cmath>
+#include <limits>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -11,6 +13,11 @@ struct ObjectFrame {
   double t_s = 0;  // real presentation time (row 0 starts exposing)
   cv::Mat mask;    // CV_8UC1, non-zero on the object; may be empty when bbox is set
   cv::Rect bbox;   // used when mask is empty; empty when the object is not seen
+  // The object's position when known more precisely than its mask's centroid
+  // (object_registration.h); NaN where the centroid stands.
+  cv::Point2d position{std::numeric_limits<double>::quiet_NaN(),
+                       std::numeric_limits<double>::quiet_NaN()};
+  bool has_position() const { return std::isfinite(position.x) && std::isfinite(position.y); }
 };
 
 // The object's pixels in frame `f`: its mask, else a filled ellipse inscribed
@@ -24,7 +31,7 @@ cv::Rect object_bbox(const ObjectFrame& f);
 // border (a cut-off object has a biased centroid).
 bool object_in_view(const ObjectFrame& f, int min_pixels = 12);
 
-// Centroid of the object's pixels, in pixels.
+// Centroid of the object's pixels, in pixels (its `position` when set).
 cv::Point2d object_centroid(const ObjectFrame& f);
 
 // Follows the object boxed by `initial_bbox` in frames[start] through all
