@@ -1,0 +1,124 @@
+// Registration of the object's image against masks whose outline jitters as
+// an automatic segmenter's does: the registered positions follow a motion of
+// a fraction of a pixel per frame that the masks' centroids bury.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "fbd/vision/object_registration.h"
+#include "synthetic_clip.h"
+
+namespace fbd::vision {
+namespace {
+
+using testing::disc_centre;
+using testing::make_synthetic_clip;
+using testing::SyntheticMotion;
+
+// Each frame's mask redrawn with an outline off the disc's by up to ±2 px
+// (a few random harmonics of the angle, so the centroid moves too).
+void jitter_masks(std::vector<ObjectFrame>* frames, const SyntheticMotion& m, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> amp(-0.7, 0.7), phase(0, 2 * M_PI);
+  for (ObjectFrame& f : *frames) {
+    const cv::Point2d c = disc_centre(m, f.t_s);
+    double a[4], p[4];
+    for (int h = 0; h < 4; ++h) a[h] = amp(rng), p[h] = phase(rng);
+    f.mask.setTo(0);
+    for (int y = 0; y < f.mask.rows; ++y)
+      for (int x = 0; x < f.mask.cols; ++x) {
+        const double th = std::atan2(y - c.y, x - c.x);
+        double dr = 0;
+        for (int h = 0; h < 4; ++h) dr += a[h] * std::cos((h + 1) * th + p[h]);
+        if (std::hypot(x - c.x, y - c.y) <= m.radius_px + std::clamp(dr, -2.0, 2.0))
+          f.mask.at<uchar>(y, x) = 255;
+      }
+  }
+}
+
+// The largest error of a track after its mean error is taken out (a constant
+// offset does not move a contact's time).
+double spread_px(const std::vector<cv::Point2d>& p, const std::vector<cv::Point2d>& truth) {
+  cv::Point2d mean(0, 0);
+  for (size_t i = 0; i < p.size(); ++i) mean += (p[i] - truth[i]) / static_cast<double>(p.size());
+  double worst = 0;
+  for (size_t i = 0; i < p.size(); ++i) worst = std::max(worst, cv::norm(p[i] - truth[i] - mean));
+  return worst;
+}
+
+SyntheticMotion slow_disc() {
+  SyntheticMotion m;
+  m.frames = 40;
+  m.radius_px = 10;
+  m.noise_dn = 2.0;
+  const cv::Point2d start(70, 60), step(0.3, 0.12);  // px per frame
+  m.centre = [=](double t) { return start + step * (t * m.fps); };
+  return m;
+}
+
+TEST(ObjectRegistrationTest, FollowsASubPixelMotionThatJitteryMasksBury) {
+  const SyntheticMotion m = slow_disc();
+  auto frames = make_synthetic_clip(m);
+  jitter_masks(&frames, m, 3);
+  std::vector<bool> valid;
+  std::vector<cv::Point2d> truth, centroids;
+  for (const ObjectFrame& f : frames) {
+    valid.push_back(object_in_view(f));
+    truth.push_back(disc_centre(m, f.t_s));
+    centroids.push_back(object_centroid(f));
+  }
+  const RegisteredTrack track = register_object(frames, valid);
+  for (size_t i = 0; i < frames.size(); ++i) {
+    EXPECT_TRUE(track.registered[i]) << "frame " << i;
+    EXPECT_GT(track.correlation[i], 0.9) << "frame " << i;
+  }
+  EXPECT_LT(spread_px(track.positions, truth), 0.1);
+  EXPECT_GT(spread_px(centroids, truth), 0.5);  // the masks bury a step of 0.3 px
+}
+
+TEST(ObjectRegistrationTest, RefineMotionRecoversAShiftAndATurn) {
+  // A textured blob, moved by a known fraction of a pixel and turned about
+  // its centre, brighter by a gain and an offset: the fit lands on it from
+  // a whole-pixel start.
+  const cv::Point2d centre(20, 20), by(0.37, -0.21);
+  const double turn = 0.05;
+  auto blob = [&](double u, double v) {
+    return 100 * std::exp(-((u - 20) * (u - 20) + (v - 20) * (v - 20)) / 60.0) *
+           (1 + 0.5 * std::sin(0.6 * u) * std::cos(0.5 * v));
+  };
+  cv::Mat image(40, 40, CV_32F), moved(40, 40, CV_32F);
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 40; ++x) {
+      image.at<float>(y, x) = static_cast<float>(blob(x, y));
+      // Back to where the pixel came from: turned by −turn about the centre.
+      const double u = x - by.x - centre.x, v = y - by.y - centre.y;
+      const double c = std::cos(turn), s = std::sin(turn);
+      moved.at<float>(y, x) =
+          static_cast<float>(1.1 * blob(centre.x + c * u + s * v, centre.y - s * u + c * v) + 5);
+    }
+  const cv::Rect box(8, 8, 24, 24);
+  RigidMotion motion;
+  const double corr = refine_motion(moved, image(box), cv::Mat::ones(box.size(), CV_32F), box.tl(),
+                                    centre, &motion);
+  EXPECT_GT(corr, 0.999);
+  EXPECT_NEAR(motion.shift.x, by.x, 0.01);
+  EXPECT_NEAR(motion.shift.y, by.y, 0.01);
+  EXPECT_NEAR(motion.angle_rad, turn, 0.002);
+}
+
+TEST(ObjectRegistrationTest, FramesWithoutTheObjectAreLeftOut) {
+  const SyntheticMotion m = slow_disc();
+  auto frames = make_synthetic_clip(m);
+  std::vector<bool> valid(frames.size(), true);
+  valid[5] = false;
+  frames[5].mask.setTo(0);
+  const RegisteredTrack track = register_object(frames, valid);
+  EXPECT_FALSE(track.registered[5]);
+  EXPECT_TRUE(track.registered[4]);
+  EXPECT_TRUE(track.registered[6]);
+}
+
+}  // namespace
+}  // namespace fbd::vision
