@@ -9,6 +9,8 @@
 // our mask in red and the truth's body in green (for looking at failures).
 // sides=3 (or 3,6,12) sets the coarse stage's line lengths; work_width=,
 // close_px= and noise_sigmas= the segmentation's (vision/moving_region.h).
+// refine=0 times on the masks' centroids instead of the registered object
+// (VideoEventOptions::refine_positions).
 // camera=truth gives the stage the clip's true readout and exposure, as a rig
 // file would (default none: an unknown camera, taken as global shutter).
 // A window belongs to the audible contact whose sound arrival lies within
@@ -131,13 +133,13 @@ int main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr,
                  "usage: %s <dataset> <out_dir> [prior=max|known] [camera=none|truth] "
-                 "[sides=3,6,12] [dump=DIR] [match_ms=5]\n",
+                 "[refine=0|1] [sides=3,6,12] [dump=DIR] [match_ms=5]\n",
                  argv[0]);
     return 2;
   }
   log::set_level(log::Level::kWarn);
   const fs::path data = argv[1], out = argv[2];
-  bool known = false, camera = false;
+  bool known = false, camera = false, refine = vision::VideoEventOptions{}.refine_positions;
   fs::path dump;
   std::vector<int> sides = vision::CoarseOptions{}.sides;
   vision::MovingRegionOptions region;
@@ -148,6 +150,8 @@ int main(int argc, char** argv) {
       known = a == "prior=known";
     } else if (a == "camera=none" || a == "camera=truth") {
       camera = a == "camera=truth";
+    } else if (a == "refine=0" || a == "refine=1") {
+      refine = a == "refine=1";
     } else if (a.rfind("dump=", 0) == 0) {
       dump = a.substr(5);
       fs::create_directories(dump);
@@ -164,7 +168,8 @@ int main(int argc, char** argv) {
     } else if (a.rfind("match_ms=", 0) == 0) {
       match_s = std::stod(a.substr(9)) / 1e3;
     } else {
-      std::fprintf(stderr, "error: %s: unknown option (prior=, camera=, match_ms=)\n", a.c_str());
+      std::fprintf(stderr, "error: %s: unknown option (prior=, camera=, refine=, match_ms=)\n",
+                   a.c_str());
       return 2;
     }
   }
@@ -190,6 +195,7 @@ int main(int argc, char** argv) {
       o.speed_of_sound_mps = truth.speed_of_sound_mps;
       if (known) o.distance_m = truth.distance_m;
       o.timing.events.coarse.sides = sides;
+      o.timing.events.refine_positions = refine;
       if (camera) {
         o.timing.events.fine.readout_s = truth.readout_s;
         o.timing.events.fine.exposure_s = truth.exposure_s;

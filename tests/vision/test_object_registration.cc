@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
 #include "fbd/vision/object_registration.h"
+#include "fbd/vision/video_events.h"
 #include "synthetic_clip.h"
 
 namespace fbd::vision {
@@ -76,6 +78,40 @@ TEST(ObjectRegistrationTest, FollowsASubPixelMotionThatJitteryMasksBury) {
   }
   EXPECT_LT(spread_px(track.positions, truth), 0.1);
   EXPECT_GT(spread_px(centroids, truth), 0.5);  // the masks bury a step of 0.3 px
+}
+
+// The error of the event nearest the contact (infinite when there is none).
+double nearest_error_s(const VideoEventResult& r, double t_s) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const VideoEvent& ev : r.events) best = std::min(best, std::abs(ev.t_video_s - t_s));
+  return best;
+}
+
+TEST(ObjectRegistrationTest, ASlowBounceUnderJitteryMasksIsTimed) {
+  // A far ball at 240 fps: 0.5 px per frame into the floor, 0.4 px out. On
+  // the masks' centroids the stage finds nothing or a time 1.6 ms off on
+  // these seeds (measured); on the registered image within a twentieth of a
+  // frame.
+  for (uint32_t seed = 1; seed <= 4; ++seed) {
+    SyntheticMotion m;
+    m.frames = 48;
+    m.radius_px = 10;
+    m.noise_dn = 2.0;
+    m.seed = seed;
+    m.t_contact_s = 24.4 / m.fps;
+    m.v_in_px_s = cv::Point2d(0.1, 0.5) * m.fps;
+    m.v_out_px_s = cv::Point2d(0.1, -0.4) * m.fps;
+    auto frames = make_synthetic_clip(m);
+    jitter_masks(&frames, m, seed);
+    VideoEventOptions refined, plain;
+    plain.refine_positions = false;
+    const VideoEventResult r = detect_video_events(frames, refined);
+    ASSERT_EQ(r.events.size(), 1u) << "seed " << seed << ": " << r.reason;
+    const double err_s = nearest_error_s(r, m.t_contact_s);
+    EXPECT_LT(err_s, 0.25e-3) << "seed " << seed;
+    EXPECT_LT(err_s, nearest_error_s(detect_video_events(frames, plain), m.t_contact_s))
+        << "seed " << seed;
+  }
 }
 
 TEST(ObjectRegistrationTest, RefineMotionRecoversAShiftAndATurn) {

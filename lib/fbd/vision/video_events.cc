@@ -50,23 +50,17 @@ std::vector<double> object_sample_times(const std::vector<ObjectFrame>& frames,
   return t;
 }
 
-VideoEventResult detect_video_events(const std::vector<ObjectFrame>& frames,
-                                     const VideoEventOptions& options) {
-  auto flow = make_optical_flow(options.flow);
-  return detect_video_events(frames, *flow, options);
-}
+namespace {
 
-VideoEventResult detect_video_events(const std::vector<ObjectFrame>& frames, OpticalFlow& flow,
-                                     const VideoEventOptions& options) {
-  check_frames(frames);
+// The two stages on frames whose positions are final.
+VideoEventResult detect_events(const std::vector<ObjectFrame>& frames,
+                               const std::vector<bool>& valid, OpticalFlow& flow,
+                               const VideoEventOptions& options) {
   VideoEventResult result;
   std::vector<cv::Point2d> positions(frames.size());
-  std::vector<bool> valid(frames.size());
   std::vector<double> t_s(frames.size());
-  for (size_t i = 0; i < frames.size(); ++i) {
-    valid[i] = object_in_view(frames[i]);
+  for (size_t i = 0; i < frames.size(); ++i)
     if (valid[i]) positions[i] = object_centroid(frames[i]);
-  }
   t_s = object_sample_times(frames, positions, valid, options.fine);
   if (frames.size() < 4) {
     result.reason = "too few frames (" + std::to_string(frames.size()) + ")";
@@ -118,6 +112,29 @@ VideoEventResult detect_video_events(const std::vector<ObjectFrame>& frames, Opt
   if (result.events.empty())
     result.reason = result.skipped.empty() ? "no event" : result.skipped.front();
   return result;
+}
+
+}  // namespace
+
+VideoEventResult detect_video_events(const std::vector<ObjectFrame>& frames,
+                                     const VideoEventOptions& options) {
+  auto flow = make_optical_flow(options.flow);
+  return detect_video_events(frames, *flow, options);
+}
+
+VideoEventResult detect_video_events(const std::vector<ObjectFrame>& frames, OpticalFlow& flow,
+                                     const VideoEventOptions& options) {
+  check_frames(frames);
+  std::vector<bool> valid(frames.size());
+  for (size_t i = 0; i < frames.size(); ++i) valid[i] = object_in_view(frames[i]);
+  // Exact masks (hand-drawn, simulated) already give the object's centre.
+  if (!options.refine_positions || options.fine.masks_exact)
+    return detect_events(frames, valid, flow, options);
+  const RegisteredTrack track = register_object(frames, valid, options.registration);
+  std::vector<ObjectFrame> refined = frames;
+  for (size_t i = 0; i < frames.size(); ++i)
+    if (valid[i] && !frames[i].mask.empty()) refined[i].position = track.positions[i];
+  return detect_events(refined, valid, flow, options);
 }
 
 }  // namespace fbd::vision

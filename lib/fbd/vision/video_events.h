@@ -7,6 +7,7 @@
 
 #include "fbd/vision/collision_window.h"
 #include "fbd/vision/motion_intersection.h"
+#include "fbd/vision/object_registration.h"
 #include "fbd/vision/object_track.h"
 #include "fbd/vision/optical_flow.h"
 
@@ -16,6 +17,12 @@ struct VideoEventOptions {
   FlowOptions flow;
   CoarseOptions coarse;
   FineOptions fine;
+  // Both stages follow the object's registered image (object_registration.h)
+  // instead of its mask's centroid wherever it matches: an automatic mask's
+  // outline jitters by more than a far object moves between frames. Off
+  // with `fine.masks_exact`.
+  bool refine_positions = true;
+  RegistrationOptions registration;
 };
 
 struct VideoEventResult {
