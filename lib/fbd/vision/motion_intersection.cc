@@ -307,10 +307,8 @@ TrackSource auto_track(const std::vector<ObjectFrame>& frames, MaskMoments& mome
   return farthest > half_size ? TrackSource::kCentroid : TrackSource::kFlow;
 }
 
-}  // namespace
-
-FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const CollisionWindow& window,
-                            OpticalFlow& flow, const FineOptions& asked) {
+FineResult intersect_with(const std::vector<ObjectFrame>& frames, const CollisionWindow& window,
+                          OpticalFlow& flow, const FineOptions& asked) {
   // A contact the coarse stage found with longer lines is followed as far.
   FineOptions requested = asked;
   requested.k = std::max(asked.k, window.side_frames);
@@ -548,6 +546,35 @@ FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const Collis
   ev.quality = grade(ev.pixels_used, ev.inlier_share, inlier_spread, period);
   result.found = true;
   return result;
+}
+
+// Whether every frame of the window's sides that shows the object has a
+// refined position (ObjectFrame::position).
+bool positions_around(const std::vector<ObjectFrame>& frames, const CollisionWindow& window,
+                      int k) {
+  const int n = static_cast<int>(frames.size());
+  for (int j = std::max(0, window.frame_before - k + 1);
+       j <= std::min(n - 1, window.frame_after + k - 1); ++j)
+    if (object_in_view(frames[j]) && !frames[j].has_position()) return false;
+  return true;
+}
+
+}  // namespace
+
+FineResult intersect_motion(const std::vector<ObjectFrame>& frames, const CollisionWindow& window,
+                            OpticalFlow& flow, const FineOptions& options) {
+  FineResult result = intersect_with(frames, window, flow, options);
+  // Flow (DIS) loses a motion of a fraction of a pixel per frame, which
+  // registered positions (object_registration.h) still follow: where auto's
+  // flow finds no contact in the window, they time it.
+  const int k = std::max(options.k, window.side_frames);
+  if (result.found || result.shift != 0 || options.track != TrackSource::kAuto ||
+      !positions_around(frames, window, k))
+    return result;
+  FineOptions centroid = options;
+  centroid.track = TrackSource::kCentroid;
+  FineResult second = intersect_with(frames, window, flow, centroid);
+  return second.found || second.shift != 0 ? second : result;
 }
 
 }  // namespace fbd::vision
