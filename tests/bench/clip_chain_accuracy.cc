@@ -5,8 +5,10 @@
 // measuring command runs it). Each impact window's chosen event is matched
 // to the true contacts.
 //   clip_chain_accuracy <dataset> <out_dir> [prior=max|known] [camera=none|truth]
-//                       [sides=3,6,12] [window_s=S] [work_width=PX] [close_px=PX]
-//                       [noise_sigmas=K] [dump=DIR] [match_ms=5]
+//                       [refine=0|1] [sides=3,6,12] [window_s=S] [work_width=PX]
+//                       [close_px=PX] [noise_sigmas=K] [dump=DIR] [match_ms=5]
+// refine=0 times on the masks' centroids instead of the registered object
+// (VideoEventOptions::refine_positions).
 // camera=truth gives the stage the clip's true readout and exposure, as a rig
 // file would (default none: an unknown camera, taken as global shutter).
 // sides= sets the coarse stage's line lengths, window_s= the span decoded on
@@ -135,14 +137,14 @@ int main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr,
                  "usage: %s <dataset> <out_dir> [prior=max|known] [camera=none|truth] "
-                 "[sides=3,6,12] [window_s=S] [work_width=PX] [close_px=PX] [noise_sigmas=K] "
-                 "[dump=DIR] [match_ms=5]\n",
+                 "[refine=0|1] [sides=3,6,12] [window_s=S] [work_width=PX] [close_px=PX] "
+                 "[noise_sigmas=K] [dump=DIR] [match_ms=5]\n",
                  argv[0]);
     return 2;
   }
   log::set_level(log::Level::kWarn);
   const fs::path data = argv[1], out = argv[2];
-  bool known = false, camera = false;
+  bool known = false, camera = false, refine = vision::VideoEventOptions{}.refine_positions;
   fs::path dump;
   std::vector<int> sides = vision::CoarseOptions{}.sides;
   vision::MovingRegionOptions region;
@@ -154,6 +156,8 @@ int main(int argc, char** argv) {
       known = a == "prior=known";
     } else if (a == "camera=none" || a == "camera=truth") {
       camera = a == "camera=truth";
+    } else if (a == "refine=0" || a == "refine=1") {
+      refine = a == "refine=1";
     } else if (a.rfind("dump=", 0) == 0) {
       dump = a.substr(5);
       fs::create_directories(dump);
@@ -200,6 +204,7 @@ int main(int argc, char** argv) {
       if (known) o.distance_m = truth.distance_m;
       o.timing.events.coarse.sides = sides;
       o.window_before_s = o.window_after_s = window_s;
+      o.timing.events.refine_positions = refine;
       if (camera) {
         o.timing.events.fine.readout_s = truth.readout_s;
         o.timing.events.fine.exposure_s = truth.exposure_s;
