@@ -218,6 +218,28 @@ TEST(Simulate, RerunSkipsCompleteClipsAndRefusesOtherSettings) {
   EXPECT_THROW(simulate_dataset(changed), Error);
 }
 
+TEST(Simulate, RerunCountsASettingMissingFromAnOlderDatasetAsItsDefault) {
+  // Options added after a dataset was made are absent from its simulate.toml;
+  // at their defaults they leave its clips as they were, so it stays resumable.
+  log::set_level(log::Level::kWarn);
+  TempDir dir;
+  SimulationConfig c = tiny(dir.path(), 1);
+  c.lidar = false;
+  ASSERT_EQ(simulate_dataset(c).generated, 1);
+  const fs::path settings = dir / "simulate.toml";
+  const std::string text = read_text_file(settings);
+  const size_t at = text.find("\npcd = false\n");
+  ASSERT_NE(at, std::string::npos);
+  const std::string older = text.substr(0, at + 1) + text.substr(at + 12);
+  write_text_file_atomic(settings, older);
+  EXPECT_EQ(simulate_dataset(c).skipped, 1);
+  EXPECT_NE(read_text_file(settings).find("\npcd = false\n"), std::string::npos);
+  // Missing but not at its default: other settings.
+  write_text_file_atomic(settings, older);
+  c.pcd = true;
+  EXPECT_THROW(simulate_dataset(c), Error);
+}
+
 TEST(Simulate, BadSettingsFailBeforeAnyWork) {
   TempDir dir;
   auto expect_bad = [&](const std::function<void(SimulationConfig&)>& edit,

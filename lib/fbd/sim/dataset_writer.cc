@@ -25,20 +25,33 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A config text without its clip count: the settings that change what a
-// clip looks like (a rerun into the same folder may only grow the count).
-std::string without_clip_count(const std::string& config_text) {
+// A config text's settings by key, without comments and the clip count: the
+// settings that change what a clip looks like (a rerun into the same folder
+// may only grow the count).
+std::map<std::string, std::string> settings_by_key(const std::string& config_text) {
   std::istringstream in(config_text);
-  std::string line, out;
-  while (std::getline(in, line))
-    if (line.rfind("clips =", 0) != 0) out += line + "\n";
+  std::string line;
+  std::map<std::string, std::string> out;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line.rfind("clips =", 0) == 0) continue;
+    out[line.substr(0, line.find(" = "))] = line;
+  }
   return out;
 }
 
 void check_resume_settings(const SimulationConfig& c) {
   const fs::path settings = c.out / "simulate.toml";
   if (!fs::exists(settings)) return;
-  if (without_clip_count(read_text_file(settings)) != without_clip_count(to_config_text(c)))
+  const auto old = settings_by_key(read_text_file(settings));
+  const auto now = settings_by_key(to_config_text(c));
+  // A key the older dataset lacks is an option added since; its default
+  // leaves the clips as they were.
+  const auto defaults = settings_by_key(to_config_text(simulation_profile(c.profile)));
+  bool same = true;
+  for (const auto& [key, line] : old) same &= now.count(key) && now.at(key) == line;
+  for (const auto& [key, line] : now)
+    same &= old.count(key) || (defaults.count(key) && defaults.at(key) == line);
+  if (!same)
     throw_input_error(c.out.string(),
                       "holds a dataset simulated with other settings (see its "
                       "simulate.toml); use another --out or the same settings");
