@@ -1,7 +1,7 @@
 #pragma once
 // rig.toml: the recording rig of a dataset — camera intrinsics for each
-// resolution and zoom in use, the LiDAR→camera extrinsic and the air
-// temperature. Documented in docs/formats.md.
+// resolution, zoom and shutter (readout, exposure) in use, the LiDAR→camera
+// extrinsic and the air temperature. Documented in docs/formats.md.
 #include <array>
 #include <filesystem>
 #include <map>

@@ -101,7 +101,7 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
   cam_opts.hfov_deg = c.hfov_deg;
   cam_opts.zoom = plan.zoom;
   cam_opts.pitch_deg = plan.pitch_deg;
-  cam_opts.readout_s = c.readout_ms * 1e-3;
+  cam_opts.readout_s = plan.readout_s;
   const CameraModel camera(cam_opts);
 
   // World points are in the level frame of trajectory.h; the camera is pitched.
@@ -115,8 +115,8 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
   const Scene scene(scene_params, camera);
   RenderConfig rc;
   rc.motion_blur = c.motion_blur;
-  rc.exposure_s = c.exposure_ms * 1e-3;
-  rc.rolling_shutter = c.readout_ms > 0;
+  rc.exposure_s = plan.exposure_s;
+  rc.rolling_shutter = plan.readout_s > 0;
   rc.sensor_noise = c.sensor_noise;
   rc.distractors = c.distractors;
   VideoRenderer renderer(scene, camera, traj, rc, make_rng(c.seed, plan.index, RngStream::kRender));
@@ -216,14 +216,14 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
   io::MediaWriterConfig wc;
   wc.width = c.width;
   wc.height = c.height;
-  wc.frame_rate = Rational{static_cast<int64_t>(std::llround(c.fps * 1000)), 1000}.reduced();
+  wc.frame_rate = Rational{static_cast<int64_t>(std::llround(plan.fps * 1000)), 1000}.reduced();
   wc.crf = c.crf;
   wc.bitrate_bps = static_cast<int64_t>(c.video_bitrate_mbps * 1e6);
   wc.preset = c.preset;
   wc.audio_codec = io::parse_audio_codec(c.audio_codec);
   wc.encoder_threads = 1;  // clips run in parallel already
   wc.metadata["comment"] = "fbd-simulate " + plan.clip_id;
-  const int64_t n_frames = static_cast<int64_t>(std::floor(plan.duration_s * c.fps));
+  const int64_t n_frames = static_cast<int64_t>(std::floor(plan.duration_s * plan.fps));
   io::H5Store* mask_store = nullptr;
   std::unique_ptr<io::H5Store> masks;
   if (c.masks) {
@@ -325,7 +325,7 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
   e.motion = motion_label(plan);
   e.environment = to_string(plan.environment);
   truth.entry = e;
-  truth.fps = c.fps;
+  truth.fps = plan.fps;
   truth.width = c.width;
   truth.height = c.height;
   truth.zoom = plan.zoom;

@@ -1,12 +1,14 @@
 #include "fbd/sim/dataset_writer.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <sstream>
+#include <tuple>
 
 #include "fbd/core/atomic_file.h"
 #include "fbd/core/error.h"
@@ -57,13 +59,32 @@ void check_resume_settings(const SimulationConfig& c) {
                       "simulate.toml); use another --out or the same settings");
 }
 
+// A camera name for a clip's readout and exposure when they differ from the
+// configured ones ("640x360_zoom1_global_exp16.67ms"); the plain name otherwise.
+std::string camera_name(const SimulationConfig& c, const std::string& base, double readout_s,
+                        double exposure_s) {
+  auto ms = [](double s) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4gms", s * 1e3);
+    return std::string(buf);
+  };
+  std::string name = base;
+  if (readout_s != c.readout_ms * 1e-3)
+    name += readout_s == 0 ? "_global" : "_readout" + ms(readout_s);
+  if (exposure_s != c.exposure_ms * 1e-3) name += "_exp" + ms(exposure_s);
+  return name;
+}
+
 io::Rig make_rig(const SimulationConfig& c, const std::vector<ClipPlan>& plans) {
   io::Rig rig;
   rig.temperature_c = c.temperature_c;
   rig.hfov_deg = c.hfov_deg;
-  std::map<double, std::string> names;
+  // One camera per zoom, readout and exposure in use.
+  using Key = std::tuple<double, double, double>;
+  auto key = [](const ClipPlan& p) { return Key{p.zoom, p.readout_s, p.exposure_s}; };
+  std::map<Key, std::string> names;
   for (const ClipPlan& p : plans) {
-    if (names.count(p.zoom)) continue;
+    if (names.count(key(p))) continue;
     CameraOptions o;
     o.width_px = c.width;
     o.height_px = c.height;
@@ -74,19 +95,20 @@ io::Rig make_rig(const SimulationConfig& c, const std::vector<ClipPlan>& plans) 
     k.fx_px = k.fy_px = cam.focal_px();
     k.cx_px = cam.cx_px();
     k.cy_px = cam.cy_px();
-    k.rolling_shutter_readout_s = c.readout_ms * 1e-3;
-    k.exposure_s = c.exposure_ms * 1e-3;
-    names[p.zoom] = k.name;
+    k.rolling_shutter_readout_s = p.readout_s;
+    k.exposure_s = p.exposure_s;
+    k.name = camera_name(c, k.name, p.readout_s, p.exposure_s);
+    names[key(p)] = k.name;
     rig.cameras.push_back(k);
   }
-  // The most used zoom is the default; the others are listed per clip.
+  // The most used camera is the default; the others are listed per clip.
   std::map<std::string, int> uses;
-  for (const ClipPlan& p : plans) uses[names[p.zoom]]++;
+  for (const ClipPlan& p : plans) uses[names[key(p)]]++;
   rig.default_camera = std::max_element(uses.begin(), uses.end(), [](auto& a, auto& b) {
                          return a.second < b.second;
                        })->first;
   for (const ClipPlan& p : plans)
-    if (names[p.zoom] != rig.default_camera) rig.clip_camera[p.clip_id] = names[p.zoom];
+    if (names[key(p)] != rig.default_camera) rig.clip_camera[p.clip_id] = names[key(p)];
   rig.lidar_to_camera_translation_m = {c.lidar_offset_m[0], c.lidar_offset_m[1],
                                        c.lidar_offset_m[2]};
   return rig;

@@ -23,12 +23,24 @@ enum class RngStream : uint64_t {
   kPropagation,
   kNoise,
   kLidar,
-  kAvOffset
+  kAvOffset,
+  kCapture,  // rate, zoom, shutter, exposure, shake and clutter choices (a SeededDraw)
 };
 
+// The seed of one clip's stream.
+inline uint64_t stream_seed(uint64_t seed, uint64_t clip_index, RngStream stream) {
+  return splitmix64(splitmix64(seed) ^ splitmix64(clip_index * 1315423911ull) ^
+                    static_cast<uint64_t>(stream));
+}
+
 inline Rng make_rng(uint64_t seed, uint64_t clip_index, RngStream stream) {
-  return Rng(splitmix64(splitmix64(seed) ^ splitmix64(clip_index * 1315423911ull) ^
-                        static_cast<uint64_t>(stream)));
+  return Rng(stream_seed(seed, clip_index, stream));
+}
+
+// Newer draws use SplitMix64 throughout (core/seeded_draw.h), so they come
+// out the same with every standard library.
+inline SeededDraw make_draw(uint64_t seed, uint64_t clip_index, RngStream stream) {
+  return SeededDraw(stream_seed(seed, clip_index, stream));
 }
 
 }  // namespace fbd::sim

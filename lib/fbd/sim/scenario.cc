@@ -84,6 +84,22 @@ ClipPlan plan_clip(const SimulationConfig& c, int index) {
   std::snprintf(id, sizeof id, "clip%05d", index);
   p.clip_id = id;
 
+  // Capture choices come from a stream of their own, drawn in a fixed order
+  // whatever is switched on, so each option changes only its own clips.
+  SeededDraw capture = make_draw(c.seed, static_cast<uint64_t>(index), RngStream::kCapture);
+  const double u_rate = capture.unit();
+  const double u_no_zoom = capture.unit();
+  const double u_global_shutter = capture.unit();
+  const double u_exposure = capture.unit();
+  const size_t n_rates = c.fps_mix.size();
+  p.fps = n_rates == 0 ? c.fps
+                       : c.fps_mix[std::min(n_rates - 1, static_cast<size_t>(u_rate * n_rates))];
+  const bool no_zoom = u_no_zoom < c.no_zoom_share;
+  p.readout_s = u_global_shutter < c.global_shutter_share ? 0.0 : c.readout_ms * 1e-3;
+  // A low rate needs a longer clip for min_frames_before_contact frames ahead
+  // of the first contact (which falls at least 0.3 of the way in).
+  const double duration_s = std::max(c.duration_s, c.min_frames_before_contact / p.fps / 0.3);
+
   std::vector<Environment> envs;
   for (const auto& e : c.environments) envs.push_back(parse_environment(e));
   if (envs.empty()) envs.assign(kAllEnvironments.begin(), kAllEnvironments.end());
@@ -98,6 +114,8 @@ ClipPlan plan_clip(const SimulationConfig& c, int index) {
   p.av_offset_s = 1e-3 * std::normal_distribution<double>(c.av_offset_mean_ms, c.av_offset_std_ms)(rng);
   p.snr_db = uniform(rng, c.snr_db_min, c.snr_db_max);
   const bool indoor = is_indoor(p.environment);
+  p.exposure_s = c.auto_exposure ? auto_exposure_s(c.exposure_ms * 1e-3, p.fps, indoor, u_exposure)
+                                 : c.exposure_ms * 1e-3;
   p.noise_types = {"ambient"};
   if (!indoor && chance(rng, 0.4)) p.noise_types.push_back("wind");
   if (chance(rng, 0.25)) p.noise_types.push_back("babble");
@@ -120,11 +138,23 @@ ClipPlan plan_clip(const SimulationConfig& c, int index) {
   const double size_m = main.motion == MotionKind::kFreeFall
                             ? find_object(main.object).size_m.maxCoeff()
                             : find_human_motion(main.object).striker.size_m.maxCoeff();
+  if (no_zoom && c.no_zoom_min_object_px > 0 && c.distance_max_m > c.distance_min_m) {
+    // Without a telescope the object must stay near enough to be seen: the
+    // same log-uniform draw, mapped onto the distances where it is at least
+    // no_zoom_min_object_px wide (never nearer than distance_min_m).
+    const double focal_px = 0.5 * c.width / std::tan(0.5 * c.hfov_deg * kPi / 180.0);
+    const double far_m = std::hypot(focal_px * size_m / c.no_zoom_min_object_px, p.ground_y_m);
+    const double hi = std::clamp(far_m, c.distance_min_m, c.distance_max_m);
+    const double lo_log = std::log(c.distance_min_m);
+    const double frac =
+        (std::log(p.target_distance_m) - lo_log) / (std::log(c.distance_max_m) - lo_log);
+    p.target_distance_m = std::exp(lo_log + frac * (std::log(hi) - lo_log));
+  }
   // Depth along the optical axis that puts the contact point at the target distance.
   const double lateral_guess = 0.0;
   const double z = std::sqrt(std::max(0.25, p.target_distance_m * p.target_distance_m -
                                                 p.ground_y_m * p.ground_y_m - lateral_guess));
-  p.zoom = c.zoom > 0 ? c.zoom : auto_zoom(c, size_m, z);
+  p.zoom = no_zoom ? 1.0 : c.zoom > 0 ? c.zoom : auto_zoom(c, size_m, z);
   CameraOptions cam;
   cam.width_px = c.width;
   cam.height_px = c.height;
@@ -136,7 +166,7 @@ ClipPlan plan_clip(const SimulationConfig& c, int index) {
   // Room above the contact point that stays in view.
   const double room_above_m = 2 * half_height_m(c, p.zoom, z) * row_fraction;
 
-  const double first_contact_s = uniform(rng, 0.3, 0.45) * c.duration_s + 0.05;
+  const double first_contact_s = uniform(rng, 0.3, 0.45) * duration_s + 0.05;
   auto plan_drop = [&](const std::string& object, double x_m, double contact_s, double depth_m) {
     BodyPlan b;
     b.motion = MotionKind::kFreeFall;
@@ -153,7 +183,7 @@ ClipPlan plan_clip(const SimulationConfig& c, int index) {
     d.horizontal_speed_mps = uniform(rng, -0.3, 0.3) * std::min(1.0, half_w);
     d.forward_speed_mps = uniform(rng, -0.1, 0.1);
     d.initial_roll_rad = uniform(rng, -kPi, kPi);
-    d.end_s = c.duration_s + 1.0;
+    d.end_s = duration_s + 1.0;
     return b;
   };
   if (main.motion == MotionKind::kFreeFall) {
@@ -166,7 +196,7 @@ ClipPlan plan_clip(const SimulationConfig& c, int index) {
     w.start_x_m = -w.direction * 0.5 * half_w;
     w.first_strike_s = first_contact_s;
     w.cycle_s = uniform(rng, 0.95, 1.25);
-    w.end_s = c.duration_s + 1.0;
+    w.end_s = duration_s + 1.0;
   } else {
     HammerParams& h = main.hammer;
     h.ground_y_m = p.ground_y_m;
@@ -175,7 +205,7 @@ ClipPlan plan_clip(const SimulationConfig& c, int index) {
     h.direction = chance(rng, 0.5) ? 1 : -1;
     h.first_strike_s = first_contact_s;
     h.interval_s = uniform(rng, 0.45, 0.8);
-    h.end_s = c.duration_s + 1.0;
+    h.end_s = duration_s + 1.0;
   }
   p.bodies.push_back(main);
 
@@ -199,8 +229,25 @@ ClipPlan plan_clip(const SimulationConfig& c, int index) {
 
   // Long enough for every arrival of the first contacts plus an impact clip after it.
   const double max_delay_s = c.distance_max_m * 1.05 / 331.0 + 0.01;
-  p.duration_s = std::max(c.duration_s, first_contact_s + max_delay_s + 0.15);
+  p.duration_s = std::max(duration_s, first_contact_s + max_delay_s + 0.15);
+  // ... and as many frames after it.
+  p.duration_s =
+      std::max(p.duration_s, first_contact_s + (c.min_frames_before_contact + 1) / p.fps);
   return p;
+}
+
+double auto_exposure_s(double shortest_s, double fps, bool indoor, double u) {
+  static constexpr double kSteps[] = {1.0 / 8000, 1.0 / 4000, 1.0 / 2000, 1.0 / 1000, 1.0 / 500,
+                                      1.0 / 250,  1.0 / 120,  1.0 / 60,   1.0 / 30,   1.0 / 15};
+  const double longest = 0.5 / fps;
+  const double lo = std::min(shortest_s, longest);
+  std::vector<double> fit;
+  for (double s : kSteps)
+    if (s >= lo * (1 - 1e-9) && s <= longest * (1 + 1e-9)) fit.push_back(s);
+  if (fit.empty()) return lo;
+  const size_t first = indoor && fit.size() > 2 ? fit.size() - 2 : 0;
+  const size_t n = fit.size() - first;
+  return fit[first + std::min(n - 1, static_cast<size_t>(u * n))];
 }
 
 namespace {

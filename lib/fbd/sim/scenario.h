@@ -2,6 +2,7 @@
 // One clip's draw from the configuration: what collides, where, in which
 // scene, heard how. Drawing is separate from rendering so the scenario mix can
 // be tested (and reproduced from the seed) without producing any media.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,10 @@ struct ClipPlan {
   double zoom = 1.0;
   double pitch_deg = 0.0;
   double duration_s = 0.7;
+  // Capture, drawn from the clip's own kCapture stream (see SimulationConfig).
+  double fps = 240.0;
+  double readout_s = 0.004;  // rolling-shutter readout; 0: global shutter
+  double exposure_s = 0.002;
   double temperature_c = 20.0;
   double av_offset_s = 0.001;  // audio later than video by this
   double snr_db = 30.0;
@@ -49,6 +54,11 @@ std::string material_label(const ClipPlan& plan);
 
 // Deterministic per (config.seed, index).
 ClipPlan plan_clip(const SimulationConfig& config, int index);
+
+// The shutter speed a phone's auto exposure picks at `fps`: one of the usual
+// steps (1/8000 s … 1/15 s) between `shortest_s` and half the frame period,
+// one of the two longest indoors (dimmer), any outdoors; `u` in [0, 1) chooses.
+double auto_exposure_s(double shortest_s, double fps, bool indoor, double u);
 
 // Builds the trajectory of every body of the plan (bodies concatenated, their
 // contacts merged and sorted, each contact's `body` set to its body index).

@@ -95,6 +95,21 @@ void validate(const SimulationConfig& c) {
           "must be non-negative and shorter than one frame");
   require(c.exposure_ms >= 0 && c.exposure_ms <= 1000.0 / c.fps, "exposure-ms",
           "must be non-negative and at most one frame");
+  for (double r : c.fps_mix) {
+    require(std::isfinite(r) && r > 0 && r <= 1000, "fps-mix",
+            "every rate must lie in (0, 1000] fps, got " + std::to_string(r));
+    // Each clip's readout and (fixed) exposure must fit its own frame period.
+    require(c.readout_ms < 1000.0 / r, "readout-ms",
+            "must be shorter than one frame at every rate of fps-mix (" + std::to_string(r) +
+                " fps: " + std::to_string(1000.0 / r) + " ms)");
+    require(c.auto_exposure || c.exposure_ms <= 1000.0 / r, "exposure-ms",
+            "must be at most one frame at every rate of fps-mix (" + std::to_string(r) +
+                " fps), or use auto-exposure");
+  }
+  require(c.min_frames_before_contact >= 0 && c.min_frames_before_contact <= 100,
+          "min-frames-before-contact", "must lie in [0, 100]");
+  require(std::isfinite(c.no_zoom_min_object_px) && c.no_zoom_min_object_px >= 0,
+          "no-zoom-min-object-px", "must be non-negative");
   require(c.container == "mov" || c.container == "mp4", "container", "must be mov or mp4");
   require(c.audio_codec == "aac" || c.audio_codec == "pcm" || c.audio_codec == "alac",
           "audio-codec", "must be aac, pcm or alac");
@@ -112,7 +127,9 @@ void validate(const SimulationConfig& c) {
                       std::pair{c.human_motion_share, "human-motion-share"},
                       std::pair{c.multi_collision_share, "multi-collision-share"},
                       std::pair{c.distractor_sound_share, "distractor-sound-share"},
-                      std::pair{c.sample_share, "sample-share"}})
+                      std::pair{c.sample_share, "sample-share"},
+                      std::pair{c.no_zoom_share, "no-zoom-share"},
+                      std::pair{c.global_shutter_share, "global-shutter-share"}})
     check_share(v, n);
   for (const auto& m : c.materials) parse_material(m);
   for (const auto& o : c.objects) find_object(o);

@@ -27,6 +27,15 @@ struct SimulationConfig {
   double max_zoom = 10.0;
   double readout_ms = 4.0;   // rolling-shutter readout; 0: global shutter
   double exposure_ms = 2.0;
+  // What phones record besides a telescope on a tripod at 240 fps. Each is
+  // drawn per clip from its own stream, so turning one on leaves the others'
+  // draws (and every clip without it) as they were.
+  std::vector<double> fps_mix;         // capture rates drawn per clip; empty: every clip at fps
+  int min_frames_before_contact = 8;   // low-rate clips are lengthened to hold this many
+  bool auto_exposure = false;          // a shutter speed from exposure_ms up to half a frame
+  double no_zoom_share = 0.0;          // clips without telescope, whatever the distance
+  double no_zoom_min_object_px = 3.0;  // those are drawn near enough for objects this wide
+  double global_shutter_share = 0.0;   // clips with readout 0
   bool motion_blur = true;
   bool sensor_noise = true;
   bool distractors = true;
@@ -85,7 +94,7 @@ void visit_simulation_fields(Visitor&& v) {
   v("clips", &SimulationConfig::clips, "Number of clips");
   v("width", &SimulationConfig::width, "Frame width in pixels");
   v("height", &SimulationConfig::height, "Frame height in pixels");
-  v("fps", &SimulationConfig::fps, "Capture frame rate");
+  v("fps", &SimulationConfig::fps, "Capture frame rate (of every clip unless --fps-mix draws one per clip)");
   v("duration_s", &SimulationConfig::duration_s, "Clip length in seconds (extended so every sound arrival fits)");
   v("hfov_deg", &SimulationConfig::hfov_deg, "Horizontal field of view of the phone camera without telescope");
   v("zoom", &SimulationConfig::zoom, "Telescope magnification; 0 picks one per clip from the distance");
@@ -93,6 +102,12 @@ void visit_simulation_fields(Visitor&& v) {
   v("max_zoom", &SimulationConfig::max_zoom, "Largest telescope magnification");
   v("readout_ms", &SimulationConfig::readout_ms, "Rolling-shutter readout, top row to bottom row; 0 for a global shutter");
   v("exposure_ms", &SimulationConfig::exposure_ms, "Exposure time of each row");
+  v("fps_mix", &SimulationConfig::fps_mix, "Capture rates drawn per clip, e.g. 240,120,60,30,15 (empty: every clip at --fps)");
+  v("min_frames_before_contact", &SimulationConfig::min_frames_before_contact, "Clips at low rates are lengthened so at least this many frames come before and after the first contact");
+  v("auto_exposure", &SimulationConfig::auto_exposure, "Exposure per clip like a phone's auto exposure: a shutter speed from --exposure-ms up to half the frame period, longer indoors");
+  v("no_zoom_share", &SimulationConfig::no_zoom_share, "Share of clips without telescope (zoom 1) whatever the distance");
+  v("no_zoom_min_object_px", &SimulationConfig::no_zoom_min_object_px, "Clips without telescope are drawn near enough for objects at least this many pixels wide");
+  v("global_shutter_share", &SimulationConfig::global_shutter_share, "Share of clips with a global shutter (readout 0)");
   v("motion_blur", &SimulationConfig::motion_blur, "Average sub-frame samples over the exposure");
   v("sensor_noise", &SimulationConfig::sensor_noise, "Shot and read noise");
   v("distractors", &SimulationConfig::distractors, "Allow moving distractors (people, cars, branches)");
