@@ -1,5 +1,5 @@
 // What phones record besides a telescope on a tripod at 240 fps: mixed capture
-// rates, auto exposure, no zoom and global shutters.
+// rates, no zoom, global shutters and handheld shake.
 // Each option changes what it should and nothing else.
 #include <gtest/gtest.h>
 
@@ -19,7 +19,9 @@
 #include "fbd/io/media_reader.h"
 #include "fbd/io/rig.h"
 #include "fbd/io/truth.h"
+#include "fbd/sim/camera_shake.h"
 #include "fbd/sim/dataset_writer.h"
+#include "fbd/sim/renderer.h"
 #include "fbd/sim/scenario.h"
 
 namespace fbd::sim {
@@ -57,6 +59,7 @@ TEST(PhoneCapture, DefaultsKeepTheConfiguredCapture) {
     EXPECT_EQ(p.fps, c.fps);
     EXPECT_EQ(p.readout_s, c.readout_ms * 1e-3);
     EXPECT_EQ(p.exposure_s, c.exposure_ms * 1e-3);
+    EXPECT_EQ(p.shake_px, 0.0);
   }
 }
 
@@ -107,8 +110,9 @@ TEST(PhoneCapture, SharesPickTheirClipsAndLeaveTheOtherDrawsAlone) {
   SimulationConfig c = base;
   c.no_zoom_share = 0.5;
   c.global_shutter_share = 0.5;
+  c.shake_share = 1.0 / 3;
   const int n = 300;
-  int no_zoom = 0, zoomed = 0, global = 0;
+  int no_zoom = 0, zoomed = 0, global = 0, shaken = 0;
   for (int i = 0; i < n; ++i) {
     const ClipPlan a = plan_clip(base, i), b = plan_clip(c, i);
     // What collides, where and how it sounds do not depend on the capture.
@@ -129,10 +133,16 @@ TEST(PhoneCapture, SharesPickTheirClipsAndLeaveTheOtherDrawsAlone) {
     EXPECT_LE(b.target_distance_m, a.target_distance_m * (1 + 1e-12));
     EXPECT_TRUE(b.readout_s == 0.0 || b.readout_s == base.readout_ms * 1e-3);
     global += b.readout_s == 0.0;
+    if (b.shake_px > 0) {
+      ++shaken;
+      EXPECT_GE(b.shake_px, 0.5 * c.shake_px);
+      EXPECT_LE(b.shake_px, c.shake_px);
+    }
   }
   ASSERT_GT(zoomed, 100);
   EXPECT_NEAR(no_zoom / static_cast<double>(zoomed), 0.5, 0.1);
   EXPECT_NEAR(global / static_cast<double>(n), 0.5, 0.08);
+  EXPECT_NEAR(shaken / static_cast<double>(n), 1.0 / 3, 0.08);
 }
 
 TEST(PhoneCapture, ClipsWithoutZoomShowSmallButVisibleObjects) {
@@ -171,13 +181,249 @@ TEST(PhoneCapture, BadCaptureSettingsAreRefused) {
   };
   refused([](SimulationConfig& c) { c.fps_mix = {240, -30}; }, "fps-mix");
   refused([](SimulationConfig& c) { c.fps_mix = {480}; }, "readout-ms");  // 4 ms > 2.08 ms
+  refused([](SimulationConfig& c) { c.shake_share = 1.5; }, "shake-share");
   refused([](SimulationConfig& c) { c.no_zoom_share = -0.1; }, "no-zoom-share");
   refused([](SimulationConfig& c) { c.global_shutter_share = 2; }, "global-shutter-share");
+  refused([](SimulationConfig& c) { c.shake_px = 100; }, "shake-px");
   SimulationConfig ok = tiny();
   ok.out = dir / "out";
   ok.fps_mix = kRates;
   ok.readout_ms = 4.0;
   EXPECT_NO_THROW(validate(ok));
+}
+
+// ---- Shake ----
+
+TEST(CameraShake, SmoothAndWithinItsAmplitude) {
+  const double amplitude = 4.0, half_diag = 183.6;
+  const CameraShake shake(amplitude, half_diag, 17);
+  ASSERT_TRUE(shake.active());
+  EXPECT_FALSE(CameraShake().active());
+  double max_x = 0, max_y = 0, max_roll = 0, max_step = 0;
+  const double dt = 1e-3;
+  ShakeOffset prev = shake.at(0.0);
+  for (double t = dt; t < 20.0; t += dt) {
+    const ShakeOffset s = shake.at(t);
+    max_x = std::max(max_x, std::abs(s.dx_px));
+    max_y = std::max(max_y, std::abs(s.dy_px));
+    max_roll = std::max(max_roll, std::abs(s.roll_rad));
+    max_step = std::max(max_step, std::hypot(s.dx_px - prev.dx_px, s.dy_px - prev.dy_px) +
+                                      half_diag * std::abs(s.roll_rad - prev.roll_rad));
+    prev = s;
+  }
+  EXPECT_LE(max_x, amplitude);
+  EXPECT_LE(max_y, amplitude);
+  EXPECT_GT(max_x, 0.4 * amplitude);  // it does shake
+  EXPECT_LE(half_diag * max_roll, 0.5 * amplitude + 1e-9);
+  EXPECT_LE(max_step, shake.max_speed_px_per_s() * dt);
+  // 1–8 Hz at most a few pixels: under 2π·8·4 px/s.
+  EXPECT_LT(shake.max_speed_px_per_s(), 2 * M_PI * 8 * amplitude * 1.6);
+  // A function of the seed.
+  EXPECT_EQ(CameraShake(amplitude, half_diag, 17).at(0.37).dx_px, shake.at(0.37).dx_px);
+  EXPECT_NE(CameraShake(amplitude, half_diag, 18).at(0.37).dx_px, shake.at(0.37).dx_px);
+}
+
+CameraOptions small_camera(double readout_s) {
+  CameraOptions o;
+  o.width_px = 320;
+  o.height_px = 180;
+  o.hfov_deg = 60.0;
+  o.readout_s = readout_s;
+  return o;
+}
+
+RenderConfig clean_config() {
+  RenderConfig c;
+  c.sensor_noise = false;
+  c.cast_shadow = false;
+  c.distractors = false;
+  return c;
+}
+
+// A pure green bar in mid-air, 3 m away, flying sideways at `speed_mps` (0:
+// still); its bottom `drop_height_m` above the floor, 1.4 m below the camera.
+Trajectory green_bar(double speed_mps, double drop_height_m = 1.1) {
+  ObjectSpec bar;
+  bar.name = "bar";
+  bar.shape = Shape::kBox;
+  bar.size_m = {0.15, 0.5, 0.1};
+  bar.restitution = 0.5;
+  bar.base_colour = {20, 220, 20};
+  bar.accent_colour = {20, 220, 20};
+  DropParams p;
+  p.depth_m = 3.0;
+  p.x_m = 0.2;
+  p.drop_height_m = drop_height_m;
+  p.release_s = 0.0;
+  p.horizontal_speed_mps = speed_mps;
+  p.spin_radps = 0.0;
+  p.gravity_mps2 = 0.0;
+  Rng rng(1);
+  return make_drop_trajectory(bar, p, rng);
+}
+
+SceneParams office() {
+  SceneParams s;
+  s.environment = Environment::kOfficeBuilding;
+  s.backdrop_depth_m = 8.0;
+  return s;
+}
+
+cv::Point2d centroid(const cv::Mat& binary) {
+  const cv::Moments m = cv::moments(binary, true);
+  return {m.m10 / m.m00, m.m01 / m.m00};
+}
+
+// Where the image shows the green bar: the centroid of its greenness (green
+// above red and blue, beyond what the grey background has).
+cv::Point2d green_centroid(const cv::Mat& bgr) {
+  double sum = 0, su = 0, sv = 0;
+  for (int v = 0; v < bgr.rows; ++v)
+    for (int u = 0; u < bgr.cols; ++u) {
+      const cv::Vec3b p = bgr.at<cv::Vec3b>(v, u);
+      const double g = std::max(0, p[1] - std::max(p[0], p[2]) - 30);
+      sum += g;
+      su += g * u;
+      sv += g * v;
+    }
+  return {su / sum, sv / sum};
+}
+
+cv::Mat grey_f(const cv::Mat& bgr) {
+  cv::Mat g, f;
+  cv::cvtColor(bgr, g, cv::COLOR_BGR2GRAY);
+  g.convertTo(f, CV_64F);
+  return f;
+}
+
+TEST(SimShake, ShakeMovesTheViewAndTheMaskStaysOnTheObject) {
+  const double readout = 0.004;
+  const CameraModel cam(small_camera(readout));
+  const Scene scene(office(), cam);
+  const Trajectory bar = green_bar(0.0);
+  RenderConfig cfg = clean_config();
+  cfg.shake_px = 4.0;
+  cfg.shake_seed = 7;
+  VideoRenderer shaken(scene, cam, bar, cfg, Rng(1));
+  VideoRenderer still(scene, cam, bar, clean_config(), Rng(1));
+  const RenderedFrame ref = still.render(0.0);
+  ASSERT_TRUE(ref.target_visible);
+  Eigen::Vector2d centre;  // where the still bar's centre projects
+  ASSERT_TRUE(cam.project(bar.pose(0.0).position_m, &centre));
+  const cv::Point2d ref_c(centre.x(), centre.y());
+  const cv::Point2d ref_mask = centroid(ref.mask);
+  EXPECT_NEAR(ref_mask.x, ref_c.x, 0.5);
+  EXPECT_NEAR(ref_mask.y, ref_c.y, 0.5);
+  // The bar's shading puts its greenness a little off its centre; the shake
+  // must carry that along unchanged.
+  const cv::Point2d shading = green_centroid(ref.bgr) - ref_c;
+  const cv::Point2d c0(0.5 * (cam.width_px() - 1), 0.5 * (cam.height_px() - 1));
+  double moved = 0.0, view_moved = 0.0, mask_error = 0.0;
+  const int frames = 13;
+  for (int k = 0; k < frames; ++k) {
+    const double t = 0.04 * k;
+    SCOPED_TRACE(t);
+    const RenderedFrame f = shaken.render(t);
+    ASSERT_TRUE(f.target_visible);
+    EXPECT_EQ(f.bbox, cv::boundingRect(f.mask));
+    // The still bar moves only with the shake, as it was when its rows were read.
+    const ShakeOffset s =
+        shaken.shake().at(t + readout * ref_c.y / cam.height_px() + 0.5 * cfg.exposure_s);
+    const double rx = ref_c.x - c0.x, ry = ref_c.y - c0.y;
+    const cv::Point2d expected(
+        std::cos(s.roll_rad) * rx - std::sin(s.roll_rad) * ry + c0.x + s.dx_px,
+        std::sin(s.roll_rad) * rx + std::cos(s.roll_rad) * ry + c0.y + s.dy_px);
+    // The image shows it there ...
+    const cv::Point2d seen = green_centroid(f.bgr) - shading;
+    EXPECT_NEAR(seen.x, expected.x, 0.2);
+    EXPECT_NEAR(seen.y, expected.y, 0.2);
+    // ... and the truth mask covers it there, to its half-pixel cut (each edge
+    // within half a pixel of the outline).
+    const cv::Point2d mc = centroid(f.mask);
+    EXPECT_NEAR(mc.x, seen.x, 0.75);
+    EXPECT_NEAR(mc.y, seen.y, 0.75);
+    mask_error += std::hypot(mc.x - seen.x, mc.y - seen.y) / frames;
+    moved = std::max(moved, std::hypot(seen.x - ref_c.x, seen.y - ref_c.y));
+    // So does the background.
+    const cv::Point2d shift = cv::phaseCorrelate(grey_f(ref.bgr), grey_f(f.bgr));
+    const ShakeOffset sc = shaken.shake().at(t + 0.5 * readout + 0.5 * cfg.exposure_s);
+    EXPECT_NEAR(std::hypot(shift.x, shift.y), std::hypot(sc.dx_px, sc.dy_px), 0.6);
+    view_moved = std::max(view_moved, std::hypot(shift.x, shift.y));
+  }
+  EXPECT_LT(mask_error, 0.35);
+  EXPECT_GT(moved, 1.5);
+  EXPECT_GT(view_moved, 1.5);
+  // Without shake nothing moves.
+  EXPECT_EQ(cv::norm(still.render(0.3).bgr, ref.bgr, cv::NORM_INF), 0.0);
+}
+
+// Mean distance of the shaken mask's centroid from where the bar was when
+// the mask's middle row was read, shaken as the shake was then.
+double shaken_mask_error(double speed_mps, double drop_height_m, double readout_s,
+                         double exposure_s) {
+  const CameraModel cam(small_camera(readout_s));
+  const Scene scene(office(), cam);
+  const Trajectory bar = green_bar(speed_mps, drop_height_m);
+  RenderConfig cfg = clean_config();
+  cfg.exposure_s = exposure_s;
+  cfg.shake_px = 4.0;
+  cfg.shake_seed = 3;
+  VideoRenderer shaken(scene, cam, bar, cfg, Rng(1));
+  const cv::Point2d c0(0.5 * (cam.width_px() - 1), 0.5 * (cam.height_px() - 1));
+  double mean_error = 0.0;
+  const int frames = 12;
+  for (int k = 0; k < frames; ++k) {
+    const double t = 0.01 * k;
+    SCOPED_TRACE(t);
+    const RenderedFrame f = shaken.render(t);
+    EXPECT_TRUE(f.target_visible);
+    if (!f.target_visible) return 1e9;
+    const cv::Point2d mc = centroid(f.mask);
+    const double t_row = t + readout_s * mc.y / cam.height_px() + 0.5 * exposure_s;
+    Eigen::Vector2d p;
+    if (!cam.project(bar.pose(t_row).position_m, &p)) return 1e9;
+    const ShakeOffset s = shaken.shake().at(t_row);
+    const double rx = p.x() - c0.x, ry = p.y() - c0.y;
+    const cv::Point2d expected(
+        std::cos(s.roll_rad) * rx - std::sin(s.roll_rad) * ry + c0.x + s.dx_px,
+        std::sin(s.roll_rad) * rx + std::cos(s.roll_rad) * ry + c0.y + s.dy_px);
+    // A sheared, half-pixel-cut mask's centroid strays a little from the outline's.
+    EXPECT_NEAR(mc.x, expected.x, 1.0);
+    EXPECT_NEAR(mc.y, expected.y, 1.0);
+    mean_error += std::hypot(mc.x - expected.x, mc.y - expected.y) / frames;
+  }
+  return mean_error;
+}
+
+TEST(SimShake, AMovingBlurredObjectKeepsItsMaskUnderShake) {
+  EXPECT_LT(shaken_mask_error(-1.0, 1.1, 0.004, 0.004), 0.5);
+}
+
+TEST(SimShake, ShakenRowsKeepTheirRollingShutterTimes) {
+  // A fast bar high in the view and a slow readout: rows timed by their place
+  // in the margin-wide steady view instead of their output row would put the
+  // mask about a pixel off.
+  EXPECT_LT(shaken_mask_error(-10.0, 1.75, 0.03, 0.001), 0.4);
+}
+
+TEST(SimShake, LongExposuresBlurTheShake) {
+  const CameraModel cam(small_camera(0.0));
+  const Scene scene(office(), cam);
+  auto sharpness = [&](double exposure_s) {
+    RenderConfig cfg = clean_config();
+    cfg.shake_px = 12.0;
+    cfg.shake_seed = 5;
+    cfg.exposure_s = exposure_s;
+    VideoRenderer r(scene, cam, green_bar(0.0), cfg, Rng(1));
+    double sum = 0;
+    for (int k = 0; k < 16; ++k) {
+      cv::Mat lap;
+      cv::Laplacian(grey_f(r.render(0.06 * k).bgr), lap, CV_64F);
+      sum += cv::mean(cv::abs(lap))[0];
+    }
+    return sum;
+  };
+  EXPECT_LT(sharpness(1.0 / 30), 0.9 * sharpness(0.002));
 }
 
 // ---- End to end ----
@@ -190,7 +436,7 @@ TEST(PhoneCapture, DatasetDescribesEveryClipsOwnCapture) {
   c.lidar = false;
   c.fps_mix = {60, 30};
   c.auto_exposure = true;
-  c.no_zoom_share = c.global_shutter_share = 1.0;
+  c.no_zoom_share = c.global_shutter_share = c.shake_share = 1.0;
   const SimulationSummary s = simulate_dataset(c);
   ASSERT_TRUE(s.failed.empty()) << s.failed.front();
   const io::Manifest m = io::read_manifest(dir / "manifest.csv");
@@ -202,6 +448,7 @@ TEST(PhoneCapture, DatasetDescribesEveryClipsOwnCapture) {
     EXPECT_TRUE(t.fps == 60 || t.fps == 30) << t.fps;
     EXPECT_EQ(t.readout_s, 0.0);
     EXPECT_EQ(t.zoom, 1.0);
+    EXPECT_GE(t.shake_px, 0.5 * c.shake_px);
     EXPECT_LE(t.exposure_s, 0.5 / t.fps + 1e-12);
     // The rig's camera for the clip says the same.
     const io::CameraIntrinsics& k = rig.camera_for(e.clip_id);
@@ -213,7 +460,7 @@ TEST(PhoneCapture, DatasetDescribesEveryClipsOwnCapture) {
     ASSERT_EQ(times.size(), t.frames.size());
     ASSERT_GT(times.size(), 2u * c.min_frames_before_contact);
     EXPECT_NEAR(times[1] - times[0], 1.0 / t.fps, 1e-4);
-    // The truth boxes are the masks' boxes.
+    // The truth boxes are the masks' boxes, shake and all.
     const io::H5Store store = io::H5Store::open_read(dir.path() / "truth" / t.mask_file);
     const std::vector<uint8_t> labels = store.read<uint8_t>("/mask");
     ASSERT_EQ(labels.size(), t.frames.size() * c.width * c.height);

@@ -119,6 +119,8 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
   rc.rolling_shutter = plan.readout_s > 0;
   rc.sensor_noise = c.sensor_noise;
   rc.distractors = c.distractors;
+  rc.shake_px = plan.shake_px;
+  rc.shake_seed = plan.shake_seed;
   VideoRenderer renderer(scene, camera, traj, rc, make_rng(c.seed, plan.index, RngStream::kRender));
 
   // ---- Audio track ----
@@ -332,6 +334,7 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
   truth.pitch_deg = plan.pitch_deg;
   truth.readout_s = rc.rolling_shutter ? cam_opts.readout_s : 0.0;
   truth.exposure_s = rc.exposure_s;
+  truth.shake_px = plan.shake_px;
   truth.temperature_c = plan.temperature_c;
   truth.av_offset_s = plan.av_offset_s;
   truth.snr_db = plan.snr_db;

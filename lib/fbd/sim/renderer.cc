@@ -242,14 +242,34 @@ VideoRenderer::VideoRenderer(const Scene& scene, const CameraModel& camera, Traj
   if (scene.background_bgr().cols != camera.width_px() ||
       scene.background_bgr().rows != camera.height_px())
     throw_input_error("renderer", "scene was rendered for a different camera size", "scene");
-  const int w = camera.width_px(), h = camera.height_px();
+  if (!(config.shake_px >= 0.0)) throw_input_error("render config", "must be >= 0", "shake_px");
+  out_w_ = camera.width_px();
+  out_h_ = camera.height_px();
+  if (config.shake_px > 0.0) {
+    // The steady view gets a margin the shake can reveal: a wider camera with
+    // the same focal length and principal point, and its scene drawn again.
+    shake_ = CameraShake(config.shake_px, 0.5 * std::hypot(out_w_, out_h_), config.shake_seed);
+    margin_px_ = static_cast<int>(std::ceil(shake_.max_displacement_px())) + 2;
+    CameraOptions wide = camera.options();
+    wide.width_px += 2 * margin_px_;
+    wide.height_px += 2 * margin_px_;
+    wide.hfov_deg =
+        2.0 * std::atan(std::tan(0.5 * wide.hfov_deg * kPi / 180.0) * wide.width_px / out_w_) *
+        180.0 / kPi;
+    camera_ = CameraModel(wide);
+    scene_ = Scene(scene.params(), camera_);
+    const double exposure_px = shake_.max_speed_px_per_s() * config.exposure_s;
+    shake_samples_ =
+        config.motion_blur ? std::clamp(static_cast<int>(std::ceil(exposure_px / 0.5)), 1, 4) : 1;
+  }
+  const int w = camera_.width_px(), h = camera_.height_px();
 
   if (camera.options().zoom > 1.0 && config.telescope_vignette > 0.0) {
     cv::Mat vignette(h, w, CV_32FC1);
-    const double rmax2 = 0.25 * (double(w) * w + double(h) * h);
+    const double rmax2 = 0.25 * (double(out_w_) * out_w_ + double(out_h_) * out_h_);
     for (int v = 0; v < h; ++v)
       for (int u = 0; u < w; ++u) {
-        const double du = u - camera.cx_px(), dv = v - camera.cy_px();
+        const double du = u - camera_.cx_px(), dv = v - camera_.cy_px();
         vignette.at<float>(v, u) =
             static_cast<float>(1.0 - config.telescope_vignette * (du * du + dv * dv) / rmax2);
       }
@@ -274,6 +294,15 @@ VideoRenderer::VideoRenderer(const Scene& scene, const CameraModel& camera, Traj
   }
   acc_colour_ = cv::Mat::zeros(h, w, CV_32FC3);
   acc_alpha_ = cv::Mat::zeros(h, w, CV_32FC1);
+  background_view_ = scene_.background_bgr()(cv::Rect(margin_px_, margin_px_, out_w_, out_h_));
+}
+
+double VideoRenderer::row_offset_s(double row, double t_s) const {
+  if (!shake_.active()) return camera_.row_time_offset_s(row);
+  // A steady row is seen on the output row it is shaken to, and exposed then.
+  const double readout = camera_.options().readout_s;
+  const double v = row - margin_px_;
+  return readout * (v + shake_.at(t_s + readout * v / out_h_).dy_px) / out_h_;
 }
 
 void VideoRenderer::primitives_at(double t_s, std::vector<Primitive>* out) const {
@@ -388,6 +417,16 @@ RenderedFrame VideoRenderer::render(double t_s) {
 }
 
 void VideoRenderer::render_into(double t_s, RenderedFrame* out) {
+  if (shake_.active()) {
+    render_steady(t_s, &steady_);
+    apply_shake(t_s, out);
+  } else {
+    render_steady(t_s, out);
+  }
+  if (config_.sensor_noise) add_noise(out->bgr, t_s);
+}
+
+void VideoRenderer::render_steady(double t_s, RenderedFrame* out) {
   const int w = camera_.width_px(), h = camera_.height_px();
   out->t_s = t_s;
   const cv::Mat& background =
@@ -395,6 +434,13 @@ void VideoRenderer::render_into(double t_s, RenderedFrame* out) {
   background.copyTo(out->bgr);
   out->mask.create(h, w, CV_8UC1);
   out->mask.setTo(0);
+  const bool keep_cover = shake_.active();  // the shake warps coverage, not the 0.5 cut
+  if (keep_cover) {
+    steady_cover_.create(h, w, CV_32FC1);
+    steady_cover_.setTo(0);
+    steady_labels_.create(h, w, CV_8UC1);
+    steady_labels_.setTo(0);
+  }
 
   const double readout = config_.rolling_shutter ? camera_.options().readout_s : 0.0;
   const double exposure = config_.exposure_s;
@@ -405,17 +451,21 @@ void VideoRenderer::render_into(double t_s, RenderedFrame* out) {
   // Rows the moving parts can reach during this frame.
   std::vector<Primitive> prims;
   cv::Rect reach;
-  const double span = readout + (config_.motion_blur ? exposure : 0.0);
+  double span = readout + (config_.motion_blur ? exposure : 0.0);
+  double start = t_s;
+  if (shake_.active()) {
+    // The margin's rows (and the shake) reach a little before and after.
+    const double early = readout * (margin_px_ + shake_.amplitude_px()) / out_h_;
+    start -= early;
+    span += 2 * early;
+  }
   for (int k = 0; k <= 4; ++k) {
-    primitives_at(t_s + span * k / 4.0 + (config_.motion_blur ? 0.0 : 0.5 * exposure), &prims);
+    primitives_at(start + span * k / 4.0 + (config_.motion_blur ? 0.0 : 0.5 * exposure), &prims);
     for (const Primitive& p : prims) reach = reach.area() ? (reach | p.bbox) : p.bbox;
   }
   out->bbox = cv::Rect();
   out->target_visible = false;
-  if (reach.area() == 0) {
-    if (config_.sensor_noise) add_noise(out->bgr, t_s);
-    return;
-  }
+  if (reach.area() == 0) return;
   const int pad = 3;
   reach = cv::Rect(reach.x - pad, reach.y - pad, reach.width + 2 * pad, reach.height + 2 * pad) &
           cv::Rect(0, 0, w, h);
@@ -426,8 +476,7 @@ void VideoRenderer::render_into(double t_s, RenderedFrame* out) {
   std::vector<Span> active;
   for (int r0 = reach.y - reach.y % band; r0 < reach.br().y; r0 += band) {
     const int r1 = std::min(r0 + band, h);
-    const double t_row =
-        t_s + camera_.row_time_offset_s(0.5 * (r0 + r1 - 1)) * (readout > 0 ? 1 : 0);
+    const double t_row = t_s + row_offset_s(0.5 * (r0 + r1 - 1), t_s) * (readout > 0 ? 1 : 0);
     for (int j = 0; j <= samples; ++j) {
       // j < samples: exposure samples; j == samples: the sharp mask sample.
       const bool mask_pass = j == samples;
@@ -456,6 +505,8 @@ void VideoRenderer::render_into(double t_s, RenderedFrame* out) {
         cv::Vec3f* acc_c = acc_colour_.ptr<cv::Vec3f>(v);
         float* acc_a = acc_alpha_.ptr<float>(v);
         uint8_t* mask = out->mask.ptr<uint8_t>(v);
+        float* cover = keep_cover ? steady_cover_.ptr<float>(v) : nullptr;
+        uint8_t* labels = keep_cover ? steady_labels_.ptr<uint8_t>(v) : nullptr;
         int done = -1;  // last column already shaded on this row
         for (const Span& span : active) {
           for (int u = std::max(span.x0, done + 1); u < span.x1; ++u) {
@@ -482,6 +533,10 @@ void VideoRenderer::render_into(double t_s, RenderedFrame* out) {
             if (!hit) continue;
             if (mask_pass) {
               if (a >= 0.5f) mask[u] = label;
+              if (cover) {
+                cover[u] = a;
+                labels[u] = label;
+              }
             } else {
               acc_c[u] += c * weight;
               acc_a[u] += a * weight;
@@ -527,7 +582,71 @@ void VideoRenderer::render_into(double t_s, RenderedFrame* out) {
       out->target_visible = true;
     }
   }
-  if (config_.sensor_noise) add_noise(out->bgr, t_s);
+}
+
+void VideoRenderer::apply_shake(double t_s, RenderedFrame* out) {
+  const int w = out_w_, h = out_h_, m = margin_px_;
+  const double readout = config_.rolling_shutter ? camera_.options().readout_s : 0.0;
+  const double exposure = config_.exposure_s;
+  const double cx = 0.5 * (w - 1), cy = 0.5 * (h - 1);
+  out->t_s = t_s;
+  map_x_.create(h, w, CV_32FC1);
+  map_y_.create(h, w, CV_32FC1);
+  // Where each output pixel looks in the steady view, output row v exposed
+  // from t_s + readout·v/h, at `into` of the way through the exposure.
+  auto fill_maps = [&](double into) {
+    for (int v = 0; v < h; ++v) {
+      const ShakeOffset s = shake_.at(t_s + readout * v / h + into * exposure);
+      const double c = std::cos(s.roll_rad), sn = std::sin(s.roll_rad);
+      const double ry = v - cy - s.dy_px;
+      float* mx = map_x_.ptr<float>(v);
+      float* my = map_y_.ptr<float>(v);
+      for (int u = 0; u < w; ++u) {
+        const double rx = u - cx - s.dx_px;
+        mx[u] = static_cast<float>(c * rx + sn * ry + cx + m);
+        my[u] = static_cast<float>(-sn * rx + c * ry + cy + m);
+      }
+    }
+  };
+  // The mask at mid-exposure: the steady coverage warped like the image and
+  // cut at 0.5 as without shake, labelled by the nearest covered steady pixel.
+  fill_maps(0.5);
+  cv::remap(steady_cover_, warped_cover_, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+            cv::Scalar(0));
+  out->mask.create(h, w, CV_8UC1);
+  const int sw = steady_labels_.cols, sh = steady_labels_.rows;
+  auto label_at = [&](int x, int y) -> uint8_t {
+    return x >= 0 && y >= 0 && x < sw && y < sh ? steady_labels_.at<uint8_t>(y, x) : 0;
+  };
+  for (int v = 0; v < h; ++v) {
+    const float* mx = map_x_.ptr<float>(v);
+    const float* my = map_y_.ptr<float>(v);
+    const float* cov = warped_cover_.ptr<float>(v);
+    uint8_t* dst = out->mask.ptr<uint8_t>(v);
+    for (int u = 0; u < w; ++u) {
+      dst[u] = 0;
+      if (cov[u] < 0.5f) continue;
+      uint8_t label =
+          label_at(static_cast<int>(std::lround(mx[u])), static_cast<int>(std::lround(my[u])));
+      const int x0 = static_cast<int>(std::floor(mx[u])), y0 = static_cast<int>(std::floor(my[u]));
+      for (int k = 0; k < 4 && label == 0; ++k) label = label_at(x0 + (k & 1), y0 + (k >> 1));
+      dst[u] = label;
+    }
+  }
+  if (shake_samples_ == 1) {
+    cv::remap(steady_.bgr, out->bgr, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  } else {
+    warp_sum_.create(h, w, CV_32FC3);
+    warp_sum_.setTo(0);
+    for (int j = 0; j < shake_samples_; ++j) {
+      fill_maps((j + 0.5) / shake_samples_);
+      cv::remap(steady_.bgr, warped_, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+      cv::accumulate(warped_, warp_sum_);
+    }
+    warp_sum_.convertTo(out->bgr, CV_8UC3, 1.0 / shake_samples_);
+  }
+  out->bbox = cv::boundingRect(out->mask);
+  out->target_visible = out->bbox.area() > 0;
 }
 
 void VideoRenderer::add_noise(cv::Mat& bgr, double t_s) const {

@@ -5,12 +5,20 @@
 // Timing: a frame's timestamp t_k is when row 0 starts exposing. Row r exposes
 // over [t_k + readout·r/H, t_k + readout·r/H + exposure]. Rows are rendered in
 // bands of `band_rows` that share one time offset.
+//
+// Handheld shake (shake_px > 0): the steady view is rendered with a margin
+// around it, then warped by the camera shake (camera_shake.h) into the output,
+// each output row at its own rolling-shutter time, averaged over the exposure
+// where the shake moves more than half a pixel in it. The mask takes the same
+// warp at mid-exposure (the bodies' coverage, cut at 0.5 as without shake),
+// so it and the bbox stay on the object as the frame shows it.
 #include <opencv2/core.hpp>
 
 #include <cstdint>
 #include <vector>
 
 #include "fbd/sim/camera_model.h"
+#include "fbd/sim/camera_shake.h"
 #include "fbd/sim/rng.h"
 #include "fbd/sim/scene.h"
 #include "fbd/sim/trajectory.h"
@@ -31,6 +39,8 @@ struct RenderConfig {
   bool cast_shadow = true;           // soft shadow under the bodies
   double telescope_vignette = 0.35;  // edge darkening when zoom > 1
   double telescope_blur_px = 0.6;    // optical blur sigma when zoom > 1
+  double shake_px = 0.0;             // handheld shake amplitude (CameraShake); 0: still
+  uint64_t shake_seed = 0;
 };
 
 struct RenderedFrame {
@@ -52,13 +62,22 @@ class VideoRenderer {
   // Same, reusing `out`'s buffers.
   void render_into(double t_s, RenderedFrame* out);
 
-  const cv::Mat& background_bgr() const { return scene_.background_bgr(); }
+  // The lit static background in output pixels (without shake).
+  const cv::Mat& background_bgr() const { return background_view_; }
   const RenderConfig& config() const { return config_; }
+  const CameraShake& shake() const { return shake_; }
+  // Extra pixels rendered on each side of the view for the shake to reveal.
+  int margin_px() const { return margin_px_; }
 
   struct Primitive;  // one drawable part at one instant (defined in the .cc)
 
  private:
   void primitives_at(double t_s, std::vector<Primitive>* out) const;
+  // The steady view (margin included), without sensor noise.
+  void render_steady(double t_s, RenderedFrame* out);
+  // Rolling-shutter delay of a row of the steady view at frame time t_s.
+  double row_offset_s(double row, double t_s) const;
+  void apply_shake(double t_s, RenderedFrame* out);
   void add_noise(cv::Mat& bgr, double t_s) const;
 
   Scene scene_;
@@ -71,6 +90,16 @@ class VideoRenderer {
   cv::Mat blurred_background_;  // telescope: background softened once
   cv::Mat acc_colour_;          // CV_32FC3, premultiplied sum over samples
   cv::Mat acc_alpha_;           // CV_32FC1
+  cv::Mat background_view_;
+  // Shake: camera_ and scene_ are the steady view with margin_px_ on each side.
+  CameraShake shake_;
+  int margin_px_ = 0;
+  int out_w_ = 0, out_h_ = 0;
+  int shake_samples_ = 1;  // warps averaged over the exposure
+  RenderedFrame steady_;
+  cv::Mat steady_cover_;   // CV_32FC1: the mask pass's coverage of the sounding bodies
+  cv::Mat steady_labels_;  // CV_8UC1: their label wherever they cover any of a pixel
+  cv::Mat map_x_, map_y_, warped_, warp_sum_, warped_cover_;
 };
 
 }  // namespace fbd::sim

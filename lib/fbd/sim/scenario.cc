@@ -91,11 +91,18 @@ ClipPlan plan_clip(const SimulationConfig& c, int index) {
   const double u_no_zoom = capture.unit();
   const double u_global_shutter = capture.unit();
   const double u_exposure = capture.unit();
+  const double u_shake = capture.unit();
+  const double u_shake_px = capture.unit();
+  const uint64_t shake_seed = capture.next();
   const size_t n_rates = c.fps_mix.size();
   p.fps = n_rates == 0 ? c.fps
                        : c.fps_mix[std::min(n_rates - 1, static_cast<size_t>(u_rate * n_rates))];
   const bool no_zoom = u_no_zoom < c.no_zoom_share;
   p.readout_s = u_global_shutter < c.global_shutter_share ? 0.0 : c.readout_ms * 1e-3;
+  if (u_shake < c.shake_share && c.shake_px > 0) {
+    p.shake_px = c.shake_px * (0.5 + 0.5 * u_shake_px);
+    p.shake_seed = shake_seed;
+  }
   // A low rate needs a longer clip for min_frames_before_contact frames ahead
   // of the first contact (which falls at least 0.3 of the way in).
   const double duration_s = std::max(c.duration_s, c.min_frames_before_contact / p.fps / 0.3);

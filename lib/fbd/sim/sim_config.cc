@@ -110,6 +110,9 @@ void validate(const SimulationConfig& c) {
           "min-frames-before-contact", "must lie in [0, 100]");
   require(std::isfinite(c.no_zoom_min_object_px) && c.no_zoom_min_object_px >= 0,
           "no-zoom-min-object-px", "must be non-negative");
+  require(std::isfinite(c.shake_px) && c.shake_px >= 0 &&
+              c.shake_px <= 0.1 * std::min(c.width, c.height),
+          "shake-px", "must lie between 0 and a tenth of the frame's smaller side");
   require(c.container == "mov" || c.container == "mp4", "container", "must be mov or mp4");
   require(c.audio_codec == "aac" || c.audio_codec == "pcm" || c.audio_codec == "alac",
           "audio-codec", "must be aac, pcm or alac");
@@ -129,7 +132,8 @@ void validate(const SimulationConfig& c) {
                       std::pair{c.distractor_sound_share, "distractor-sound-share"},
                       std::pair{c.sample_share, "sample-share"},
                       std::pair{c.no_zoom_share, "no-zoom-share"},
-                      std::pair{c.global_shutter_share, "global-shutter-share"}})
+                      std::pair{c.global_shutter_share, "global-shutter-share"},
+                      std::pair{c.shake_share, "shake-share"}})
     check_share(v, n);
   for (const auto& m : c.materials) parse_material(m);
   for (const auto& o : c.objects) find_object(o);

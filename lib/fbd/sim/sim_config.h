@@ -36,6 +36,8 @@ struct SimulationConfig {
   double no_zoom_share = 0.0;          // clips without telescope, whatever the distance
   double no_zoom_min_object_px = 3.0;  // those are drawn near enough for objects this wide
   double global_shutter_share = 0.0;   // clips with readout 0
+  double shake_share = 0.0;            // handheld clips
+  double shake_px = 3.0;               // their largest shake along each axis
   bool motion_blur = true;
   bool sensor_noise = true;
   bool distractors = true;
@@ -108,6 +110,8 @@ void visit_simulation_fields(Visitor&& v) {
   v("no_zoom_share", &SimulationConfig::no_zoom_share, "Share of clips without telescope (zoom 1) whatever the distance");
   v("no_zoom_min_object_px", &SimulationConfig::no_zoom_min_object_px, "Clips without telescope are drawn near enough for objects at least this many pixels wide");
   v("global_shutter_share", &SimulationConfig::global_shutter_share, "Share of clips with a global shutter (readout 0)");
+  v("shake_share", &SimulationConfig::shake_share, "Share of handheld clips: a smooth random shake of the whole image");
+  v("shake_px", &SimulationConfig::shake_px, "Largest shift of a handheld clip's shake along each axis, in pixels (each clip draws 50-100 % of it; the roll moves the corners by at most half that)");
   v("motion_blur", &SimulationConfig::motion_blur, "Average sub-frame samples over the exposure");
   v("sensor_noise", &SimulationConfig::sensor_noise, "Shot and read noise");
   v("distractors", &SimulationConfig::distractors, "Allow moving distractors (people, cars, branches)");

@@ -1,0 +1,45 @@
+#include "fbd/io/truth.h"
+
+#include <gtest/gtest.h>
+
+#include "../support/temp_dir.h"
+#include "fbd/core/atomic_file.h"
+
+namespace fbd::io {
+namespace {
+
+ClipTruth small_truth() {
+  ClipTruth t;
+  t.entry.clip_id = "clip00000";
+  t.entry.video = "clips/clip00000.mov";
+  t.entry.distance_m = 4.5;
+  t.fps = 30;
+  t.width = 320;
+  t.height = 180;
+  t.readout_s = 0.004;
+  t.exposure_s = 1.0 / 60;
+  t.frames.push_back({0.0, {10, 20, 5, 6}, true});
+  return t;
+}
+
+TEST(Truth, ShakeIsWrittenOnlyWhenSetAndReadBack) {
+  fbd::testing::TempDir dir;
+  // A still clip: no key for it, so such files keep their bytes.
+  write_truth(dir / "still.json", small_truth());
+  const std::string text = read_text_file(dir / "still.json");
+  EXPECT_EQ(text.find("shake_px"), std::string::npos);
+  const ClipTruth still = read_truth(dir / "still.json");
+  EXPECT_EQ(still.shake_px, 0.0);
+  EXPECT_EQ(still.fps, 30);
+  EXPECT_EQ(still.exposure_s, 1.0 / 60);
+
+  ClipTruth t = small_truth();
+  t.shake_px = 2.5;
+  write_truth(dir / "shaken.json", t);
+  const ClipTruth back = read_truth(dir / "shaken.json");
+  EXPECT_EQ(back.shake_px, 2.5);
+  EXPECT_EQ(back.frames.at(0).bbox, (std::array<int, 4>{10, 20, 5, 6}));
+}
+
+}  // namespace
+}  // namespace fbd::io
