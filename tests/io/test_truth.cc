@@ -22,22 +22,26 @@ ClipTruth small_truth() {
   return t;
 }
 
-TEST(Truth, ShakeIsWrittenOnlyWhenSetAndReadBack) {
+TEST(Truth, ShakeAndClutterAreWrittenOnlyWhenSetAndReadBack) {
   fbd::testing::TempDir dir;
-  // A still clip: no key for it, so such files keep their bytes.
+  // A still, plain clip: no keys for them, so such files keep their bytes.
   write_truth(dir / "still.json", small_truth());
   const std::string text = read_text_file(dir / "still.json");
   EXPECT_EQ(text.find("shake_px"), std::string::npos);
+  EXPECT_EQ(text.find("clutter"), std::string::npos);
   const ClipTruth still = read_truth(dir / "still.json");
   EXPECT_EQ(still.shake_px, 0.0);
+  EXPECT_FALSE(still.clutter);
   EXPECT_EQ(still.fps, 30);
   EXPECT_EQ(still.exposure_s, 1.0 / 60);
 
   ClipTruth t = small_truth();
   t.shake_px = 2.5;
+  t.clutter = true;
   write_truth(dir / "shaken.json", t);
   const ClipTruth back = read_truth(dir / "shaken.json");
   EXPECT_EQ(back.shake_px, 2.5);
+  EXPECT_TRUE(back.clutter);
   EXPECT_EQ(back.frames.at(0).bbox, (std::array<int, 4>{10, 20, 5, 6}));
 }
 

@@ -1,5 +1,5 @@
 // What phones record besides a telescope on a tripod at 240 fps: mixed capture
-// rates, no zoom, global shutters and handheld shake.
+// rates, no zoom, global shutters, handheld shake and cluttered backgrounds.
 // Each option changes what it should and nothing else.
 #include <gtest/gtest.h>
 
@@ -60,6 +60,7 @@ TEST(PhoneCapture, DefaultsKeepTheConfiguredCapture) {
     EXPECT_EQ(p.readout_s, c.readout_ms * 1e-3);
     EXPECT_EQ(p.exposure_s, c.exposure_ms * 1e-3);
     EXPECT_EQ(p.shake_px, 0.0);
+    EXPECT_FALSE(p.clutter);
   }
 }
 
@@ -111,8 +112,9 @@ TEST(PhoneCapture, SharesPickTheirClipsAndLeaveTheOtherDrawsAlone) {
   c.no_zoom_share = 0.5;
   c.global_shutter_share = 0.5;
   c.shake_share = 1.0 / 3;
+  c.clutter_share = 0.5;
   const int n = 300;
-  int no_zoom = 0, zoomed = 0, global = 0, shaken = 0;
+  int no_zoom = 0, zoomed = 0, global = 0, shaken = 0, cluttered = 0;
   for (int i = 0; i < n; ++i) {
     const ClipPlan a = plan_clip(base, i), b = plan_clip(c, i);
     // What collides, where and how it sounds do not depend on the capture.
@@ -138,11 +140,13 @@ TEST(PhoneCapture, SharesPickTheirClipsAndLeaveTheOtherDrawsAlone) {
       EXPECT_GE(b.shake_px, 0.5 * c.shake_px);
       EXPECT_LE(b.shake_px, c.shake_px);
     }
+    cluttered += b.clutter;
   }
   ASSERT_GT(zoomed, 100);
   EXPECT_NEAR(no_zoom / static_cast<double>(zoomed), 0.5, 0.1);
   EXPECT_NEAR(global / static_cast<double>(n), 0.5, 0.08);
   EXPECT_NEAR(shaken / static_cast<double>(n), 1.0 / 3, 0.08);
+  EXPECT_NEAR(cluttered / static_cast<double>(n), 0.5, 0.08);
 }
 
 TEST(PhoneCapture, ClipsWithoutZoomShowSmallButVisibleObjects) {
@@ -184,6 +188,7 @@ TEST(PhoneCapture, BadCaptureSettingsAreRefused) {
   refused([](SimulationConfig& c) { c.shake_share = 1.5; }, "shake-share");
   refused([](SimulationConfig& c) { c.no_zoom_share = -0.1; }, "no-zoom-share");
   refused([](SimulationConfig& c) { c.global_shutter_share = 2; }, "global-shutter-share");
+  refused([](SimulationConfig& c) { c.clutter_share = 2; }, "clutter-share");
   refused([](SimulationConfig& c) { c.shake_px = 100; }, "shake-px");
   SimulationConfig ok = tiny();
   ok.out = dir / "out";
@@ -426,6 +431,41 @@ TEST(SimShake, LongExposuresBlurTheShake) {
   EXPECT_LT(sharpness(1.0 / 30), 0.9 * sharpness(0.002));
 }
 
+// ---- Clutter ----
+
+TEST(SimClutter, ClutterAddsStrongTextureBehindTheTarget) {
+  CameraOptions o = small_camera(0.0);
+  o.pitch_deg = aim_pitch_deg(o, 1.4, 6.0, 0.7);
+  const CameraModel cam(o);
+  const double tan_half = 0.5 * cam.width_px() / cam.focal_px();
+  for (Environment env : kAllEnvironments) {
+    SCOPED_TRACE(to_string(env));
+    Rng rng = make_rng(1, 0, RngStream::kScene);
+    const SceneParams plain = random_scene_params(env, 6.0, 1.4, rng);
+    SceneParams cluttered = plain;
+    add_clutter(&cluttered, 6.0, tan_half, 11);
+    // The rest of the scene is as it was drawn.
+    EXPECT_EQ(cluttered.texture_seed, plain.texture_seed);
+    EXPECT_EQ(cluttered.distractors.size(), plain.distractors.size());
+    EXPECT_EQ(cluttered.lighting.gain, plain.lighting.gain);
+    EXPECT_EQ(cluttered.backdrop_depth_m, plain.backdrop_depth_m);
+    EXPECT_GT(cluttered.texture_contrast, 0.0);
+    EXPECT_GE(cluttered.clutter.size(), 4u);
+    EXPECT_LE(cluttered.clutter.size(), 9u);
+    for (const ClutterItem& c : cluttered.clutter) {
+      EXPECT_GT(c.depth_m, 6.5);  // behind the target: it never hides it
+      EXPECT_LT(c.depth_m + (c.kind == ClutterKind::kBox ? c.length_m : 0.0),
+                plain.backdrop_depth_m + 1.0);
+    }
+    auto detail = [&](const SceneParams& p) {
+      cv::Mat lap;
+      cv::Laplacian(grey_f(Scene(p, cam).background_bgr()), lap, CV_64F);
+      return cv::mean(cv::abs(lap))[0];
+    };
+    EXPECT_GT(detail(cluttered), 1.3 * detail(plain));
+  }
+}
+
 // ---- End to end ----
 
 TEST(PhoneCapture, DatasetDescribesEveryClipsOwnCapture) {
@@ -436,7 +476,7 @@ TEST(PhoneCapture, DatasetDescribesEveryClipsOwnCapture) {
   c.lidar = false;
   c.fps_mix = {60, 30};
   c.auto_exposure = true;
-  c.no_zoom_share = c.global_shutter_share = c.shake_share = 1.0;
+  c.no_zoom_share = c.global_shutter_share = c.shake_share = c.clutter_share = 1.0;
   const SimulationSummary s = simulate_dataset(c);
   ASSERT_TRUE(s.failed.empty()) << s.failed.front();
   const io::Manifest m = io::read_manifest(dir / "manifest.csv");
@@ -449,6 +489,7 @@ TEST(PhoneCapture, DatasetDescribesEveryClipsOwnCapture) {
     EXPECT_EQ(t.readout_s, 0.0);
     EXPECT_EQ(t.zoom, 1.0);
     EXPECT_GE(t.shake_px, 0.5 * c.shake_px);
+    EXPECT_TRUE(t.clutter);
     EXPECT_LE(t.exposure_s, 0.5 / t.fps + 1e-12);
     // The rig's camera for the clip says the same.
     const io::CameraIntrinsics& k = rig.camera_for(e.clip_id);

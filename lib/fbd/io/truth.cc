@@ -31,8 +31,9 @@ void write_truth(const std::filesystem::path& path, const ClipTruth& t) {
   j["camera"] = {{"fps", t.fps},         {"width", t.width},         {"height", t.height},
                  {"zoom", t.zoom},       {"pitch_deg", t.pitch_deg}, {"readout_s", t.readout_s},
                  {"exposure_s", t.exposure_s}};
-  // Written only when set, so the files of still clips keep their bytes.
+  // Written only when set, so the files of still, plain clips keep their bytes.
   if (t.shake_px > 0) j["camera"]["shake_px"] = t.shake_px;
+  if (t.clutter) j["scene"] = {{"clutter", true}};
   j["sound"] = {{"temperature_c", t.temperature_c},
                 {"speed_of_sound_mps", t.speed_of_sound_mps},
                 {"av_offset_s", t.av_offset_s},
@@ -88,6 +89,7 @@ ClipTruth read_truth(const std::filesystem::path& path) {
     t.readout_s = c.at("readout_s");
     t.exposure_s = c.at("exposure_s");
     t.shake_px = c.value("shake_px", 0.0);
+    if (j.contains("scene")) t.clutter = j.at("scene").value("clutter", false);
     const json& s = j.at("sound");
     t.temperature_c = s.at("temperature_c");
     t.speed_of_sound_mps = s.at("speed_of_sound_mps");

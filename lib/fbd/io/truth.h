@@ -40,7 +40,8 @@ struct ClipTruth {
   double fps = 0;
   int width = 0, height = 0;
   double zoom = 1, pitch_deg = 0, readout_s = 0, exposure_s = 0;
-  double shake_px = 0;  // handheld shake amplitude (camera.shake_px, written when > 0)
+  double shake_px = 0;   // handheld shake amplitude (camera.shake_px, written when > 0)
+  bool clutter = false;  // cluttered, strongly textured background (scene.clutter, when true)
   double temperature_c = 20, speed_of_sound_mps = 343;
   double av_offset_s = 0;  // audio track later than the video by this
   double snr_db = 0;

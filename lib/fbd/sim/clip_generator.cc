@@ -112,6 +112,9 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
   Rng scene_rng = make_rng(c.seed, plan.index, RngStream::kScene);
   SceneParams scene_params = random_scene_params(plan.environment, first.position_m.z(),
                                                  plan.ground_y_m, scene_rng, plan.distractors);
+  if (plan.clutter)
+    add_clutter(&scene_params, first.position_m.z(), 0.5 * c.width / camera.focal_px(),
+                plan.clutter_seed);
   const Scene scene(scene_params, camera);
   RenderConfig rc;
   rc.motion_blur = c.motion_blur;
@@ -335,6 +338,7 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
   truth.readout_s = rc.rolling_shutter ? cam_opts.readout_s : 0.0;
   truth.exposure_s = rc.exposure_s;
   truth.shake_px = plan.shake_px;
+  truth.clutter = plan.clutter;
   truth.temperature_c = plan.temperature_c;
   truth.av_offset_s = plan.av_offset_s;
   truth.snr_db = plan.snr_db;

@@ -94,6 +94,8 @@ ClipPlan plan_clip(const SimulationConfig& c, int index) {
   const double u_shake = capture.unit();
   const double u_shake_px = capture.unit();
   const uint64_t shake_seed = capture.next();
+  const double u_clutter = capture.unit();
+  const uint64_t clutter_seed = capture.next();
   const size_t n_rates = c.fps_mix.size();
   p.fps = n_rates == 0 ? c.fps
                        : c.fps_mix[std::min(n_rates - 1, static_cast<size_t>(u_rate * n_rates))];
@@ -102,6 +104,10 @@ ClipPlan plan_clip(const SimulationConfig& c, int index) {
   if (u_shake < c.shake_share && c.shake_px > 0) {
     p.shake_px = c.shake_px * (0.5 + 0.5 * u_shake_px);
     p.shake_seed = shake_seed;
+  }
+  if (u_clutter < c.clutter_share) {
+    p.clutter = true;
+    p.clutter_seed = clutter_seed;
   }
   // A low rate needs a longer clip for min_frames_before_contact frames ahead
   // of the first contact (which falls at least 0.3 of the way in).

@@ -38,6 +38,8 @@ struct ClipPlan {
   double exposure_s = 0.002;
   double shake_px = 0.0;  // handheld shake amplitude; 0: a still camera
   uint64_t shake_seed = 0;
+  bool clutter = false;  // strongly textured, cluttered background
+  uint64_t clutter_seed = 0;
   double temperature_c = 20.0;
   double av_offset_s = 0.001;  // audio later than video by this
   double snr_db = 30.0;

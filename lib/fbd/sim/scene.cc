@@ -187,6 +187,41 @@ cv::Vec3f backdrop_colour(Environment env, double x, double h, double fp, double
   return rgb(128, 128, 128);
 }
 
+// The strong texture of a cluttered scene at surface point (a, b) in metres:
+// stains at three scales scale the colour, and dark and bright speckles
+// (gravel, leaves, stickers) cover some 2.5 cm cells; both fade where a pixel
+// covers more than their features.
+cv::Vec3f clutter_texture(const cv::Vec3f& c, double a, double b, double fp, double contrast,
+                          uint64_t seed) {
+  const double stains = 0.5 * value_noise(a / 0.04, b / 0.04, seed + 31) +
+                        0.3 * value_noise(a / 0.15, b / 0.15, seed + 32) +
+                        0.2 * value_noise(a / 0.6, b / 0.6, seed + 33);
+  cv::Vec3f out = c * static_cast<float>(1.0 + contrast * 1.2 * (stains - 0.5) * detail(fp, 0.05));
+  const double h = hash01(static_cast<int64_t>(std::floor(a / 0.025)),
+                          static_cast<int64_t>(std::floor(b / 0.025)), seed + 34);
+  if (h > 0.9)
+    out = mix(out, h > 0.95 ? rgb(245, 240, 225) : rgb(25, 22, 20),
+              0.75 * std::min(1.0, contrast) * detail(fp, 0.025));
+  return out;
+}
+
+// Posters, signs and shelves on a wall of a cluttered scene: bold rectangles,
+// some striped, in half of the cells of a 1.2 m × 1 m grid.
+bool wall_poster(double x, double h, double fp, uint64_t seed, cv::Vec3f* colour) {
+  if (h < 0.3 || detail(fp, 0.1) <= 0.0) return false;
+  const int64_t i = static_cast<int64_t>(std::floor(x / 1.2));
+  const int64_t j = static_cast<int64_t>(std::floor(h / 1.0));
+  if (hash01(i, j, seed + 41) < 0.5) return false;
+  const double fx = x / 1.2 - i, fy = h - j;
+  const double mx = 0.08 + 0.2 * hash01(i, j, seed + 42), my = 0.08 + 0.2 * hash01(i, j, seed + 43);
+  if (fx < mx || fx > 1 - mx || fy < my || fy > 1 - my) return false;
+  cv::Vec3f c = rgb(255 * hash01(i, j, seed + 44), 255 * hash01(i, j, seed + 45),
+                    255 * hash01(i, j, seed + 46));
+  if (hash01(i, j, seed + 47) > 0.5 && std::fmod(fy, 0.1) < 0.05) c = rgb(240, 240, 235);
+  *colour = c;
+  return true;
+}
+
 void draw_tree(cv::Mat& img, const CameraModel& cam, double x, double z, double ground_y,
                double trunk_h, double crown_r, const cv::Vec3f& leaf, uint64_t seed) {
   Eigen::Vector2d base, top;
@@ -350,6 +385,9 @@ void Scene::render_static() {
         const double dist = s_floor * len;
         const double fp = dist / f / std::max(d.y() / len, 0.03);
         c = floor_colour(env, s_floor * d.x(), s_floor * d.z(), fp, seed);
+        if (params_.texture_contrast > 0)
+          c = clutter_texture(c, s_floor * d.x(), s_floor * d.z(), fp, params_.texture_contrast,
+                              seed);
         // Far floor gets slightly hazier outdoors, darker toward the wall indoors.
         const double haze = indoor ? 0.0 : std::clamp(dist / 150.0, 0.0, 0.4);
         c = mix(c, rgb(190, 200, 210), haze);
@@ -364,6 +402,11 @@ void Scene::render_static() {
         const double fp = s_back * len / f;
         bool sky = false;
         c = backdrop_colour(env, x, height, fp, elevation, seed, &sky);
+        if (params_.texture_contrast > 0 && !sky) {
+          cv::Vec3f poster;
+          if (wall_poster(x, height, fp, seed, &poster)) c = mix(c, poster, detail(fp, 0.1));
+          c = clutter_texture(c, x, height, fp, params_.texture_contrast, seed + 7);
+        }
         if (!indoor && !sky) c = mix(c, rgb(190, 200, 210), std::clamp(D / 300.0, 0.0, 0.4));
       } else {
         c = indoor ? rgb(200, 200, 200) : sky_colour(elevation, d.x() / len, d.y() / len, seed);
@@ -372,6 +415,7 @@ void Scene::render_static() {
     }
   }
   if (!indoor) draw_trees(albedo);
+  if (!params_.clutter.empty()) draw_clutter(albedo);
 
   // Illumination map.
   const Lighting& l = params_.lighting;
@@ -409,6 +453,88 @@ void Scene::draw_trees(cv::Mat& albedo) const {
     draw_tree(albedo, camera_, x, z, params_.ground_y_m, trunk, crown,
               rgb(50 + 40 * hash01(i, 14, seed), 110 + 50 * hash01(i, 15, seed), 45),
               hash3(i, 16, seed));
+  }
+}
+
+void Scene::draw_clutter(cv::Mat& albedo) const {
+  const double gy = params_.ground_y_m;
+  std::vector<const ClutterItem*> order;
+  for (const ClutterItem& c : params_.clutter) order.push_back(&c);
+  std::stable_sort(order.begin(), order.end(), [](const ClutterItem* a, const ClutterItem* b) {
+    return a->depth_m > b->depth_m;  // far first, so near ones cover them
+  });
+  auto fill = [&](std::initializer_list<Eigen::Vector3d> corners, const cv::Vec3f& c) {
+    std::vector<cv::Point> pts;
+    for (const Eigen::Vector3d& p : corners) {
+      Eigen::Vector2d q;
+      if (!camera_.project(p, &q)) return;
+      pts.emplace_back(cvRound(q.x() * 16), cvRound(q.y() * 16));  // 4 fractional bits
+    }
+    cv::fillConvexPoly(albedo, pts, cv::Scalar(c[0], c[1], c[2]), cv::LINE_AA, 4);
+  };
+  using V = Eigen::Vector3d;
+  for (const ClutterItem* it : order) {
+    const cv::Vec3f col(it->colour.b, it->colour.g, it->colour.r);
+    const cv::Vec3f acc(it->accent.b, it->accent.g, it->accent.r);
+    const double x0 = it->x_m - 0.5 * it->width_m, x1 = it->x_m + 0.5 * it->width_m;
+    const double top = gy - it->height_m, z0 = it->depth_m;
+    if (it->kind == ClutterKind::kBox) {
+      const double z1 = z0 + it->length_m;
+      if (top > 0)
+        fill({V(x0, top, z0), V(x1, top, z0), V(x1, top, z1), V(x0, top, z1)}, col * 1.15f);
+      // The side that faces the optical axis is seen too.
+      if (x0 > 0) fill({V(x0, top, z0), V(x0, top, z1), V(x0, gy, z1), V(x0, gy, z0)}, col * 0.7f);
+      if (x1 < 0) fill({V(x1, top, z0), V(x1, top, z1), V(x1, gy, z1), V(x1, gy, z0)}, col * 0.7f);
+      fill({V(x0, top, z0), V(x1, top, z0), V(x1, gy, z0), V(x0, gy, z0)}, col);
+      const double t0 = it->x_m - 0.06 * it->width_m, t1 = it->x_m + 0.06 * it->width_m;
+      fill({V(t0, top, z0), V(t1, top, z0), V(t1, gy, z0), V(t0, gy, z0)}, acc * 0.9f);
+    } else {
+      // A pole: lit left half, shaded right half, optional painted bands.
+      fill({V(x0, top, z0), V(it->x_m, top, z0), V(it->x_m, gy, z0), V(x0, gy, z0)}, col);
+      fill({V(it->x_m, top, z0), V(x1, top, z0), V(x1, gy, z0), V(it->x_m, gy, z0)}, col * 0.7f);
+      const double band = it->height_m / (2 * it->stripes + 1);
+      for (int k = 0; k < it->stripes; ++k) {
+        const double y0 = top + (2 * k + 1) * band, y1 = y0 + band;
+        fill({V(x0, y0, z0), V(it->x_m, y0, z0), V(it->x_m, y1, z0), V(x0, y1, z0)}, acc);
+        fill({V(it->x_m, y0, z0), V(x1, y0, z0), V(x1, y1, z0), V(it->x_m, y1, z0)}, acc * 0.7f);
+      }
+    }
+  }
+}
+
+void add_clutter(SceneParams* p, double target_depth_m, double tan_half_fov, uint64_t seed) {
+  SeededDraw d(seed);
+  p->texture_contrast = 1.0;
+  const double near_m = target_depth_m + 0.8;
+  const double far_m = std::min(p->backdrop_depth_m - 0.3, near_m + 15.0);
+  if (far_m <= near_m) return;  // no room behind the target: texture only
+  auto in = [&](double lo, double hi) { return lo + (hi - lo) * d.unit(); };
+  auto byte = [&](double lo, double hi) { return static_cast<uint8_t>(in(lo, hi)); };
+  const int n = d.in_range(4, 9);
+  for (int k = 0; k < n; ++k) {
+    ClutterItem c;
+    c.depth_m = in(near_m, far_m);
+    c.x_m = in(-1.1, 1.1) * c.depth_m * tan_half_fov;
+    if (d.chance(0.6)) {
+      c.kind = ClutterKind::kBox;
+      c.width_m = in(0.25, 1.0);
+      c.height_m = in(0.2, 0.9);
+      c.length_m = in(0.25, 0.8);
+      if (d.chance(0.5))  // cardboard with tape
+        c.colour = Bgr{byte(70, 100), byte(110, 150), byte(150, 200)};
+      else  // crates, bins, cases
+        c.colour = Bgr{byte(20, 230), byte(20, 230), byte(20, 230)};
+      c.accent = d.chance(0.5) ? Bgr{170, 200, 215} : Bgr{40, 40, 40};
+    } else {
+      c.kind = ClutterKind::kPole;
+      c.width_m = in(0.04, 0.2);
+      c.height_m = in(0.7, 2.5);
+      const Bgr colours[] = {{128, 128, 128}, {30, 200, 230}, {40, 40, 200}, {60, 140, 60}};
+      c.colour = colours[d.index(4)];
+      c.stripes = d.chance(0.5) ? d.in_range(2, 4) : 0;
+      c.accent = d.chance(0.5) ? Bgr{235, 235, 235} : Bgr{25, 25, 25};
+    }
+    p->clutter.push_back(c);
   }
 }
 

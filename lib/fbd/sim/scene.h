@@ -58,6 +58,22 @@ struct Distractor {
   Bgr colour{60, 60, 60};
 };
 
+enum class ClutterKind { kBox, kPole };
+
+// A static thing standing on the floor (boxes, crates, bins, posts, poles),
+// drawn into the background; always behind the target.
+struct ClutterItem {
+  ClutterKind kind = ClutterKind::kBox;
+  double x_m = 0.0;       // centre, across
+  double depth_m = 5.0;   // z of its front face
+  double width_m = 0.5;   // across (a pole's diameter)
+  double height_m = 0.5;  // above the floor
+  double length_m = 0.5;  // along z (boxes)
+  Bgr colour{60, 90, 140};
+  Bgr accent{230, 230, 230};  // a tape band (boxes) or stripes (poles)
+  int stripes = 0;            // poles: painted bands
+};
+
 struct SceneParams {
   Environment environment = Environment::kApartment;
   double ground_y_m = 1.4;         // camera height above the floor
@@ -66,6 +82,10 @@ struct SceneParams {
   Lighting lighting;
   std::vector<Distractor> distractors;
   uint64_t texture_seed = 1;  // varies planks, facades, trees
+  // Cluttered scenes: 0 keeps the environment's own texture; 1 adds strong
+  // stains, speckles and posters to the floor and walls.
+  double texture_contrast = 0.0;
+  std::vector<ClutterItem> clutter;
 };
 
 // Environment-appropriate random parameters for a target at `target_depth_m`:
@@ -74,6 +94,12 @@ struct SceneParams {
 // allowed.
 SceneParams random_scene_params(Environment env, double target_depth_m, double ground_y_m, Rng& rng,
                                 bool allow_distractors = true);
+
+// Makes the scene cluttered: strong floor and wall texture and 4–9 boxes and
+// poles between the target and the backdrop, spread over the view
+// (`tan_half_fov` = half the image width over the focal length). Draws from
+// `seed` only, so the rest of the scene stays as it was drawn.
+void add_clutter(SceneParams* params, double target_depth_m, double tan_half_fov, uint64_t seed);
 
 class Scene {
  public:
@@ -95,6 +121,7 @@ class Scene {
  private:
   void render_static();
   void draw_trees(cv::Mat& albedo) const;
+  void draw_clutter(cv::Mat& albedo) const;
 
   SceneParams params_;
   CameraModel camera_;

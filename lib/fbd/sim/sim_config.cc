@@ -133,7 +133,8 @@ void validate(const SimulationConfig& c) {
                       std::pair{c.sample_share, "sample-share"},
                       std::pair{c.no_zoom_share, "no-zoom-share"},
                       std::pair{c.global_shutter_share, "global-shutter-share"},
-                      std::pair{c.shake_share, "shake-share"}})
+                      std::pair{c.shake_share, "shake-share"},
+                      std::pair{c.clutter_share, "clutter-share"}})
     check_share(v, n);
   for (const auto& m : c.materials) parse_material(m);
   for (const auto& o : c.objects) find_object(o);

@@ -38,6 +38,7 @@ struct SimulationConfig {
   double global_shutter_share = 0.0;   // clips with readout 0
   double shake_share = 0.0;            // handheld clips
   double shake_px = 3.0;               // their largest shake along each axis
+  double clutter_share = 0.0;  // clips with strong floor and wall texture and static clutter
   bool motion_blur = true;
   bool sensor_noise = true;
   bool distractors = true;
@@ -112,6 +113,7 @@ void visit_simulation_fields(Visitor&& v) {
   v("global_shutter_share", &SimulationConfig::global_shutter_share, "Share of clips with a global shutter (readout 0)");
   v("shake_share", &SimulationConfig::shake_share, "Share of handheld clips: a smooth random shake of the whole image");
   v("shake_px", &SimulationConfig::shake_px, "Largest shift of a handheld clip's shake along each axis, in pixels (each clip draws 50-100 % of it; the roll moves the corners by at most half that)");
+  v("clutter_share", &SimulationConfig::clutter_share, "Share of clips with strongly textured floors and walls and static boxes and poles behind the target");
   v("motion_blur", &SimulationConfig::motion_blur, "Average sub-frame samples over the exposure");
   v("sensor_noise", &SimulationConfig::sensor_noise, "Shot and read noise");
   v("distractors", &SimulationConfig::distractors, "Allow moving distractors (people, cars, branches)");
