@@ -1,2 +1,2 @@
 file(GLOB FBD_TEST_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-fbd_add_test(test_sim SOURCES ${FBD_TEST_SIM_SOURCES} LINKS fbd::sim)
+fbd_add_test(test_sim SOURCES ${FBD_TEST_SIM_SOURCES} LINKS fbd::sim fbd::tool)

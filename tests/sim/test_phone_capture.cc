@@ -23,6 +23,8 @@
 #include "fbd/sim/dataset_writer.h"
 #include "fbd/sim/renderer.h"
 #include "fbd/sim/scenario.h"
+#include "fbd/tool/command.h"
+#include "fbd/tool/field_options.h"
 
 namespace fbd::sim {
 namespace {
@@ -546,6 +548,23 @@ TEST(PhoneCapture, RerunOfAnOlderDatasetWithoutTheNewKeysIsAccepted) {
   write_text_file_atomic(settings, older);
   c.global_shutter_share = 0.5;
   EXPECT_THROW(simulate_dataset(c), Error);
+}
+
+TEST(PhoneCapture, ThePhonePresetTurnsTheOptionsOnOverAnyProfile) {
+  tool::Command cmd("fbd-simulate", "test");
+  tool::FieldOptions<SimulationConfig> fields(cmd.app(), simulation_profile("quick"),
+                                              [](auto v) { visit_simulation_fields(v); });
+  const std::string preset = std::string(FBD_SOURCE_DIR) + "/configs/fbd-simulate-phone.toml";
+  const char* argv[] = {"fbd-simulate", "--profile", "tiny", "--config", preset.c_str()};
+  ASSERT_EQ(cmd.parse(5, argv), -1);
+  const SimulationConfig c = fields.apply(simulation_profile(fields.parsed().profile));
+  EXPECT_EQ(c.width, 320);  // still the tiny profile
+  EXPECT_EQ(c.fps_mix, kRates);
+  EXPECT_TRUE(c.auto_exposure);
+  EXPECT_EQ(c.no_zoom_share, 0.5);
+  EXPECT_EQ(c.global_shutter_share, 0.5);
+  EXPECT_NEAR(c.shake_share, 1.0 / 3, 0.01);
+  EXPECT_GT(c.clutter_share, 0.0);
 }
 
 }  // namespace
