@@ -10,6 +10,7 @@
 # summary.md, and results/clip-chain/summary.md with all of them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# FBD_SUMMARY_ONLY=1 reassembles results/clip-chain/summary.md from a run's tables.
 independent="${1:-40}"
 per_rate="${2:-12}"
 build="${FBD_BUILD_DIR:-build}"
@@ -18,6 +19,7 @@ tool="$build/tests/bench/clip_chain_accuracy"
 for exe in "$build/bin/fbd-simulate" "$tool"; do
   [[ -x "$exe" ]] || { echo "error: $exe not built (run scripts/build.sh first)" >&2; exit 2; }
 done
+if [[ "${FBD_SUMMARY_ONLY:-0}" != 1 ]]; then
 rm -rf "$out"
 mkdir -p "$out"
 
@@ -30,23 +32,30 @@ for fps in 240 120 60 30; do
   "$build/bin/fbd-simulate" --profile quick --out "$out/simulated-$fps" --clips "$per_rate" \
     --seed 5 --fps "$fps" --lidar=false --quiet || echo "some clips failed to simulate" >&2
 done
+fi
 
+settings=("prior=max camera=none" "prior=known camera=truth")
+name_of() { local n="${1// /-}"; echo "${n//=/-}"; }
+if [[ "${FBD_SUMMARY_ONLY:-0}" != 1 ]]; then  # 1: only assemble the tables of an earlier run
+  for setting in "${settings[@]}"; do
+    name="$(name_of "$setting")"
+    "$tool" "$out/independent" "$out/independent-$name" $setting 2>/dev/null >/dev/null
+    for fps in 240 120 60 30; do
+      "$tool" "$out/simulated-$fps" "$out/simulated-$fps-$name" $setting 2>/dev/null >/dev/null
+    done
+  done
+fi
 summary="$out/summary.md"
 echo "# Clip chain accuracy (scripts/bench-clip-chain.sh)" >"$summary"
-for setting in "prior=max camera=none" "prior=known camera=truth"; do
-  name="${setting// /-}"
-  name="${name//=/-}"
-  "$tool" "$out/independent" "$out/independent-$name" $setting 2>/dev/null >/dev/null
-  { echo; tail -n +1 "$out/independent-$name/summary.md"; } >>"$summary"
-  for fps in 240 120 60 30; do
-    "$tool" "$out/simulated-$fps" "$out/simulated-$fps-$name" $setting 2>/dev/null >/dev/null
-  done
+for setting in "${settings[@]}"; do
+  name="$(name_of "$setting")"
+  { echo; sed 's/^# /### /' "$out/independent-$name/summary.md"; } >>"$summary"
   {
     echo
-    echo "# Clip chain on fbd-simulate --profile quick, one dataset per rate ($setting)"
+    echo "### Clip chain on fbd-simulate --profile quick, one dataset per rate ($setting)"
     echo
     sed -n 3,4p "$out/simulated-240-$name/summary.md"
-    for fps in 240 120 60 30; do tail -n 1 "$out/simulated-$fps-$name/summary.md"; done
+    for fps in 240 120 60 30; do grep "^| $fps |" "$out/simulated-$fps-$name/summary.md"; done
   } >>"$summary"
 done
 rm -rf "$out/independent/clips" "$out"/simulated-*/clips  # the tables are what is kept
