@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "../support/temp_dir.h"
+#include "render_fixture.h"
 #include "fbd/core/atomic_file.h"
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
@@ -230,22 +231,8 @@ TEST(CameraShake, SmoothAndWithinItsAmplitude) {
   EXPECT_NE(CameraShake(amplitude, half_diag, 18).at(0.37).dx_px, shake.at(0.37).dx_px);
 }
 
-CameraOptions small_camera(double readout_s) {
-  CameraOptions o;
-  o.width_px = 320;
-  o.height_px = 180;
-  o.hfov_deg = 60.0;
-  o.readout_s = readout_s;
-  return o;
-}
-
-RenderConfig clean_config() {
-  RenderConfig c;
-  c.sensor_noise = false;
-  c.cast_shadow = false;
-  c.distractors = false;
-  return c;
-}
+using testing::clean_config;
+using testing::small_camera;
 
 // A pure green bar in mid-air, 3 m away, flying sideways at `speed_mps` (0:
 // still); its bottom `drop_height_m` above the floor, 1.4 m below the camera.

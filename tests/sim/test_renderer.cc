@@ -6,26 +6,13 @@
 
 #include "fbd/core/error.h"
 #include "fbd/sim/renderer.h"
+#include "render_fixture.h"
 
 namespace fbd::sim {
 namespace {
 
-CameraOptions small_camera(double readout_s = 0.0) {
-  CameraOptions o;
-  o.width_px = 320;
-  o.height_px = 180;
-  o.hfov_deg = 60.0;
-  o.readout_s = readout_s;
-  return o;
-}
-
-RenderConfig clean_config() {
-  RenderConfig c;
-  c.sensor_noise = false;
-  c.cast_shadow = false;
-  c.distractors = false;
-  return c;
-}
+using testing::clean_config;
+using testing::small_camera;
 
 // A tall thin bar flying sideways without gravity: its left edge is a vertical
 // line, so shear and blur are easy to measure.
