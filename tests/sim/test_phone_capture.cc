@@ -256,6 +256,14 @@ Trajectory green_bar(double speed_mps, double drop_height_m = 1.1) {
   return make_drop_trajectory(bar, p, rng);
 }
 
+// Where the shake puts an image point: turned by its roll about the image
+// centre `c0`, then shifted (written out here, apart from the renderer's warp).
+cv::Point2d shaken_point(const cv::Point2d& q, const ShakeOffset& s, const cv::Point2d& c0) {
+  const double rx = q.x - c0.x, ry = q.y - c0.y;
+  return {std::cos(s.roll_rad) * rx - std::sin(s.roll_rad) * ry + c0.x + s.dx_px,
+          std::sin(s.roll_rad) * rx + std::cos(s.roll_rad) * ry + c0.y + s.dy_px};
+}
+
 SceneParams office() {
   SceneParams s;
   s.environment = Environment::kOfficeBuilding;
@@ -323,10 +331,7 @@ TEST(SimShake, ShakeMovesTheViewAndTheMaskStaysOnTheObject) {
     // The still bar moves only with the shake, as it was when its rows were read.
     const ShakeOffset s =
         shaken.shake().at(t + readout * ref_c.y / cam.height_px() + 0.5 * cfg.exposure_s);
-    const double rx = ref_c.x - c0.x, ry = ref_c.y - c0.y;
-    const cv::Point2d expected(
-        std::cos(s.roll_rad) * rx - std::sin(s.roll_rad) * ry + c0.x + s.dx_px,
-        std::sin(s.roll_rad) * rx + std::cos(s.roll_rad) * ry + c0.y + s.dy_px);
+    const cv::Point2d expected = shaken_point(ref_c, s, c0);
     // The image shows it there ...
     const cv::Point2d seen = green_centroid(f.bgr) - shading;
     EXPECT_NEAR(seen.x, expected.x, 0.2);
@@ -377,10 +382,7 @@ double shaken_mask_error(double speed_mps, double drop_height_m, double readout_
     Eigen::Vector2d p;
     if (!cam.project(bar.pose(t_row).position_m, &p)) return 1e9;
     const ShakeOffset s = shaken.shake().at(t_row);
-    const double rx = p.x() - c0.x, ry = p.y() - c0.y;
-    const cv::Point2d expected(
-        std::cos(s.roll_rad) * rx - std::sin(s.roll_rad) * ry + c0.x + s.dx_px,
-        std::sin(s.roll_rad) * rx + std::cos(s.roll_rad) * ry + c0.y + s.dy_px);
+    const cv::Point2d expected = shaken_point({p.x(), p.y()}, s, c0);
     // A sheared, half-pixel-cut mask's centroid strays a little from the outline's.
     EXPECT_NEAR(mc.x, expected.x, 1.0);
     EXPECT_NEAR(mc.y, expected.y, 1.0);
