@@ -66,6 +66,16 @@ cv::Point2d steady_acceleration(const std::vector<cv::Point2d>& p, const std::ve
   return {median(ax), median(ay)};
 }
 
+// Velocity (px/s) of the least-squares line through frames [a, b].
+cv::Point2d line_slope(const std::vector<cv::Point2d>& p, const std::vector<double>& t, int a,
+                       int b) {
+  const int m = b - a + 1;
+  double st = 0, stt = 0;
+  cv::Point2d sp(0, 0), stp(0, 0);
+  for (int j = a; j <= b; ++j) st += t[j], stt += t[j] * t[j], sp += p[j], stp += t[j] * p[j];
+  return (m * stp - st * sp) / (m * stt - st * st);
+}
+
 // Median change of slope between the lines through neighbouring runs of
 // `side` frames, over their mid-times' distance (px/s²); zero when fewer
 // than three runs.
@@ -73,14 +83,9 @@ cv::Point2d steady_acceleration_of_lines(const std::vector<cv::Point2d>& p,
                                          const std::vector<double>& t,
                                          const std::vector<bool>& valid, int side) {
   auto slope = [&](int a, int b, cv::Point2d* v) {
-    const int m = b - a + 1;
-    double st = 0, stt = 0;
-    cv::Point2d sp(0, 0), stp(0, 0);
-    for (int j = a; j <= b; ++j) {
+    for (int j = a; j <= b; ++j)
       if (!valid[j]) return false;
-      st += t[j], stt += t[j] * t[j], sp += p[j], stp += t[j] * p[j];
-    }
-    *v = (m * stp - st * sp) / (m * stt - st * st);
+    *v = line_slope(p, t, a, b);
     return true;
   };
   std::vector<double> ax, ay;
@@ -162,15 +167,7 @@ CoarseResult search_at_side(const std::vector<cv::Point2d>& positions,
   // The split score: how much the velocity of a line through the three frames
   // before a split differs from that of the frames after it, in px per frame.
   // It is δa summed over the split and far less sensitive to box jitter.
-  auto line_slope = [&](const std::vector<cv::Point2d>& p, int a, int b) {
-    const int m = b - a + 1;
-    double st = 0, stt = 0;
-    cv::Point2d sp(0, 0), stp(0, 0);
-    for (int j = a; j <= b; ++j)
-      st += t_s[j], stt += t_s[j] * t_s[j], sp += p[j], stp += t_s[j] * p[j];
-    return (m * stp - st * sp) / (m * stt - st * st);
-  };
-  auto slope = [&](int a, int b) { return line_slope(level, a, b); };
+  auto slope = [&](int a, int b) { return line_slope(level, t_s, a, b); };
   auto split_end = [&](int j) {  // last frame after the split used by the line after it
     int b = j + 1;
     while (b < std::min(n - 1, j + side - 1) && valid[b + 1]) ++b;
@@ -183,7 +180,7 @@ CoarseResult search_at_side(const std::vector<cv::Point2d>& positions,
     // A body at rest before the split has no contact there, and levelling
     // its still frames by the flight's acceleration would bend them: a rest
     // at the end of a clip must not raise the noise level.
-    if (cv::norm(line_slope(positions, j - side, j - 1)) * (t_s[j - 1] - t_s[j - side]) /
+    if (cv::norm(line_slope(positions, t_s, j - side, j - 1)) * (t_s[j - 1] - t_s[j - side]) /
             (side - 1) <
         min_speed_px)
       continue;
@@ -210,7 +207,7 @@ CoarseResult search_at_side(const std::vector<cv::Point2d>& positions,
     }
     const cv::Point2d v_in = slope(i - side, i - 1);  // on the levelled positions
     // The object's own mean speed over the frames entering the split.
-    const double speed_in = cv::norm(line_slope(positions, i - side, i - 1));
+    const double speed_in = cv::norm(line_slope(positions, t_s, i - side, i - 1));
     const double step_in = speed_in * (t_s[i] - t_s[i - 1]);
     if (i + 1 >= n || !valid[i + 1]) {
       // One frame after: a contact here cannot be timed, but say so.
@@ -244,8 +241,8 @@ CoarseResult search_at_side(const std::vector<cv::Point2d>& positions,
     auto passive_contact = [&](int j) {
       if (!all_valid(j - side, j + 1)) return true;
       double in_speed = 0, out_speed = 0;
-      if (!impulse_speeds(line_slope(positions, j - side, j - 1),
-                          line_slope(positions, j, split_end(j)), &in_speed, &out_speed))
+      if (!impulse_speeds(line_slope(positions, t_s, j - side, j - 1),
+                          line_slope(positions, t_s, j, split_end(j)), &in_speed, &out_speed))
         return true;
       return out_speed <= options.max_restitution * std::max(in_speed, 0.0);
     };
