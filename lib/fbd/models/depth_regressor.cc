@@ -23,6 +23,7 @@ DepthRegressorImpl::DepthRegressorImpl(const DepthRegressorOptions& options) : o
     throw_input_error(what, "must not be negative", "residual_blocks");
   if (options.object_features < 0)
     throw_input_error(what, "must not be negative", "object_features");
+  if (!(options.output_scale > 0)) throw_input_error(what, "must be positive", "output_scale");
 
   encoder_ = register_module(
       "encoder", nn::Conv1d(nn::Conv1dOptions(input_channels(), options.encoder_channels,
@@ -41,13 +42,22 @@ DepthRegressorImpl::DepthRegressorImpl(const DepthRegressorOptions& options) : o
     residual_blocks_->push_back(BasicBlock(width, out, /*stride=*/2));
     width = out;
   }
-  head_ = register_module("head", nn::Linear(width + options.object_features, 1));
+  const int64_t pooled = options.pooling == DepthRegressorOptions::Pooling::kTime
+                             ? width * after_blocks(encoder_steps())
+                             : width;
+  head_ = register_module("head", nn::Linear(pooled + options.object_features, 1));
 }
 
 int64_t DepthRegressorImpl::encoder_steps() const {
   return (options_.input_samples - options_.encoder_window_samples) /
              options_.encoder_stride_samples +
          1;
+}
+
+int64_t DepthRegressorImpl::after_blocks(int64_t n) const {
+  // Each block's first 3x3 convolution has stride 2 and padding 1.
+  for (int64_t i = 0; i < options_.residual_blocks; ++i) n = (n - 1) / 2 + 1;
+  return n;
 }
 
 torch::Tensor DepthRegressorImpl::forward(const torch::Tensor& input,
@@ -72,9 +82,10 @@ torch::Tensor DepthRegressorImpl::forward(const torch::Tensor& input,
   // delay pattern across time and embedding dimensions together.
   x = torch::relu(stem_bn_(stem_(x.unsqueeze(1))));  // [B, residual_channels, C, T]
   if (!residual_blocks_->is_empty()) x = residual_blocks_->forward(x);
-  x = x.mean({2, 3});
+  x = options_.pooling == DepthRegressorOptions::Pooling::kTime ? x.mean(2).flatten(1)
+                                                                : x.mean({2, 3});
   if (joins_objects) x = torch::cat({x, object_features}, 1);
-  return head_(x).squeeze(1);
+  return head_(x).squeeze(1) * options_.output_scale + options_.output_offset;
 }
 
 }  // namespace fbd::models

@@ -29,6 +29,18 @@ struct DepthRegressorOptions {
   int64_t residual_channels = 32;
   int64_t residual_blocks = 4;
   int64_t object_features = 0;  // > 0: an embedding joined before the last layer
+  // How the map reaches the last layer. kMean: the global mean (the delay
+  // must fit in the blocks' receptive field: a few hundred samples, about
+  // 3 m, for the study's 1600-sample clips). kTime: the mean over the
+  // embedding axis only, keeping time, so the last layer sees where the
+  // sound is relative to the highlight however long the clip (a 0.25 s clip
+  // holds delays up to 80 m).
+  enum class Pooling { kMean, kTime };
+  Pooling pooling = Pooling::kMean;
+  // The last layer's output is scaled and shifted into the target's units, so
+  // a fresh network starts near the training set's mean instead of at 0 m.
+  double output_offset = 0;
+  double output_scale = 1;
 };
 
 struct DepthRegressorImpl : torch::nn::Module {
@@ -36,11 +48,14 @@ struct DepthRegressorImpl : torch::nn::Module {
   // input [B, input_channels(), input_samples]: channel 0 the audio, channel 1
   // (with highlight) 1 on the samples at the video contact time, else 0.
   // object_features [B, object_features] when the options ask for them.
-  // Returns the depth in metres, [B].
+  // Returns output_offset + output_scale · (last layer), [B]: the depth in
+  // metres for the study's network.
   torch::Tensor forward(const torch::Tensor& input, const torch::Tensor& object_features = {});
   int64_t input_channels() const { return options_.highlight ? 2 : 1; }
   // Time steps T of the encoder's output for input_samples.
   int64_t encoder_steps() const;
+  // Size of the map after the residual blocks along one axis of length n.
+  int64_t after_blocks(int64_t n) const;
   const DepthRegressorOptions& options() const { return options_; }
 
  private:
