@@ -6,6 +6,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake pkg-config ccache git
   libtorch-dev
+  libgloo-dev  # headers c10d's ProcessGroupGloo.hpp includes (lib/fbd/train/distributed.cc)
   libopencv-dev libopencv-contrib-dev
   libavformat-dev libavcodec-dev libavutil-dev libswscale-dev libswresample-dev
   ffmpeg
