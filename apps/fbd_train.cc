@@ -1,0 +1,31 @@
+// fbd-train: the study's networks trained on the store (docs/training.md).
+#include "fbd/tool/command.h"
+#include "fbd/tool/field_options.h"
+#include "fbd/train/train_config.h"
+#include "fbd/train/trainer.h"
+
+int main(int argc, char** argv) {
+  fbd::tool::Command cmd(
+      "fbd-train",
+      "Train a network of the study on a store from fbd-build-dataset: 'audio' (the audio "
+      "encoder, as a material classifier), 'mavnet' (audio-visual correspondence and "
+      "masks) or 'depth' (the depth regressor). Rerunning the same command resumes.");
+  fbd::train::TrainConfig shown;
+  fbd::tool::FieldOptions<fbd::train::TrainConfig> fields(
+      cmd.app(), shown, [](auto v) { fbd::train::visit_train_fields(v); });
+  std::string task;
+  cmd.app()
+      .add_option("task", task, "audio, mavnet or depth")
+      ->required()
+      ->check(CLI::IsMember({"audio", "mavnet", "depth"}));
+  cmd.app().get_option("--data")->required();
+  cmd.app().get_option("--out")->required();
+  bool interrupted = false;
+  const int code = cmd.run(argc, argv, [&] {
+    auto config = fields.apply(fbd::train::TrainConfig{});
+    config.task = task;
+    interrupted = fbd::train::train(config).interrupted;
+  });
+  // 130: the conventional status of a run stopped by SIGINT; its checkpoint is written.
+  return code == 0 && interrupted ? 130 : code;
+}
