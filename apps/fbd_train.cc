@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   cmd.app().get_option("--out")->required();
   bool interrupted = false;
   const int code = cmd.run(argc, argv, [&] {
-    auto config = fields.apply(fbd::train::TrainConfig{});
+    auto config = fields.apply(fbd::train::train_profile(fields.parsed().profile, task));
     config.task = task;
     interrupted = fbd::train::train(config).interrupted;
   });

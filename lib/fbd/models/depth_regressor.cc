@@ -23,6 +23,7 @@ DepthRegressorImpl::DepthRegressorImpl(const DepthRegressorOptions& options) : o
     throw_input_error(what, "must not be negative", "residual_blocks");
   if (options.object_features < 0)
     throw_input_error(what, "must not be negative", "object_features");
+  if (options.stem_stride < 1) throw_input_error(what, "must be at least 1", "stem_stride");
   if (!(options.output_scale > 0)) throw_input_error(what, "must be positive", "output_scale");
 
   encoder_ = register_module(
@@ -31,9 +32,10 @@ DepthRegressorImpl::DepthRegressorImpl(const DepthRegressorOptions& options) : o
                                 .stride(options.encoder_stride_samples)
                                 .bias(false)));
   encoder_bn_ = register_module("encoder_bn", nn::BatchNorm1d(options.encoder_channels));
-  stem_ = register_module(
-      "stem",
-      nn::Conv2d(nn::Conv2dOptions(1, options.residual_channels, 3).padding(1).bias(false)));
+  stem_ = register_module("stem", nn::Conv2d(nn::Conv2dOptions(1, options.residual_channels, 3)
+                                                 .stride(options.stem_stride)
+                                                 .padding(1)
+                                                 .bias(false)));
   stem_bn_ = register_module("stem_bn", nn::BatchNorm2d(options.residual_channels));
   residual_blocks_ = register_module("residual_blocks", nn::Sequential());
   int64_t width = options.residual_channels;
@@ -55,7 +57,8 @@ int64_t DepthRegressorImpl::encoder_steps() const {
 }
 
 int64_t DepthRegressorImpl::after_blocks(int64_t n) const {
-  // Each block's first 3x3 convolution has stride 2 and padding 1.
+  // The stem and each block's first 3x3 convolution (padding 1) stride it.
+  n = (n - 1) / options_.stem_stride + 1;
   for (int64_t i = 0; i < options_.residual_blocks; ++i) n = (n - 1) / 2 + 1;
   return n;
 }

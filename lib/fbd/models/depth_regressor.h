@@ -28,6 +28,9 @@ struct DepthRegressorOptions {
   // the receptive field spans the delays of the whole clip.
   int64_t residual_channels = 32;
   int64_t residual_blocks = 4;
+  // The stem's stride on both axes: 2 makes the blocks four times cheaper
+  // (for CPUs), at half the encoder's time resolution.
+  int64_t stem_stride = 1;
   int64_t object_features = 0;  // > 0: an embedding joined before the last layer
   // How the map reaches the last layer. kMean: the global mean (the delay
   // must fit in the blocks' receptive field: a few hundred samples, about

@@ -67,13 +67,21 @@ class DepthTask : public TrainTask {
     o.target = config.target == "indirect" ? DepthTarget::kOnset
                : config.highlight          ? DepthTarget::kDepth
                                            : DepthTarget::kArrival;
-    o.regressor.input_samples = config.input_samples > 0 ? config.input_samples : clip_samples_;
+    double farthest_m = 0;
+    for (int64_t i = 0; i < distance_.size(0); ++i)
+      farthest_m = std::max(farthest_m, distance_[i].item<double>());
+    const int64_t needed =
+        o.lead_samples + config.augment_shift_samples +
+        static_cast<int64_t>(std::ceil(1.15 * farthest_m / o.speed_of_sound_mps * o.audio_rate_hz));
+    o.regressor.input_samples =
+        config.input_samples > 0 ? config.input_samples : std::min(needed, clip_samples_);
     o.regressor.highlight = config.highlight;
     o.regressor.encoder_channels = config.encoder_channels;
     o.regressor.encoder_window_samples = config.encoder_window_samples;
     o.regressor.encoder_stride_samples = config.encoder_stride_samples;
     o.regressor.residual_channels = config.residual_channels;
     o.regressor.residual_blocks = config.residual_blocks;
+    o.regressor.stem_stride = config.stem_stride;
     o.regressor.pooling = config.pooling == "time" ? models::DepthRegressorOptions::Pooling::kTime
                                                    : models::DepthRegressorOptions::Pooling::kMean;
     o.object_features = config.object_features;

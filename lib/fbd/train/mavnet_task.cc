@@ -96,11 +96,13 @@ class MavNetTask : public TrainTask {
       log::info("mavnet: audio encoder starts from ", config.audio_model.string());
     }
     const int64_t crop = store.h5().dims(singles_ + "/" + schema::kMask).at(1);
-    if (crop % net_->size_multiple() != 0)
-      throw_input_error(store.path().string(),
-                        "crops of " + std::to_string(crop) + " px are not a multiple of " +
-                            std::to_string(net_->size_multiple()) +
-                            " (rebuild with --crop-size 128, or fewer --down-channels)");
+    input_size_ = config.mavnet_input_size > 0 ? config.mavnet_input_size : crop;
+    if (input_size_ % net_->size_multiple() != 0)
+      throw_input_error(
+          config.mavnet_input_size > 0 ? "--mavnet-input-size" : store.path().string(),
+          "crops of " + std::to_string(input_size_) + " px are not a multiple of " +
+              std::to_string(net_->size_multiple()) +
+              " (use --mavnet-input-size 64 or 128, or fewer --down-channels)");
   }
 
   Task task() const override { return Task::kMavNet; }
@@ -120,8 +122,9 @@ class MavNetTask : public TrainTask {
 
   TensorMap prepare(TensorMap rows, uint64_t seed, bool augment) const override {
     TensorMap out;
-    at::Tensor rgbf = rgbf_batch(rows.at("rgb"), dequantise_flow(rows.at("flow")));
-    at::Tensor mask = rows.at("mask").to(torch::kFloat).unsqueeze(1);
+    at::Tensor rgbf =
+        resize_rgbf(rgbf_batch(rows.at("rgb"), dequantise_flow(rows.at("flow"))), input_size_);
+    at::Tensor mask = resize_mask(rows.at("mask").to(torch::kFloat).unsqueeze(1), input_size_);
     at::Tensor audio = rows.at("audio");
     if (augment) {
       if (flip_) {
@@ -243,7 +246,11 @@ class MavNetTask : public TrainTask {
             multi.ratio("iou", "valid")};
   }
 
-  std::string model_options_json() const override { return to_json(options_); }
+  std::string model_options_json() const override {
+    return nlohmann::json{{"network", nlohmann::json::parse(to_json(options_))},
+                          {"input_size", input_size_}}
+        .dump();
+  }
 
  private:
   static std::vector<int64_t> to_vector(const at::Tensor& t) {
@@ -313,6 +320,7 @@ class MavNetTask : public TrainTask {
   std::vector<std::string> recordings_;
   AudioAugmentation augmentation_;
   bool flip_ = true;
+  int64_t input_size_ = 128;
   double mask_weight_ = 1;
   models::MavNetOptions options_;
   models::MavNet net_{nullptr};

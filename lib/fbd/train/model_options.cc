@@ -130,6 +130,7 @@ models::DepthRegressorOptions depth_regressor_options_from_json(const std::strin
     o.encoder_stride_samples = j.at("encoder_stride_samples");
     o.residual_channels = j.at("residual_channels");
     o.residual_blocks = j.at("residual_blocks");
+    o.stem_stride = j.at("stem_stride");
     o.object_features = j.at("object_features");
     o.pooling = j.at("pooling") == "time" ? models::DepthRegressorOptions::Pooling::kTime
                                           : models::DepthRegressorOptions::Pooling::kMean;

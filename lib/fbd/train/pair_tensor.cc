@@ -32,6 +32,20 @@ at::Tensor rgbf_tensor(const clip::PairInput& pair) {
   return rgbf_batch(r, f);  // copies: the result owns its memory
 }
 
+at::Tensor resize_rgbf(const at::Tensor& rgbf, int64_t size) {
+  if (rgbf.size(2) == size && rgbf.size(3) == size) return rgbf;
+  const std::vector<int64_t> shape{size, size};
+  at::Tensor out = at::upsample_bilinear2d(rgbf, at::IntArrayRef(shape), /*align_corners=*/false);
+  // Flow is in crop pixels: a smaller crop moves fewer of them.
+  out.narrow(1, 3, 2).mul_(static_cast<double>(size) / static_cast<double>(rgbf.size(3)));
+  return out;
+}
+
+at::Tensor resize_mask(const at::Tensor& mask, int64_t size) {
+  if (mask.size(2) == size && mask.size(3) == size) return mask;
+  return at::adaptive_avg_pool2d(mask, {size, size}).gt(0.5).to(mask.scalar_type());
+}
+
 at::Tensor dequantise_flow(const at::Tensor& stored) {
   return stored.to(at::kFloat).mul(dataset::schema::kFlowScalePx);
 }

@@ -20,14 +20,43 @@ void add_fields(ConfigText& text, const TrainConfig& config, bool for_resume) {
   visit_train_fields([&](const char* name, auto member, const char*) {
     const std::string key = name;
     // Only how long, where and on how many processes to run may change.
-    if (for_resume && (key == "epochs" || key == "device" || key == "out" || key == "master" ||
-                       key == "rank" || key == "world_size" || key == "prefetch_batches"))
+    if (for_resume &&
+        (key == "epochs" || key == "profile" || key == "device" || key == "out" ||
+         key == "master" || key == "rank" || key == "world_size" || key == "prefetch_batches"))
       return;
     text.add(ConfigText::flag_name(name), config.*member);
   });
 }
 
 }  // namespace
+
+TrainConfig train_profile(const std::string& name, const std::string& task) {
+  TrainConfig c;
+  c.profile = name;
+  c.task = task;
+  if (name == "study") return c;
+  if (name != "quick") throw_input_error("--profile", "'" + name + "' is not study or quick");
+  c.patience = 5;
+  switch (parse_task(task)) {
+    case Task::kAudio:  // cheap already: a ResNet-18 on a 64x14 spectrogram
+      c.epochs = 20;
+      break;
+    case Task::kMavNet:  // 128-pixel crops cost ~5 GFLOP a pair; 64 and half the width, 1/16
+      c.epochs = 4;
+      c.mavnet_input_size = 64;
+      c.down_channels = {8, 16, 32, 64, 128};
+      c.samples_per_epoch = 1024;
+      c.val_samples = 512;
+      break;
+    case Task::kDepth:  // the 2-D blocks over [64 x 1000] maps dominate
+      c.epochs = 15;
+      c.encoder_channels = 16;
+      c.residual_channels = 16;
+      c.stem_stride = 2;
+      break;
+  }
+  return c;
+}
 
 void validate(const TrainConfig& config) {
   parse_task(config.task);
@@ -44,6 +73,7 @@ void validate(const TrainConfig& config) {
   require(config.min_learning_rate >= 0, "--min-learning-rate", "must not be negative");
   require(config.patience >= 0, "--patience", "must not be negative");
   require(config.samples_per_epoch >= 0, "--samples-per-epoch", "must not be negative");
+  require(config.val_samples >= 0, "--val-samples", "must not be negative");
   require(config.device == "auto" || config.device == "cpu" || config.device == "cuda", "--device",
           "must be auto, cpu or cuda");
   require(config.read_block_rows >= 1, "--read-block-rows", "must be at least 1");
@@ -59,6 +89,7 @@ void validate(const TrainConfig& config) {
   require(config.hop_samples >= 1, "--hop-samples", "must be at least 1");
   require(!config.down_channels.empty(), "--down-channels", "needs at least one block");
   for (int c : config.down_channels) require(c >= 1, "--down-channels", "must all be at least 1");
+  require(config.mavnet_input_size >= 0, "--mavnet-input-size", "must not be negative");
   require(config.mask_loss_weight >= 0, "--mask-loss-weight", "must not be negative");
   require(config.input_samples >= 0, "--input-samples", "must not be negative");
   require(config.lead_samples >= -1, "--lead-samples", "must be -1 (the store's) or more");
@@ -72,6 +103,7 @@ void validate(const TrainConfig& config) {
   require(config.encoder_window_samples >= 1, "--encoder-window-samples", "must be at least 1");
   require(config.encoder_stride_samples >= 1, "--encoder-stride-samples", "must be at least 1");
   require(config.residual_channels >= 1, "--residual-channels", "must be at least 1");
+  require(config.stem_stride >= 1, "--stem-stride", "must be at least 1");
   require(config.residual_blocks >= 0, "--residual-blocks", "must not be negative");
   require(config.temperature_c > -60 && config.temperature_c < 60, "--temperature-c",
           "must be an air temperature in (-60, 60) °C");

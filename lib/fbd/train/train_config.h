@@ -12,6 +12,9 @@ namespace fbd::train {
 
 struct TrainConfig {
   std::string task;            // audio, mavnet or depth (the positional argument)
+  // study: the study's network sizes and 30 epochs; quick: networks and
+  // epochs sized for a 2-core machine (train_profile() says which).
+  std::string profile = "study";
   std::filesystem::path data;  // store.h5, or the folder holding it
   std::filesystem::path out;   // the run folder
 
@@ -33,6 +36,9 @@ struct TrainConfig {
   // Training rows per epoch: 0 takes every row once; fewer gives a seeded
   // subset, new each epoch (quick runs on 2 cores).
   int samples_per_epoch = 0;
+  // Validation rows per epoch: 0 takes all; fewer gives one seeded subset,
+  // the same every epoch so that epochs compare.
+  int val_samples = 0;
   std::string device = "auto";  // auto (CUDA when available), cpu or cuda
 
   // The loader: rows read in blocks, shuffled within a few blocks at a time
@@ -59,12 +65,18 @@ struct TrainConfig {
 
   // MAVNet.
   std::vector<int> down_channels = {16, 32, 64, 128, 256};
+  // The crop is resized to this many pixels a side before the network (0:
+  // the store's crop, 128 by default). MAVNet's cost grows with its square:
+  // a 128-pixel crop costs about 5 GFLOP a pair for a training step.
+  int mavnet_input_size = 0;
   std::filesystem::path audio_model;  // an audio run's model.pt to start the encoder from
   double mask_loss_weight = 1.0;
   bool augment_flip = true;  // mirror crops left-right (the flow's x flips with them)
 
   // Depth regressor.
-  int input_samples = 0;  // 0: the store's whole depth clip
+  // 0: enough for the farthest training distance (+15 %) and the shifts, at
+  // most the store's clip; a sound farther than that is not in the input.
+  int input_samples = 0;
   int lead_samples = -1;  // audio before the video contact time; -1: as the store cut it
   bool highlight = true;  // false: the study's ablation without the highlight channel
   int highlight_samples = 24;
@@ -76,6 +88,7 @@ struct TrainConfig {
   int encoder_stride_samples = 8;
   int residual_channels = 32;
   int residual_blocks = 4;
+  int stem_stride = 1;
   // mean: the study's global pooling (delays within the blocks' reach, a few
   // metres); time: keep the time axis into the last layer (any delay the
   // clip holds).
@@ -91,6 +104,7 @@ struct TrainConfig {
 
 template <typename Visitor>
 void visit_train_fields(Visitor&& v) {
+  v("profile", &TrainConfig::profile, "study (the study's sizes) or quick (sized for 2 CPU cores)");
   v("data", &TrainConfig::data, "The store (store.h5 or the folder holding it)");
   v("out", &TrainConfig::out, "Run folder (model.pt, metrics.csv, checkpoint.pt, config.toml)");
   v("epochs", &TrainConfig::epochs, "Epochs to train (a rerun with more continues)");
@@ -107,6 +121,8 @@ void visit_train_fields(Visitor&& v) {
   v("patience", &TrainConfig::patience,
     "Stop after this many epochs without improvement (0: never)");
   v("samples_per_epoch", &TrainConfig::samples_per_epoch, "Training rows per epoch (0: all)");
+  v("val_samples", &TrainConfig::val_samples,
+    "Validation rows per epoch (0: all; else one fixed subset)");
   v("device", &TrainConfig::device, "auto, cpu or cuda");
   v("read_block_rows", &TrainConfig::read_block_rows, "Rows per read from the store");
   v("shuffle_blocks", &TrainConfig::shuffle_blocks, "Blocks shuffled together");
@@ -123,11 +139,14 @@ void visit_train_fields(Visitor&& v) {
   v("hop_samples", &TrainConfig::hop_samples, "Hop of the spectrogram");
   v("object_head", &TrainConfig::object_head, "Audio task: also classify the object");
   v("down_channels", &TrainConfig::down_channels, "MAVNet down blocks (the up path mirrors them)");
+  v("mavnet_input_size", &TrainConfig::mavnet_input_size,
+    "MAVNet: crop side fed to the network (0: the store's)");
   v("audio_model", &TrainConfig::audio_model,
     "MAVNet: start the audio encoder from this audio model");
   v("mask_loss_weight", &TrainConfig::mask_loss_weight, "MAVNet: weight of the mask loss");
   v("augment_flip", &TrainConfig::augment_flip, "MAVNet: mirror crops left-right at random");
-  v("input_samples", &TrainConfig::input_samples, "Depth: input length (0: the store's clip)");
+  v("input_samples", &TrainConfig::input_samples,
+    "Depth: input length (0: the farthest training distance's)");
   v("lead_samples", &TrainConfig::lead_samples,
     "Depth: audio before the video time (-1: the store's)");
   v("highlight", &TrainConfig::highlight, "Depth: mark the video time in a second channel");
@@ -142,6 +161,8 @@ void visit_train_fields(Visitor&& v) {
   v("residual_channels", &TrainConfig::residual_channels,
     "Depth: width of the first residual block");
   v("residual_blocks", &TrainConfig::residual_blocks, "Depth: residual blocks");
+  v("stem_stride", &TrainConfig::stem_stride,
+    "Depth: stride of the 2-D stem (2: four times cheaper blocks)");
   v("pooling", &TrainConfig::pooling, "Depth: mean (global) or time (keep the time axis)");
   v("temperature_c", &TrainConfig::temperature_c, "Depth: air temperature for the speed of sound");
   v("augment_shift_samples", &TrainConfig::augment_shift_samples,
@@ -150,6 +171,12 @@ void visit_train_fields(Visitor&& v) {
   v("augment_noise_snr_db", &TrainConfig::augment_noise_snr_db,
     "White noise this far below the clip (0: off)");
 }
+
+// The defaults of a profile for a task: "study" is TrainConfig{}; "quick"
+// shrinks the networks and epochs so that all three tasks train on the quick
+// store in minutes on 2 cores. Throws fbd::Error (input, --profile) for
+// another name.
+TrainConfig train_profile(const std::string& name, const std::string& task);
 
 // Rejects out-of-range settings before any work starts (fbd::Error, input,
 // naming the flag).

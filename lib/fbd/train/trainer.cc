@@ -118,6 +118,12 @@ TrainResult train(const TrainConfig& given) {
   for (size_t i = 0; i < recordings.size(); ++i)
     (val_recordings.count(recordings[i]) ? val_rows : train_rows)
         .push_back(static_cast<int64_t>(i));
+  if (config.val_samples > 0 && static_cast<int64_t>(val_rows.size()) > config.val_samples) {
+    SeededDraw draw(mix_seed(config.seed, 0x7a15));
+    draw.shuffle(val_rows);
+    val_rows.resize(static_cast<size_t>(config.val_samples));
+    std::sort(val_rows.begin(), val_rows.end());
+  }
   const int64_t global_batch = config.batch_size;
   if (static_cast<int64_t>(train_rows.size()) < global_batch)
     throw_input_error(store.path().string(),
@@ -148,7 +154,7 @@ TrainResult train(const TrainConfig& given) {
   } else {
     state.fingerprint = fingerprint;
     state.learning_rate = config.learning_rate;
-    state.columns = {"epoch", "learning_rate", "seconds", "train_samples"};
+    state.columns = {"epoch", "learning_rate", "seconds", "val_seconds", "train_samples"};
     for (const auto& m : task->metric_names()) state.columns.push_back("train_" + m);
     for (const auto& m : task->metric_names()) state.columns.push_back("val_" + m);
   }
@@ -275,15 +281,17 @@ TrainResult train(const TrainConfig& given) {
       values = dist.sum(values);
       for (size_t i = 0; i < keys.size(); ++i) train_sums.sums[keys[i]] = values[i];
     }
+    const double train_seconds = state.partial_seconds + seconds_since(t0);
+    const auto v0 = std::chrono::steady_clock::now();
     MetricSums val_sums;
     evaluate(val_sums);
+    const double val_seconds = seconds_since(v0);
     const std::vector<double> train_metrics = task->metrics(train_sums);
     const std::vector<double> val_metrics =
         val_rows.empty() ? std::vector<double>(train_metrics.size(), std::nan(""))
                          : task->metrics(val_sums);
-    const double seconds = state.partial_seconds + seconds_since(t0);
-    std::vector<double> row{static_cast<double>(epoch + 1), state.learning_rate, seconds,
-                            train_sums.get("rows")};
+    std::vector<double> row{static_cast<double>(epoch + 1), state.learning_rate, train_seconds,
+                            val_seconds, train_sums.get("rows")};
     row.insert(row.end(), train_metrics.begin(), train_metrics.end());
     row.insert(row.end(), val_metrics.begin(), val_metrics.end());
     state.metrics.push_back(row);
@@ -317,7 +325,7 @@ TrainResult train(const TrainConfig& given) {
     log::info("train: epoch ", epoch + 1, "/", config.epochs, ": train loss ",
               format_value(train_metrics.at(0)),
               val_rows.empty() ? std::string() : ", val loss " + format_value(val_metrics.at(0)),
-              better ? " (best)" : "", ", ", format_value(seconds), " s");
+              better ? " (best)" : "", ", ", format_value(train_seconds + val_seconds), " s");
     if (config.patience > 0 && state.epochs_since_best >= config.patience) {
       state.finished = true;
       state.finish_reason =
