@@ -261,6 +261,7 @@ TrainResult train(const TrainConfig& given) {
         break;
       }
     }
+    result.loader_wait_s += loader.wait_s();
     if (stopped) {
       state.partial = train_sums;
       state.partial_seconds += seconds_since(t0);

@@ -17,6 +17,9 @@ struct TrainResult {
   double best_loss = 0;         // validation loss (training loss without validation)
   std::string finish_reason;    // "epochs", "early stop", ...
   std::filesystem::path model;  // model.pt
+  // Seconds the training steps of this call spent waiting for the loader
+  // thread (validation not counted): how far the data falls behind the math.
+  double loader_wait_s = 0;
 };
 
 // Throws fbd::Error (input) for bad settings or input before any work starts.
