@@ -38,3 +38,14 @@ target_link_libraries(impact_onsets_accuracy PRIVATE fbd::clip)
 add_executable(clip_chain_accuracy clip_chain_accuracy.cc)
 target_compile_options(clip_chain_accuracy PRIVATE -Wall -Wextra)
 target_link_libraries(clip_chain_accuracy PRIVATE fbd::clip opencv_imgcodecs)
+
+# ---- training loop vs bare math ---------------------------------------------
+# A plain main (one run measures the loop and the bare steps alternately);
+# tiny_store.h, the tests' synthetic store, lives with the train tests.
+add_executable(bench_train_loop bench_train_loop.cc)
+target_compile_options(bench_train_loop PRIVATE -Wall -Wextra)
+target_include_directories(bench_train_loop PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../train)
+target_link_libraries(bench_train_loop PRIVATE fbd::train)
+add_test(NAME bench_train_loop_smoke COMMAND bench_train_loop --quick --reps=1)
+set_tests_properties(bench_train_loop_smoke PROPERTIES TIMEOUT 300)
+# ---- end training loop ------------------------------------------------------
