@@ -14,6 +14,9 @@ if [[ ! -x "$bench" ]]; then
   FBD_BUILD_DIR="$build" bash scripts/build.sh -DFBD_BUILD_BENCHMARKS=ON
 fi
 mkdir -p "$out"
+# LibTorch's OpenMP threads spin while waiting unless told (fbd-train sets it
+# for itself; the benchmark calls the library directly).
+export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
 "$bench" --threads="${FBD_THREADS:-2}" --out="$out/work" --markdown="$out/summary.md" "$@"
 # The stores and run folders are scratch; the summary is the result.
 rm -rf "$out/work"

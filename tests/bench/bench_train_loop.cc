@@ -201,6 +201,12 @@ void run_loop(const TrainConfig& config, const fs::path& run, Measured& m) {
   const auto t0 = std::chrono::steady_clock::now();
   const fbd::train::TrainResult r = fbd::train::train(c);
   const double wall = seconds_since(t0);
+  // train() turns SIGINT/SIGTERM into a checkpoint and a return; the
+  // benchmark stops there instead of timing a partial run.
+  if (r.interrupted) {
+    std::fprintf(stderr, "bench_train_loop: interrupted\n");
+    std::exit(130);
+  }
   std::ifstream in(fbd::train::metrics_path(run));
   std::string line;
   std::getline(in, line);

@@ -17,6 +17,8 @@
 #include <sstream>
 #include <thread>
 
+#include "fbd/core/atomic_file.h"
+#include "fbd/core/config_text.h"
 #include "fbd/core/error.h"
 #include "fbd/core/threads.h"
 #include "fbd/models/audio_encoder.h"
@@ -598,6 +600,57 @@ TEST(PairTensor, TheClipChainsPairAndTheStoresPairGiveOneInput) {
   EXPECT_LT((from_chain - from_store).abs().max().item<double>(), 1.0 / 64 / kFlowUnitPx + 1e-6);
   EXPECT_NEAR(from_chain[0][0][0][0].item<double>(), 10 / 255.0, 1e-6);
   EXPECT_NEAR(from_chain[0][4][0][0].item<double>(), -2.6 / kFlowUnitPx, 1e-6);
+}
+
+}  // namespace
+}  // namespace fbd::train
+
+namespace fbd::train {
+namespace {
+
+// ---- the documented config ---------------------------------------------------------------------
+
+TEST(TrainConfig, TheDocumentedConfigListsEveryKeyAndReadsBack) {
+  const std::string text = read_text_file(std::string(FBD_SOURCE_DIR) + "/configs/fbd-train.toml");
+  const TrainConfig defaults;
+  int keys = 0;
+  std::string uncommented;
+  visit_train_fields([&](const char* name, auto member, const char* help) {
+    ++keys;
+    ConfigText line;
+    line.add(ConfigText::flag_name(name), defaults.*member);
+    std::string expected = line.str();
+    expected.pop_back();
+    EXPECT_NE(text.find("# " + expected + "\n"), std::string::npos)
+        << "want '# " << expected << "'";
+    EXPECT_NE(text.find(help), std::string::npos) << "help of " << name;
+    if (std::string(name) != "data" && std::string(name) != "out") uncommented += expected + "\n";
+  });
+  EXPECT_GT(keys, 40);
+  // Every key, uncommented, is accepted by the command's parser: the run
+  // gets as far as the missing store.
+  const fs::path dir = fresh_dir("config");
+  write_text_file_atomic(dir / "all.toml", uncommented);
+  const std::string exe = std::string(FBD_BINARY_DIR) + "/bin/fbd-train";
+  const std::string cmd = exe + " depth --config " + (dir / "all.toml").string() + " --data " +
+                          (dir / "none.h5").string() + " --out " + (dir / "run").string() + " 2>" +
+                          (dir / "err.txt").string();
+  EXPECT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 2);
+  EXPECT_NE(read_text_file(dir / "err.txt").find("no such store"), std::string::npos)
+      << read_text_file(dir / "err.txt");
+}
+
+TEST(TrainConfig, ProfilesAreValidAndOthersRefused) {
+  for (const char* task : {"audio", "mavnet", "depth"}) {
+    TrainConfig quick = train_profile("quick", task);
+    quick.data = "x";
+    quick.out = "y";
+    EXPECT_NO_THROW(validate(quick)) << task;
+    EXPECT_LE(quick.epochs, 20);
+  }
+  EXPECT_EQ(train_profile("study", "depth").epochs, TrainConfig{}.epochs);
+  EXPECT_NE(message_of([] { train_profile("fast", "depth"); }).find("--profile"),
+            std::string::npos);
 }
 
 }  // namespace

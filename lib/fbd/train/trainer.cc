@@ -140,14 +140,17 @@ TrainResult train(const TrainConfig& given) {
   fs::create_directories(config.out);
   const fs::path checkpoint = checkpoint_path(config.out);
   TrainState state;
-  const std::string fingerprint = resume_fingerprint(config);
+  // A rerun resumes only the same settings on the same store.
+  const std::string fingerprint =
+      resume_fingerprint(config) + "store = " + store.provenance().fingerprint + "\n";
   if (fs::exists(checkpoint)) {
     state = load_checkpoint(checkpoint, *net, optimizer);
     if (state.fingerprint != fingerprint)
       throw_input_error(
           config.out.string(),
-          "holds a run with other settings (only --epochs, --device and the process "
-          "placement may change on a rerun); use another --out or remove checkpoint.pt");
+          "holds a run with other settings or of another store (only --epochs, --device and "
+          "the process placement may change on a rerun); use another --out or remove "
+          "checkpoint.pt");
     net->to(device);
     log::info("train: resuming ", config.out.string(), " after epoch ", state.epochs_done,
               state.batches_done ? " and " + std::to_string(state.batches_done) + " batches" : "");
