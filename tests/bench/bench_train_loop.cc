@@ -9,7 +9,7 @@
 // thread (what the loader thread has to hide).
 //
 //   bench_train_loop [--task=all|audio|mavnet|depth] [--epochs=N] [--threads=N]
-//                    [--reps=N] [--batch=N] [--scale=X] [--quick] [--out=DIR]
+//                    [--reps=N] [--batch=N] [--scale=X] [--profile=study|quick] [--quick] [--out=DIR]
 //                    [--markdown=FILE]
 #include <torch/torch.h>
 #include <unistd.h>
@@ -53,6 +53,7 @@ struct Options {
   int reps = 2;
   int batch = 32;
   double scale = 1;    // × the rows of each task's store
+  std::string profile = "study";  // fbd-train's profile: the networks' sizes
   bool quick = false;  // tiny networks and stores: the smoke test
   fs::path out;
   fs::path markdown;
@@ -83,6 +84,7 @@ Setup setup_for(const std::string& task, const Options& o) {
   s.store.pairs_per_sequence = 1;
   s.store.multi = false;
   TrainConfig& c = s.config;
+  c = fbd::train::train_profile(o.profile, task);
   c.task = task;
   c.epochs = o.epochs;
   c.batch_size = o.batch;
@@ -287,6 +289,8 @@ int main(int argc, char** argv) {
       o.reps = std::stoi(v);
     } else if (starts_with(a, "--batch=", &v)) {
       o.batch = std::stoi(v);
+    } else if (starts_with(a, "--profile=", &v)) {
+      o.profile = v;
     } else if (starts_with(a, "--scale=", &v)) {
       o.scale = std::stod(v);
     } else if (starts_with(a, "--out=", &v)) {
@@ -297,7 +301,7 @@ int main(int argc, char** argv) {
       o.quick = true;
     } else {
       std::cerr << "usage: bench_train_loop [--task=all|audio|mavnet|depth] [--epochs=N] "
-                   "[--threads=N] [--reps=N] [--batch=N] [--scale=X] [--quick] [--out=DIR] "
+                   "[--threads=N] [--reps=N] [--batch=N] [--scale=X] [--profile=study|quick] [--quick] [--out=DIR] "
                    "[--markdown=FILE]\n";
       return 2;
     }

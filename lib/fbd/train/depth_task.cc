@@ -27,6 +27,10 @@ namespace schema = dataset::schema;
 // An onset farther than this from where the distance puts the sound is
 // another sound; the indirect target has no label for that row.
 constexpr double kOnsetGateS = 0.02;
+// Depth clips are small next to the pairs (the quick store's are 23 MB): held
+// in memory, every epoch after the first read costs nothing. Larger sets are
+// read block by block like the pairs.
+constexpr int64_t kCachedAudioBytes = int64_t{512} << 20;
 
 std::vector<int64_t> long_vector(const at::Tensor& t) {
   const at::Tensor c = t.to(torch::kLong).contiguous();
@@ -43,6 +47,8 @@ class DepthTask : public TrainTask {
       throw_input_error(store.path().string(), "has no training depth samples (" + group_ + ")");
     const int64_t n = store.h5().dims(group_ + "/distance_m").at(0);
     clip_samples_ = store.h5().dims(group_ + "/audio").at(1);
+    if (n * clip_samples_ * static_cast<int64_t>(sizeof(float)) <= kCachedAudioBytes)
+      audio_ = read_rows_tensor<float>(store, group_ + "/audio", 0, n);
     distance_ = read_rows_tensor<float>(store, group_ + "/distance_m", 0, n);
     video_sample_ = long_vector(read_rows_tensor<int32_t>(store, group_ + "/video_sample", 0, n));
     fps_ = long_vector(read_rows_tensor<int32_t>(store, group_ + "/fps", 0, n));
@@ -118,7 +124,9 @@ class DepthTask : public TrainTask {
   const std::vector<std::string>& row_recordings() const override { return recordings_; }
 
   TensorMap read_rows(int64_t first, int64_t end) const override {
-    TensorMap t{{"audio", read_rows_tensor<float>(store_, group_ + "/audio", first, end)},
+    TensorMap t{{"audio", audio_.defined()
+                              ? audio_.slice(0, first, end)
+                              : read_rows_tensor<float>(store_, group_ + "/audio", first, end)},
                 {"distance_m", distance_.slice(0, first, end).clone()},
                 {"row", torch::arange(first, end, torch::kLong)}};
     if (options_.object_features) {
@@ -275,6 +283,7 @@ class DepthTask : public TrainTask {
   const TrainingStore& store_;
   std::string group_;
   int64_t clip_samples_ = 0;
+  at::Tensor audio_;  // all clips, when they fit kCachedAudioBytes
   at::Tensor distance_;
   std::vector<int64_t> video_sample_, fps_, sequence_, onset_sample_, crop_frame_, rates_;
   std::vector<std::string> recordings_;

@@ -113,6 +113,7 @@ std::string to_json(const models::DepthRegressorOptions& o) {
       {"encoder_stride_samples", o.encoder_stride_samples},
       {"residual_channels", o.residual_channels},
       {"residual_blocks", o.residual_blocks},
+      {"stem_stride", o.stem_stride},
       {"object_features", o.object_features},
       {"pooling", o.pooling == models::DepthRegressorOptions::Pooling::kTime ? "time" : "mean"},
       {"output_offset", o.output_offset},

@@ -47,6 +47,9 @@ TrainConfig train_profile(const std::string& name, const std::string& task) {
       c.down_channels = {8, 16, 32, 64, 128};
       c.samples_per_epoch = 1024;
       c.val_samples = 512;
+      // A sequence's 40 pairs lie together: small blocks spread an epoch's
+      // 1024 pairs over many sequences instead of a few.
+      c.read_block_rows = 32;
       break;
     case Task::kDepth:  // the 2-D blocks over [64 x 1000] maps dominate
       c.epochs = 15;

@@ -220,9 +220,14 @@ TrainResult train(const TrainConfig& given) {
       task->loss(to_device(std::move(batch->second), device), sums);
   };
 
-  while (!state.finished && state.epochs_done < config.epochs) {
-    const int epoch = state.epochs_done;  // 0-based
-    const auto t0 = std::chrono::steady_clock::now();
+  // An epoch's loader; the next one starts while this epoch validates, so
+  // its first buffer is read by the time its first step needs it.
+  struct EpochLoader {
+    int epoch = 0;
+    int64_t batches = 0;
+    std::unique_ptr<BatchLoader> loader;
+  };
+  auto start_epoch = [&](int epoch, int64_t skip) {
     PlanOptions p;
     p.batch_size = global_batch;
     p.block_rows = config.read_block_rows;
@@ -231,13 +236,27 @@ TrainResult train(const TrainConfig& given) {
     p.world_size = dist.world_size();
     p.rank = dist.rank();
     p.seed = config.seed;
+    auto e = std::make_unique<EpochLoader>();
+    e->epoch = epoch;
     std::vector<PlannedBuffer> plan = plan_epoch(train_rows, p, epoch);
-    const int64_t batches = batch_count(plan);
-    MetricSums train_sums = state.partial;
-    BatchLoader loader(
+    e->batches = batch_count(plan);
+    e->loader = std::make_unique<BatchLoader>(
         std::move(plan), read,
         [&](TensorMap rows, uint64_t seed) { return task->prepare(std::move(rows), seed, true); },
-        state.batches_done, config.prefetch_batches);
+        skip, config.prefetch_batches);
+    return e;
+  };
+  std::unique_ptr<EpochLoader> next;
+
+  while (!state.finished && state.epochs_done < config.epochs) {
+    const int epoch = state.epochs_done;  // 0-based
+    const auto t0 = std::chrono::steady_clock::now();
+    MetricSums train_sums = state.partial;
+    // The loader started during the last epoch's validation, or a new one.
+    std::unique_ptr<EpochLoader> current = std::move(next);
+    if (!current || current->epoch != epoch) current = start_epoch(epoch, state.batches_done);
+    const int64_t batches = current->batches;
+    BatchLoader& loader = *current->loader;
     Progress progress("epoch " + std::to_string(epoch + 1) + "/" + std::to_string(config.epochs),
                       batches, "batches");
     progress.advance(state.batches_done);
@@ -286,6 +305,8 @@ TrainResult train(const TrainConfig& given) {
       for (size_t i = 0; i < keys.size(); ++i) train_sums.sums[keys[i]] = values[i];
     }
     const double train_seconds = state.partial_seconds + seconds_since(t0);
+    current.reset();
+    if (epoch + 1 < config.epochs) next = start_epoch(epoch + 1, 0);
     const auto v0 = std::chrono::steady_clock::now();
     MetricSums val_sums;
     evaluate(val_sums);
