@@ -279,6 +279,7 @@ TEST(Train, RejectsBadSettingsBeforeAnyWork) {
   fails_with([](TrainConfig& c) { c.task = "sound"; }, "not one of audio, mavnet, depth");
   fails_with([](TrainConfig& c) { c.data = "/nonexistent/store.h5"; }, "no such store");
   fails_with([](TrainConfig& c) { c.target = "sideways"; }, "--target");
+  fails_with([](TrainConfig& c) { c.mask_loss = "l2"; }, "--mask-loss");
   fails_with([](TrainConfig& c) { c.batch_size = 1000; }, "fewer than one batch");
   EXPECT_FALSE(fs::exists(out / "run" / "checkpoint.pt"));
 }
@@ -376,6 +377,7 @@ TEST(Train, AudioEncoderLearnsTheMaterialAndMavNetStartsFromIt) {
   TrainConfig m = small_config("mavnet", out / "mavnet");
   m.epochs = 2;
   m.audio_model = model_path(out / "audio");
+  m.mask_loss = "bce_dice";
   train(m);
   const auto mcsv = read_csv(metrics_path(out / "mavnet"));
   ASSERT_EQ(mcsv.size(), 3u);

@@ -67,6 +67,7 @@ class MavNetTask : public TrainTask {
     augmentation_ = {0, config.augment_gain_db, config.augment_noise_snr_db};
     flip_ = config.augment_flip;
     mask_weight_ = config.mask_loss_weight;
+    mask_dice_ = config.mask_loss == "bce_dice";
     options_ = mavnet_options(config, store.audio_rate_hz());
     if (!config.audio_model.empty()) {
       // The pretrained encoder's own sizes win over the config's.
@@ -160,9 +161,18 @@ class MavNetTask : public TrainTask {
     const at::Tensor valid = label.gt(0.5);
     const int64_t n_valid = valid.sum().item<int64_t>();
     at::Tensor mask_loss = torch::zeros({}, label.options());
-    if (n_valid > 0)
-      mask_loss = F::binary_cross_entropy_with_logits(out.mask_logits.index({valid}),
-                                                      batch.at("mask").index({valid}));
+    if (n_valid > 0) {
+      const at::Tensor logits = out.mask_logits.index({valid}),
+                       truth = batch.at("mask").index({valid});
+      mask_loss = F::binary_cross_entropy_with_logits(logits, truth);
+      if (mask_dice_) {
+        // Objects cover a few percent of the crop: per-pixel BCE alone is
+        // content with an empty mask; the soft Dice term is not.
+        const at::Tensor p = torch::sigmoid(logits).flatten(1), t = truth.flatten(1);
+        const at::Tensor dice = (2 * (p * t).sum(1) + 1) / (p.sum(1) + t.sum(1) + 1);
+        mask_loss = mask_loss + (1 - dice).mean();
+      }
+    }
     const at::Tensor loss = label_loss + mask_weight_ * mask_loss;
 
     torch::NoGradGuard no_grad;
@@ -322,6 +332,7 @@ class MavNetTask : public TrainTask {
   bool flip_ = true;
   int64_t input_size_ = 128;
   double mask_weight_ = 1;
+  bool mask_dice_ = true;
   models::MavNetOptions options_;
   models::MavNet net_{nullptr};
 };

@@ -93,6 +93,8 @@ void validate(const TrainConfig& config) {
   require(!config.down_channels.empty(), "--down-channels", "needs at least one block");
   for (int c : config.down_channels) require(c >= 1, "--down-channels", "must all be at least 1");
   require(config.mavnet_input_size >= 0, "--mavnet-input-size", "must not be negative");
+  require(config.mask_loss == "bce" || config.mask_loss == "bce_dice", "--mask-loss",
+          "must be bce or bce_dice");
   require(config.mask_loss_weight >= 0, "--mask-loss-weight", "must not be negative");
   require(config.input_samples >= 0, "--input-samples", "must not be negative");
   require(config.lead_samples >= -1, "--lead-samples", "must be -1 (the store's) or more");

@@ -11,7 +11,7 @@
 namespace fbd::train {
 
 struct TrainConfig {
-  std::string task;            // audio, mavnet or depth (the positional argument)
+  std::string task;  // audio, mavnet or depth (the positional argument)
   // study: the study's network sizes and 30 epochs; quick: networks and
   // epochs sized for a 2-core machine (train_profile() says which).
   std::string profile = "study";
@@ -71,6 +71,9 @@ struct TrainConfig {
   int mavnet_input_size = 0;
   std::filesystem::path audio_model;  // an audio run's model.pt to start the encoder from
   double mask_loss_weight = 1.0;
+  // bce: the study's per-pixel BCE; bce_dice: plus a soft Dice term, which
+  // small objects need (docs/training.md).
+  std::string mask_loss = "bce";
   bool augment_flip = true;  // mirror crops left-right (the flow's x flips with them)
 
   // Depth regressor.
@@ -144,6 +147,7 @@ void visit_train_fields(Visitor&& v) {
   v("audio_model", &TrainConfig::audio_model,
     "MAVNet: start the audio encoder from this audio model");
   v("mask_loss_weight", &TrainConfig::mask_loss_weight, "MAVNet: weight of the mask loss");
+  v("mask_loss", &TrainConfig::mask_loss, "MAVNet: bce (the study's) or bce_dice (plus soft Dice)");
   v("augment_flip", &TrainConfig::augment_flip, "MAVNet: mirror crops left-right at random");
   v("input_samples", &TrainConfig::input_samples,
     "Depth: input length (0: the farthest training distance's)");
