@@ -9,7 +9,8 @@
 // thread (what the loader thread has to hide).
 //
 //   bench_train_loop [--task=all|audio|mavnet|depth] [--epochs=N] [--threads=N]
-//                    [--reps=N] [--batch=N] [--scale=X] [--profile=study|quick] [--quick] [--out=DIR]
+//                    [--reps=N] [--batch=N] [--scale=X] [--profile=study|quick] [--quick]
+//                    [--out=DIR]
 //                    [--markdown=FILE]
 #include <torch/torch.h>
 #include <unistd.h>
@@ -52,9 +53,9 @@ struct Options {
   int threads = 2;
   int reps = 2;
   int batch = 32;
-  double scale = 1;    // × the rows of each task's store
+  double scale = 1;               // × the rows of each task's store
   std::string profile = "study";  // fbd-train's profile: the networks' sizes
-  bool quick = false;  // tiny networks and stores: the smoke test
+  bool quick = false;             // tiny networks and stores: the smoke test
   fs::path out;
   fs::path markdown;
 };
@@ -108,15 +109,7 @@ Setup setup_for(const std::string& task, const Options& o) {
     s.store.video_sample = 480;
     s.store.crop = 32;
     s.store.sequences = std::max(o.batch, 8) + 4;
-    c.audio_base_width = 8;
-    c.audio_embedding_dim = 16;
-    c.n_fft = 256;
-    c.hop_samples = 64;
-    c.n_mels = 16;
-    c.down_channels = {8, 8, 16, 16, 16};
-    c.encoder_channels = 8;
-    c.residual_channels = 8;
-    c.residual_blocks = 2;
+    fbd::train::testing::use_tiny_networks(c);
   }
   return s;
 }
@@ -301,7 +294,8 @@ int main(int argc, char** argv) {
       o.quick = true;
     } else {
       std::cerr << "usage: bench_train_loop [--task=all|audio|mavnet|depth] [--epochs=N] "
-                   "[--threads=N] [--reps=N] [--batch=N] [--scale=X] [--profile=study|quick] [--quick] [--out=DIR] "
+                   "[--threads=N] [--reps=N] [--batch=N] [--scale=X] [--profile=study|quick] "
+                   "[--quick] [--out=DIR] "
                    "[--markdown=FILE]\n";
       return 2;
     }

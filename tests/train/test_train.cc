@@ -71,15 +71,7 @@ TrainConfig small_config(const std::string& task, const fs::path& out) {
   c.epochs = 3;
   c.batch_size = 8;
   c.val_share = 0.2;
-  c.audio_base_width = 8;
-  c.audio_embedding_dim = 16;
-  c.n_fft = 256;
-  c.hop_samples = 64;
-  c.n_mels = 16;
-  c.down_channels = {8, 8, 16, 16, 16};
-  c.encoder_channels = 8;
-  c.residual_channels = 8;
-  c.residual_blocks = 2;
+  testing::use_tiny_networks(c);
   c.read_block_rows = 16;
   return c;
 }

@@ -13,6 +13,7 @@
 #include "fbd/core/seeded_draw.h"
 #include "fbd/dataset/store_schema.h"
 #include "fbd/io/h5_store.h"
+#include "fbd/train/train_config.h"
 
 namespace fbd::train::testing {
 
@@ -40,6 +41,20 @@ inline void add_ring(std::vector<float>& audio, size_t at, int onset, double hz,
   for (int i = 0; i < 400 && onset + i < static_cast<int>(audio.size() - at); ++i)
     audio[at + static_cast<size_t>(onset + i)] +=
         static_cast<float>(amplitude * std::exp(-i / 80.0) * std::sin(2 * M_PI * hz * i / kRateHz));
+}
+
+// Networks a few times smaller than the study's, for stores like this one:
+// tests and the benchmark's quick run check the machinery, not the sizes.
+inline void use_tiny_networks(TrainConfig& c) {
+  c.audio_base_width = 8;
+  c.audio_embedding_dim = 16;
+  c.n_fft = 256;
+  c.hop_samples = 64;
+  c.n_mels = 16;
+  c.down_channels = {8, 8, 16, 16, 16};
+  c.encoder_channels = 8;
+  c.residual_channels = 8;
+  c.residual_blocks = 2;
 }
 
 inline void write_tiny_store(const std::filesystem::path& path, const TinyStoreOptions& o = {}) {
