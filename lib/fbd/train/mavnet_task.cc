@@ -69,24 +69,23 @@ class MavNetTask : public TrainTask {
     mask_weight_ = config.mask_loss_weight;
     mask_dice_ = config.mask_loss == "bce_dice";
     options_ = mavnet_options(config, store.audio_rate_hz());
+    // The pretrained encoder's own sizes win over the config's; it may hold
+    // an object head the embedding does not use.
+    models::AudioEncoder pretrained{nullptr};
     if (!config.audio_model.empty()) {
-      // The pretrained encoder's own sizes win over the config's.
       const ModelInfo info = read_model_info(config.audio_model);
       if (info.task != Task::kAudio)
         throw_input_error(config.audio_model.string(), "is a model of the " + to_string(info.task) +
                                                            " task, not audio (--audio-model)");
-      options_.audio = audio_encoder_options_from_json(
-          nlohmann::json::parse(info.options_json).at("encoder").dump());
+      pretrained = models::AudioEncoder(audio_encoder_options_from_json(
+          nlohmann::json::parse(info.options_json).at("encoder").dump()));
+      load_model_weights(config.audio_model, *pretrained, Task::kAudio);
+      options_.audio = pretrained->options();
       options_.audio.object_classes = 0;  // MAVNet uses the embedding only
     }
     net_ = models::MavNet(options_);
-    if (!config.audio_model.empty()) {
-      // The file may hold an object head the embedding does not use: load
-      // into an encoder of the file's shape, then copy the shared weights.
-      const ModelInfo info = read_model_info(config.audio_model);
-      models::AudioEncoder pretrained(audio_encoder_options_from_json(
-          nlohmann::json::parse(info.options_json).at("encoder").dump()));
-      load_model_weights(config.audio_model, *pretrained, Task::kAudio);
+    if (pretrained) {
+      // Copy the shared weights into MAVNet's encoder.
       torch::NoGradGuard no_grad;
       auto source = pretrained->named_parameters(true);
       auto source_buffers = pretrained->named_buffers(true);
