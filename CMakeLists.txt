@@ -37,7 +37,7 @@ pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 include(cmake/FbdModule.cmake)
 
 # The module ladder (docs/architecture.md): each module may use only those before it.
-set(FBD_MODULES core io sim lidar audio vision clip dataset models train eval tool)
+set(FBD_MODULES core io sim lidar audio vision clip dataset models train infer eval tool)
 foreach(module ${FBD_MODULES})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/lib/fbd/${module}/CMakeLists.txt)
     add_subdirectory(lib/fbd/${module})

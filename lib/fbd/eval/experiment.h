@@ -1,0 +1,65 @@
+#pragma once
+// An experiment file (experiments/<name>.toml): which methods to compare,
+// how to group the test events, and the study's published numbers to show
+// beside ours. docs/evaluation.md documents the keys.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fbd/eval/per_event.h"
+
+namespace fbd::eval {
+
+// How events are grouped into the rows of a table.
+enum class GroupBy { kAll, kFps, kDistance, kMaterial, kMotion, kEnvironment, kObject };
+std::string to_string(GroupBy g);
+GroupBy parse_group_by(const std::string& name);  // throws fbd::Error (input)
+
+// What is measured per event.
+enum class Metric {
+  kDepth,      // |est − distance| (m) and its ratio to the distance
+  kVideoTime,  // |t_video_est − t_video_true| and |t_video_est − the 240 fps estimate| (ms)
+};
+std::string to_string(Metric m);
+Metric parse_metric(const std::string& name);
+
+// A number the study published for one (method, group) cell.
+struct StudyValue {
+  std::string method;  // a method name of this experiment
+  std::string group;   // a group label (see group_label)
+  std::optional<double> median_m, p25_m, p75_m, mean_m, median_rel, mean_rel;
+  std::optional<double> median_ms;  // video timing
+  std::optional<double> precision, recall;
+  std::string note;  // e.g. "Fig. 12"
+};
+
+struct Experiment {
+  std::string name;   // file stem unless given
+  std::string title;  // the table's heading
+  std::filesystem::path path;
+  std::vector<std::string> methods;  // rows of the table, in order
+  GroupBy group_by = GroupBy::kFps;
+  Metric metric = Metric::kDepth;
+  std::vector<int> fps;  // frame rates under test; empty: every rate the store holds
+  // Upper edges of the distance bands (m), for GroupBy::kDistance: [10, 30]
+  // gives "< 10 m", "10–30 m", "≥ 30 m".
+  std::vector<double> distance_bands_m{10, 30};
+  std::vector<StudyValue> study;
+};
+
+// `known_methods` are the names the evaluation can run; an unknown key, an
+// unknown method, group or metric, or a study value naming a method or
+// group the experiment lacks is an fbd::Error (input) naming the file and
+// the key.
+Experiment read_experiment(const std::filesystem::path& path,
+                           const std::vector<std::string>& known_methods);
+
+// The group an event belongs to under the experiment's grouping ("240",
+// "< 10 m", "wood", "all").
+std::string group_label(const Experiment& e, const EventRow& row);
+// Every group label the experiment can produce, in table order, for the
+// groups that have no natural order (materials, motions) in the order met.
+std::vector<std::string> group_order(const Experiment& e, const std::vector<EventRow>& rows);
+
+}  // namespace fbd::eval
