@@ -223,6 +223,11 @@ struct BadFile {
   std::string name, toml, must_name, also;
 };
 
+// Keeps ctest's test names readable (gtest would print the struct's bytes).
+void PrintTo(const BadFile& b, std::ostream* os) {
+  *os << b.name;
+}
+
 class ExperimentErrors : public ::testing::TestWithParam<BadFile> {};
 
 TEST_P(ExperimentErrors, NameTheFileAndTheOffendingKeyOrValue) {
