@@ -2,3 +2,4 @@
 fbd_add_app(fbd-simulate SOURCES fbd_simulate.cc LINKS fbd::sim fbd::tool)
 fbd_add_app(fbd-build-dataset SOURCES fbd_build_dataset.cc LINKS fbd::dataset fbd::tool)
 fbd_add_app(fbd-train SOURCES fbd_train.cc LINKS fbd::train fbd::tool)
+fbd_add_app(fbd-eval SOURCES fbd_eval.cc LINKS fbd::eval fbd::tool)

@@ -1,22 +1,12 @@
 // fbd-train: the study's networks trained on the store (docs/training.md).
-#include <unistd.h>
-
-#include <cstdlib>
-
 #include "fbd/tool/command.h"
 #include "fbd/tool/field_options.h"
+#include "fbd/tool/openmp_policy.h"
 #include "fbd/train/train_config.h"
 #include "fbd/train/trainer.h"
 
 int main(int argc, char** argv) {
-  // LibTorch's OpenMP threads spin while they wait; on a shared 2-core
-  // machine that made training 10-30x slower. libgomp reads the policy once,
-  // when it loads, so the command restarts itself with it set unless the
-  // user chose one.
-  if (!std::getenv("OMP_WAIT_POLICY")) {
-    ::setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
-    ::execv("/proc/self/exe", argv);  // on failure, go on as we are
-  }
+  fbd::tool::restart_with_passive_openmp(argv);
   fbd::tool::Command cmd(
       "fbd-train",
       "Train a network of the study on a store from fbd-build-dataset: 'audio' (the audio "

@@ -1,2 +1,2 @@
 file(GLOB FBD_TEST_EVAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-fbd_add_test(test_eval SOURCES ${FBD_TEST_EVAL_SOURCES} LINKS fbd::eval)
+fbd_add_test(test_eval SOURCES ${FBD_TEST_EVAL_SOURCES} LINKS fbd::eval fbd::sim)

@@ -532,8 +532,9 @@ TEST(SummaryMarkdown, VideoTimingShowsTheImprovementOverThirtyFps) {
 // Smoke test: the plots are looked at, not asserted; this checks only that
 // the script runs on the writers' files, including a method without estimates.
 TEST(PlotScript, SmokeWritesBothPngs) {
-  if (fbd::testing::run_quiet("/usr/bin/python3 -c 'import matplotlib, numpy'") != 0)
-    GTEST_SKIP() << "/usr/bin/python3 has no matplotlib or numpy";
+  // scripts/install-deps.sh installs them: their absence is a failure, not a skip.
+  ASSERT_EQ(fbd::testing::run_quiet("/usr/bin/python3 -c 'import matplotlib, numpy'"), 0)
+      << "/usr/bin/python3 has no matplotlib or numpy (scripts/install-deps.sh installs them)";
   TempDir dir;
   for (const Metric metric : {Metric::kDepth, Metric::kVideoTime}) {
     Experiment e;

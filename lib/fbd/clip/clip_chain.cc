@@ -63,7 +63,7 @@ ClipChainResult run_clip_chain(
                              std::to_string(w.frames.size()) + " frames");
       continue;
     }
-    w.masks = masks.masks(w.frames, w.prior.t_key_s());
+    w.masks = masks.masks(w.frames, w.prior);
     for (int fps : rates) {
       RateTiming r =
           time_contact_at_rate(reader, w.frames, w.masks, fps, w.prior, masks, flow, o.timing);

@@ -37,7 +37,7 @@ SearchFrames widened_frames(io::MediaReader& reader, double t0_s, double t1_s, d
   const FrameWindow all = decode_window(reader, t0_s, t1_s);
   if (all.empty()) return {};
   const FrameWindow wide = all.select(thin_on_grid(all, fps, period_s, kept_t.front()));
-  const vision::MovingRegion region = mask_source.masks(wide, prior.t_key_s());
+  const vision::MovingRegion region = mask_source.masks(wide, prior);
   std::vector<size_t> every(wide.size());
   for (size_t k = 0; k < every.size(); ++k) every[k] = k;
   SearchFrames out = frames_of(wide, region, every);

@@ -4,8 +4,8 @@
 
 namespace fbd::clip {
 
-vision::MovingRegion AutomaticMasks::masks(const FrameWindow& window, double t_key_s) const {
-  return vision::segment_moving_region(window.bgr, window.nearest_frame(t_key_s), options_);
+vision::MovingRegion AutomaticMasks::masks(const FrameWindow& window, const ContactPrior& prior) const {
+  return vision::segment_moving_region(window.bgr, window.nearest_frame(prior.t_key_s()), options_);
 }
 
 BoxedMasks::BoxedMasks(std::shared_ptr<const MaskSource> inner,
@@ -15,8 +15,8 @@ BoxedMasks::BoxedMasks(std::shared_ptr<const MaskSource> inner,
   if (boxes_.empty()) throw_input_error("boxes", "no box given for the clip");
 }
 
-vision::MovingRegion BoxedMasks::masks(const FrameWindow& window, double t_key_s) const {
-  vision::MovingRegion region = inner_->masks(window, t_key_s);
+vision::MovingRegion BoxedMasks::masks(const FrameWindow& window, const ContactPrior& prior) const {
+  vision::MovingRegion region = inner_->masks(window, prior);
   if (!window.empty()) vision::confine_to_boxes(region, boxes_, window.t_s, window.bgr[0].size());
   return region;
 }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "fbd/clip/contact_prior.h"
 #include "fbd/clip/frame_window.h"
 #include "fbd/vision/moving_region.h"
 #include "fbd/vision/object_box.h"
@@ -15,9 +16,11 @@ namespace fbd::clip {
 class MaskSource {
  public:
   virtual ~MaskSource() = default;
-  // The object in each frame of `window`; `t_key_s` is where the contact
-  // prior puts the collision (the object moves fastest just before it).
-  virtual vision::MovingRegion masks(const FrameWindow& window, double t_key_s) const = 0;
+  // The object in each frame of `window`. The prior says where the contact
+  // lies (its key time: the object moves fastest just before it) and which
+  // impact sound it made (a source that listens, like the correspondence
+  // network, pairs the frames with that sound).
+  virtual vision::MovingRegion masks(const FrameWindow& window, const ContactPrior& prior) const = 0;
   virtual std::string name() const = 0;
 };
 
@@ -25,7 +28,7 @@ class MaskSource {
 class AutomaticMasks : public MaskSource {
  public:
   explicit AutomaticMasks(vision::MovingRegionOptions options = {}) : options_(options) {}
-  vision::MovingRegion masks(const FrameWindow& window, double t_key_s) const override;
+  vision::MovingRegion masks(const FrameWindow& window, const ContactPrior& prior) const override;
   std::string name() const override { return "automatic"; }
 
  private:
@@ -36,7 +39,7 @@ class AutomaticMasks : public MaskSource {
 class BoxedMasks : public MaskSource {
  public:
   BoxedMasks(std::shared_ptr<const MaskSource> inner, std::vector<vision::ObjectBox> boxes);
-  vision::MovingRegion masks(const FrameWindow& window, double t_key_s) const override;
+  vision::MovingRegion masks(const FrameWindow& window, const ContactPrior& prior) const override;
   std::string name() const override { return "hand-drawn boxes"; }
 
  private:

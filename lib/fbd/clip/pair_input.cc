@@ -6,6 +6,18 @@
 
 namespace fbd::clip {
 
+std::vector<cv::Mat> crop_frames(const std::vector<cv::Mat>& frames_bgr, const cv::Rect& box,
+                                 int size) {
+  std::vector<cv::Mat> crops;
+  crops.reserve(frames_bgr.size());
+  for (const cv::Mat& f : frames_bgr) {
+    cv::Mat crop;
+    cv::resize(f(box), crop, {size, size}, 0, 0, cv::INTER_AREA);
+    crops.push_back(crop);
+  }
+  return crops;
+}
+
 PairInput make_pair_input(const std::vector<cv::Mat>& crops_bgr, size_t frame,
                           vision::OpticalFlow& flow) {
   if (frame >= crops_bgr.size())

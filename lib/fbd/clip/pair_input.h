@@ -15,6 +15,11 @@ struct PairInput {
   cv::Mat flow;  // CV_32FC2, crop pixels, from this frame to the previous one
 };
 
+// The window's frames cut to `box` (source pixels) and resized to a square
+// of `size` pixels: the crops the store keeps and the network sees.
+std::vector<cv::Mat> crop_frames(const std::vector<cv::Mat>& frames_bgr, const cv::Rect& box,
+                                 int size);
+
 // `crops_bgr` are a sequence's crops (same box, same size); the first frame
 // has itself as its previous one (zero flow). Throws fbd::Error (input) for
 // a frame outside the crops.

@@ -10,6 +10,7 @@
 #include "fbd/audio/impact_clip.h"
 #include "fbd/clip/clip_chain.h"
 #include "fbd/clip/pair_input.h"
+#include "fbd/dataset/chain_settings.h"
 #include "fbd/core/acoustics.h"
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
@@ -140,28 +141,6 @@ ClipDistance measure_distance(const io::ManifestEntry& entry, const io::Manifest
   return out;
 }
 
-// The builder's settings as the clip chain's: the known distance is the prior.
-clip::ClipChainOptions chain_options(const BuildConfig& c, const BuildChoices& choices,
-                                     const io::CameraIntrinsics& camera, double distance_m,
-                                     double speed_mps) {
-  clip::ClipChainOptions co;
-  co.impacts.group_gap_s = c.min_window_gap_s;
-  co.impacts.onset.highpass = choices.onset_highpass;
-  co.distance_m = distance_m;
-  co.gate_s = c.event_max_offset_s;
-  co.speed_of_sound_mps = speed_mps;
-  co.window_before_s = c.window_before_s;
-  co.window_after_s = c.window_after_s;
-  co.fps = c.fps_variants;
-  co.timing.side_frames = c.event_side_frames;
-  co.timing.events.flow.backend = choices.flow;
-  co.timing.events.fine.readout_s = camera.rolling_shutter_readout_s;
-  co.timing.events.fine.exposure_s = camera.exposure_s;
-  co.timing.events.fine.track = choices.event_track;
-  co.timing.events.fine.fit = choices.event_fit;
-  return co;
-}
-
 EventRow event_row(const std::string& clip_id, int window, const clip::RateTiming& r) {
   const vision::VideoEvent& e = *r.event();
   EventRow row;
@@ -190,9 +169,9 @@ void add_frames(Sequence& s, const clip::ContactWindow& w, const BuildConfig& c,
   s.full_frame = static_cast<int>(w.frames.nearest_frame(w.prior.t_key_s()));
   cv::resize(w.frames.bgr[static_cast<size_t>(s.full_frame)], s.full, full_size, 0, 0,
              cv::INTER_AREA);
+  s.crop = clip::crop_frames(w.frames.bgr, s.crop_box, c.crop_size);
   for (size_t k = 0; k < w.frames.size(); ++k) {
-    cv::Mat crop, mask;
-    cv::resize(w.frames.bgr[k](s.crop_box), crop, {c.crop_size, c.crop_size}, 0, 0, cv::INTER_AREA);
+    cv::Mat mask;
     if (w.masks.masks[k].empty()) {
       mask = cv::Mat::zeros(c.crop_size, c.crop_size, CV_8UC1);
     } else {
@@ -201,7 +180,6 @@ void add_frames(Sequence& s, const clip::ContactWindow& w, const BuildConfig& c,
       mask = mask > 0;
       mask /= 255;
     }
-    s.crop.push_back(crop);
     s.crop_mask.push_back(mask);
   }
 }

@@ -1,0 +1,359 @@
+#include "fbd/eval/evaluate.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+
+#include "fbd/core/acoustics.h"
+#include "fbd/core/atomic_file.h"
+#include "fbd/core/error.h"
+#include "fbd/core/log.h"
+#include "fbd/core/progress.h"
+#include "fbd/core/stats.h"
+#include "fbd/dataset/chain_settings.h"
+#include "fbd/eval/experiment.h"
+#include "fbd/eval/methods.h"
+#include "fbd/eval/model_set.h"
+#include "fbd/eval/summary.h"
+#include "fbd/eval/test_set.h"
+#include "fbd/infer/pipeline.h"
+#include "fbd/io/manifest.h"
+#include "fbd/io/media_reader.h"
+#include "fbd/io/rig.h"
+#include "fbd/io/truth.h"
+
+namespace fbd::eval {
+namespace fs = std::filesystem;
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// The truth event whose sound is the one heard at `t_onset_s`.
+const io::TruthEvent* heard_event(const io::ClipTruth& truth, double t_onset_s) {
+  const io::TruthEvent* best = nullptr;
+  for (const io::TruthEvent& e : truth.events)
+    if (e.audible && (!best || std::abs(e.t_audio_arrival_s - t_onset_s) <
+                                   std::abs(best->t_audio_arrival_s - t_onset_s)))
+      best = &e;
+  return best;
+}
+
+std::optional<io::ClipTruth> read_truth_of(const io::Manifest& manifest, const std::string& clip) {
+  const fs::path p = manifest.path.parent_path() / "truth" / (clip + ".json");
+  if (!fs::exists(p)) return std::nullopt;
+  return io::read_truth(p);
+}
+
+// Offsets of the audio against the video, from the training split only:
+// the physics method's (per rate, from the store's video times and the
+// detected onsets) and the oracle's (from the truth's times).
+struct Offsets {
+  std::map<int, double> physics_s;
+  double oracle_s = 0;
+  int physics_sequences = 0, oracle_events = 0;
+};
+
+Offsets calibrate(const StoreRecordings& store, const io::Manifest& manifest, double speed_mps) {
+  Offsets o;
+  std::map<int, std::vector<double>> per_rate;
+  std::vector<double> oracle;
+  std::set<std::string> clips;
+  for (const StoreSequence& s : store.sequences) {
+    if (s.split != "train") continue;
+    for (const auto& [fps, t] : s.video_time_s)
+      per_rate[fps].push_back(s.t_onset_s - t - s.distance_m / speed_mps);
+    if (!s.video_time_s.empty()) ++o.physics_sequences;
+    if (!clips.insert(s.clip_id).second) continue;
+    if (const auto truth = read_truth_of(manifest, s.clip_id))
+      for (const io::TruthEvent& e : truth->events)
+        if (e.audible && e.distance_m > 0)
+          oracle.push_back(e.t_audio_arrival_s - e.t_contact_s - e.distance_m / speed_mps);
+  }
+  for (auto& [fps, v] : per_rate) o.physics_s[fps] = median_of(v);
+  o.oracle_s = median_of(oracle);
+  o.oracle_events = static_cast<int>(oracle.size());
+  return o;
+}
+
+EventRow base_row(const StoreSequence& s, int fps, const std::string& method) {
+  EventRow r;
+  r.clip_id = s.clip_id;
+  r.sequence = s.id;
+  r.fps = fps;
+  r.object = s.object;
+  r.material = s.material;
+  r.motion = s.motion;
+  r.environment = s.environment;
+  r.distance_m = s.distance_m;
+  r.method = method;
+  return r;
+}
+
+// The pipeline's event for a stored sequence: the one whose impact is the
+// sequence's (onsets within half the grouping gap).
+const infer::EventEstimate* match(const infer::RecordingEstimate& est, double t_onset_s,
+                                  double tolerance_s) {
+  const infer::EventEstimate* best = nullptr;
+  for (const auto& e : est.events)
+    if (std::abs(e.t_onset_s - t_onset_s) <= tolerance_s &&
+        (!best || std::abs(e.t_onset_s - t_onset_s) < std::abs(best->t_onset_s - t_onset_s)))
+      best = &e;
+  return best;
+}
+
+// One method's row for one stored sequence at one rate.
+EventRow pipeline_row(const StoreSequence& s, int fps, const MethodInfo& m,
+                      const infer::RecordingEstimate* est, const std::string& failure,
+                      double tolerance_s) {
+  EventRow r = base_row(s, fps, m.name);
+  if (!est) {
+    r.no_onset = true;
+    r.reason = failure;
+    return r;
+  }
+  const infer::EventEstimate* e = match(*est, s.t_onset_s, tolerance_s);
+  if (!e) {
+    r.no_onset = true;
+    r.reason = "no impact sound found near the stored onset";
+    return r;
+  }
+  if (m.method == Method::kPhysics) r.t_audio_est_s = e->t_onset_s;
+  if (!e->has_mask) {
+    r.no_mask = true;
+    r.reason = e->mask_reason;
+    return r;
+  }
+  const auto rate = std::find_if(e->rates.begin(), e->rates.end(),
+                                 [&](const infer::RateEstimate& x) { return x.fps == fps; });
+  if (rate == e->rates.end() || !rate->t_video_s) {
+    r.no_video_event = true;
+    r.reason = rate == e->rates.end() ? "rate not timed" : rate->reason;
+    return r;
+  }
+  r.t_video_est_s = rate->t_video_s;
+  r.est_m = m.method == Method::kPhysics ? rate->depth_physics_m : rate->depth_learned_m;
+  return r;
+}
+
+std::string fmt(double v, const char* f = "%.3f") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+}  // namespace
+
+EvalOutcome evaluate(const EvalConfig& config) {
+  const auto start = Clock::now();
+  if (config.data.empty()) throw_input_error("--data", "is required");
+  if (config.models.empty()) throw_input_error("--models", "is required");
+  if (config.out.empty()) throw_input_error("--out", "is required");
+  if (config.experiment.empty()) throw_input_error("--experiment", "give at least one file");
+  if (!(config.max_distance_m > 0)) throw_input_error("--max-distance-m", "must be positive");
+  if (!(config.pair_threshold > 0 && config.pair_threshold < 1))
+    throw_input_error("--pair-threshold", "must lie in (0, 1)");
+  if (config.max_clips < 0) throw_input_error("--max-clips", "must not be negative");
+
+  // Everything that can be refused is refused before the first recording.
+  std::vector<Experiment> experiments;
+  std::set<std::string> names;
+  for (const fs::path& p : config.experiment) {
+    experiments.push_back(read_experiment(p, method_names()));
+    if (!names.insert(experiments.back().name).second)
+      throw_input_error(p.string(), "another experiment is also named '" +
+                                        experiments.back().name + "'");
+  }
+  std::set<std::string> wanted;
+  for (const Experiment& e : experiments) wanted.insert(e.methods.begin(), e.methods.end());
+  bool need_mavnet = false, need_depth = false;
+  std::set<infer::MaskMethod> runs;
+  for (const std::string& name : wanted) {
+    const MethodInfo& m = method_info(name);
+    need_mavnet |= m.needs_mavnet;
+    need_depth |= m.needs_depth;
+    if (m.method != Method::kOracle) runs.insert(m.masks);
+  }
+
+  const StoreRecordings store = read_store_recordings(config.data);
+  std::set<std::string> test_ids;
+  for (const StoreSequence& s : store.sequences)
+    if (s.split == "test") test_ids.insert(s.id);
+  const ModelSet models = find_models(config.models);
+  if (need_mavnet && models.mavnet.empty())
+    throw_input_error(config.models.string(), "holds no MAVNet model (fbd-train mavnet), which "
+                                              "the method 'fbdepth' needs");
+  if (need_depth && models.depth.empty())
+    throw_input_error(config.models.string(),
+                      "holds no depth model (fbd-train depth), which the fbdepth methods need");
+  for (const fs::path& m : models.all) check_provenance(m, test_ids);
+
+  const fs::path manifest_path = config.manifest.empty() ? store.build.manifest : config.manifest;
+  if (manifest_path.empty() || !fs::exists(manifest_path))
+    throw_input_error(manifest_path.empty() ? store.store_file.string() : manifest_path.string(),
+                      "the recordings' manifest is not found (give --manifest)");
+  const io::Manifest manifest = io::read_manifest(manifest_path);
+  std::optional<io::Rig> rig;
+  if (!store.build.rig.empty() && fs::exists(store.build.rig)) rig = io::read_rig(store.build.rig);
+  const double speed = speed_of_sound_mps(rig ? rig->temperature_c : 20.0);
+  const dataset::BuildChoices choices = dataset::parse_choices(store.build);
+
+  std::shared_ptr<const infer::CorrespondenceNet> net;
+  std::shared_ptr<const infer::DepthEstimator> depth;
+  if (need_mavnet) net = std::make_shared<infer::CorrespondenceNet>(models.mavnet);
+  if (need_depth) depth = std::make_shared<infer::DepthEstimator>(models.depth);
+  if (depth && depth->audio_rate_hz() != store.build.audio_rate_hz)
+    throw_input_error(models.depth.string(), "was trained at " +
+                                                 std::to_string(depth->audio_rate_hz()) +
+                                                 " Hz, the store holds " +
+                                                 std::to_string(store.build.audio_rate_hz) + " Hz");
+  const Offsets offsets = calibrate(store, manifest, speed);
+  log::info("eval: physics offset calibrated on ", offsets.physics_sequences,
+            " training sequences; oracle offset on ", offsets.oracle_events, " truth events");
+
+  auto clips = store.test_clips();
+  if (config.max_clips > 0 && static_cast<int>(clips.size()) > config.max_clips)
+    clips.resize(static_cast<size_t>(config.max_clips));
+  const std::vector<int> rates = store.build.fps_variants;
+  const double tolerance_s = 0.5 * store.build.min_window_gap_s;
+
+  std::vector<EventRow> rows;
+  EvalOutcome outcome;
+  infer::StageSeconds stages;
+  bool simulated = false;
+  int events = 0;
+  Progress progress("evaluating", static_cast<int64_t>(clips.size()), "recordings");
+  for (const auto& sequences : clips) {
+    const StoreSequence& first = *sequences.front();
+    const fs::path video = manifest.resolve(first.source_video);
+    const std::optional<io::ClipTruth> truth = read_truth_of(manifest, first.clip_id);
+    simulated |= truth.has_value();
+    std::map<infer::MaskMethod, infer::RecordingEstimate> estimates;
+    std::string failure;
+    try {
+      const io::CameraIntrinsics camera = [&] {
+        if (rig && !rig->cameras.empty()) return rig->camera_for(first.clip_id);
+        io::MediaReader probe(video);
+        return io::default_intrinsics(probe.info().video->width, probe.info().video->height,
+                                      store.build.hfov_deg);
+      }();
+      for (infer::MaskMethod masks : runs) {
+        const auto t_audio = Clock::now();
+        io::MediaReader reader(video);
+        if (!reader.has_audio())
+          throw_input_error(video.string(), "has no audio stream (the collision sound is needed)");
+        const io::AudioTrack track = reader.read_audio(store.build.audio_rate_hz);
+        const double audio_s = since(t_audio);
+        infer::PipelineOptions po;
+        po.chain = dataset::chain_options(store.build, choices, camera, std::nullopt, speed);
+        po.chain.max_distance_m = config.max_distance_m;
+        po.masks = masks;
+        po.mavnet.crop_size = store.build.crop_size;
+        po.mavnet.impact_clip_s = store.build.impact_clip_s;
+        po.mavnet.impact_lead_s = store.build.impact_lead_s;
+        po.mavnet.pair_threshold = config.pair_threshold;
+        po.mavnet.flow.backend = choices.flow;
+        const infer::Pipeline pipeline(po, masks == infer::MaskMethod::kMavnet ? net : nullptr,
+                                       depth);
+        infer::RecordingEstimate est = pipeline.run(reader, track);
+        est.seconds.audio = audio_s;
+        stages += est.seconds;
+        events += static_cast<int>(est.events.size());
+        estimates[masks] = std::move(est);
+      }
+    } catch (const Error& e) {
+      log::error(e.what());
+      failure = e.what();
+      ++outcome.failed;
+      estimates.clear();
+    }
+    ++outcome.recordings;
+
+    for (const StoreSequence* s : sequences) {
+      const io::TruthEvent* heard = truth ? heard_event(*truth, s->t_onset_s) : nullptr;
+      for (int fps : rates)
+        for (const std::string& name : wanted) {
+          const MethodInfo& m = method_info(name);
+          EventRow r;
+          if (m.method == Method::kOracle) {
+            r = base_row(*s, fps, m.name);
+            if (!failure.empty()) {
+              // A recording that cannot be read is not evaluated by any method.
+              r.no_onset = true;
+              r.reason = failure;
+            } else if (heard) {
+              r.t_video_est_s = heard->t_contact_s;
+              r.t_audio_est_s = heard->t_audio_arrival_s;
+              r.est_m = speed * (heard->t_audio_arrival_s - heard->t_contact_s - offsets.oracle_s);
+            } else {
+              r.no_onset = true;
+              r.reason = "no truth file: the oracle needs simulated data";
+            }
+          } else {
+            const auto it = estimates.find(m.masks);
+            r = pipeline_row(*s, fps, m, it == estimates.end() ? nullptr : &it->second, failure,
+                             tolerance_s);
+            if (m.method == Method::kPhysics && r.est_m) {
+              // The offset calibrated at this rate, where the training split has one.
+              const auto off = offsets.physics_s.find(fps);
+              if (off != offsets.physics_s.end() && r.t_audio_est_s && r.t_video_est_s)
+                r.est_m = speed * (*r.t_audio_est_s - *r.t_video_est_s - off->second);
+            }
+          }
+          if (heard) r.t_video_true_s = heard->t_contact_s;
+          rows.push_back(std::move(r));
+        }
+    }
+    progress.advance();
+  }
+  progress.finish();
+
+  outcome.rows = static_cast<int>(rows.size());
+  outcome.seconds = since(start);
+  const double pipeline_s = stages.audio + stages.chain + stages.depth;
+  auto share = [&](double s) { return pipeline_s > 0 ? fmt(100 * s / pipeline_s, "%.0f %%") : "—"; };
+  const std::string speed_line =
+      std::to_string(events) + " events in " + fmt(pipeline_s, "%.1f") + " s of pipeline time (" +
+      (pipeline_s > 0 ? fmt(events / pipeline_s, "%.2f") : std::string("—")) +
+      " events/s over every mask method run); shares: audio " + share(stages.audio) +
+      ", chain (decode, masks, timing) " + share(stages.chain) + " of which masks " +
+      share(stages.masks) + ", depth regressor " + share(stages.depth);
+  const std::string provenance = "store " + store.store_file.string() + " (" +
+                                 store.provenance.fingerprint + "), models " +
+                                 config.models.string() + ", fbd " + FBD_VERSION;
+
+  for (const Experiment& e : experiments) {
+    const fs::path dir = experiments.size() == 1 ? config.out : config.out / e.name;
+    fs::create_directories(dir);
+    std::vector<EventRow> mine;
+    for (const EventRow& r : rows)
+      if (std::find(e.methods.begin(), e.methods.end(), r.method) != e.methods.end() &&
+          (e.fps.empty() || std::find(e.fps.begin(), e.fps.end(), r.fps) != e.fps.end()))
+        mine.push_back(r);
+    write_event_rows(dir / "per_event.csv", mine);
+    const std::vector<SummaryRow> summary = summarize(e, mine);
+    write_summary_csv(dir / "summary.csv", e, summary);
+    std::string md = summary_table_markdown(e, summary, simulated, provenance);
+    md += "\nSpeed: " + speed_line + ".\n";
+    write_text_file_atomic(dir / "table.md", md);
+    log::info("eval: ", e.name, " → ", dir.string());
+  }
+  log::info("eval: ", speed_line);
+  return outcome;
+}
+
+}  // namespace fbd::eval

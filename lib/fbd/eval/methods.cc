@@ -1,0 +1,41 @@
+#include "fbd/eval/methods.h"
+
+#include "fbd/core/error.h"
+
+namespace fbd::eval {
+
+const std::vector<MethodInfo>& all_methods() {
+  static const std::vector<MethodInfo> m = {
+      {Method::kFbdepth, "fbdepth",
+       "MAVNet's masks, video contact timing, the depth regressor (the study's pipeline)", true,
+       true, infer::MaskMethod::kMavnet},
+      {Method::kFbdepthAutomaticMasks, "fbdepth-automatic-masks",
+       "the labels-free masks instead of MAVNet's, then the same timing and regressor", false, true,
+       infer::MaskMethod::kAutomatic},
+      {Method::kPhysics, "physics",
+       "no depth model: speed of sound x (impact onset - video contact - offset calibrated on the "
+       "training split)",
+       false, false, infer::MaskMethod::kAutomatic},
+      {Method::kOracle, "oracle",
+       "true contact and sound arrival times (simulated data), only the offset estimated: the "
+       "floor of any timing-based estimator",
+       false, false, infer::MaskMethod::kAutomatic},
+  };
+  return m;
+}
+
+std::vector<std::string> method_names() {
+  std::vector<std::string> names;
+  for (const MethodInfo& m : all_methods()) names.push_back(m.name);
+  return names;
+}
+
+const MethodInfo& method_info(const std::string& name) {
+  for (const MethodInfo& m : all_methods())
+    if (name == m.name) return m;
+  std::string valid;
+  for (const MethodInfo& m : all_methods()) valid += (valid.empty() ? "" : ", ") + std::string(m.name);
+  throw_input_error("method", "'" + name + "' is not one of " + valid);
+}
+
+}  // namespace fbd::eval

@@ -1,0 +1,29 @@
+#pragma once
+// The methods an evaluation can run, by the names experiment files use.
+#include <string>
+#include <vector>
+
+#include "fbd/infer/pipeline.h"
+
+namespace fbd::eval {
+
+enum class Method {
+  kFbdepth,                // the study's: MAVNet masks, video timing, the depth regressor
+  kFbdepthAutomaticMasks,  // the same with the labels-free masks instead of MAVNet's
+  kPhysics,                // no depth model: speed of sound × (onset − contact − offset)
+  kOracle,                 // true contact and arrival times, only the offset estimated
+};
+
+struct MethodInfo {
+  Method method;
+  const char* name;
+  const char* description;
+  bool needs_mavnet, needs_depth;
+  infer::MaskMethod masks;  // which pipeline run it reads (not for the oracle)
+};
+
+const std::vector<MethodInfo>& all_methods();
+std::vector<std::string> method_names();
+const MethodInfo& method_info(const std::string& name);  // throws fbd::Error (input)
+
+}  // namespace fbd::eval

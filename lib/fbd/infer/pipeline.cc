@@ -1,0 +1,125 @@
+#include "fbd/infer/pipeline.h"
+
+#include <chrono>
+
+#include "fbd/core/enum_names.h"
+#include "fbd/core/error.h"
+
+namespace fbd::infer {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// The object's box nearest the contact: where a reader looks for it.
+cv::Rect box_near(const vision::MovingRegion& masks, const clip::FrameWindow& frames, double t_s) {
+  cv::Rect best;
+  double best_dt = 1e30;
+  for (size_t k = 0; k < frames.size() && k < masks.boxes.size(); ++k) {
+    if (masks.boxes[k].empty()) continue;
+    const double dt = std::abs(frames.t_s[k] - t_s);
+    if (dt < best_dt) best = masks.boxes[k], best_dt = dt;
+  }
+  return best;
+}
+
+}  // namespace
+
+std::string to_string(MaskMethod m) { return m == MaskMethod::kMavnet ? "mavnet" : "automatic"; }
+
+MaskMethod parse_mask_method(const std::string& name) {
+  if (name == "mavnet") return MaskMethod::kMavnet;
+  if (name == "automatic") return MaskMethod::kAutomatic;
+  throw_input_error("--masks", "'" + name + "' is not mavnet or automatic");
+}
+
+StageSeconds& StageSeconds::operator+=(const StageSeconds& o) {
+  audio += o.audio;
+  chain += o.chain;
+  masks += o.masks;
+  depth += o.depth;
+  return *this;
+}
+
+Pipeline::Pipeline(PipelineOptions options, std::shared_ptr<const CorrespondenceNet> net,
+                   std::shared_ptr<const DepthEstimator> depth)
+    : options_(std::move(options)), net_(std::move(net)), depth_(std::move(depth)) {
+  if (options_.chain.distance_m)
+    throw_internal_error("inference", "the pipeline must not be given a distance");
+  if (options_.masks == MaskMethod::kMavnet && !net_)
+    throw_input_error("--masks", "mavnet masks need a MAVNet model");
+}
+
+RecordingEstimate Pipeline::run(io::MediaReader& reader, const io::AudioTrack& track) const {
+  RecordingEstimate out;
+  std::shared_ptr<clip::MaskSource> masks;
+  MavnetMasks* mavnet = nullptr;
+  if (options_.masks == MaskMethod::kMavnet) {
+    auto m = std::make_shared<MavnetMasks>(net_, track, options_.mavnet);
+    mavnet = m.get();
+    masks = m;
+  } else {
+    masks = std::make_shared<clip::AutomaticMasks>(options_.mavnet.proposal);
+  }
+  auto flow = vision::make_optical_flow(options_.chain.timing.events.flow);
+  const auto chain_start = Clock::now();
+  double depth_s = 0;
+
+  auto on_window = [&](clip::ContactWindow&& w, const clip::ClipChainResult&) {
+    EventEstimate e;
+    e.group = w.group_index;
+    e.t_onset_s = w.impact.t_onset_s();
+    for (const auto& o : w.impact.onsets) e.onsets_s.push_back(o.t_onset_s);
+    e.has_mask = w.masks.found_frames > 0;
+    if (mavnet) {
+      // The window's own entry: the first logged for this onset (wider
+      // windows at low rates come after it).
+      for (const WindowCorrespondence& c : mavnet->log())
+        if (c.t_onset_s == e.t_onset_s) {
+          for (float p : c.pair_probability)
+            e.pair_probability = std::max(e.pair_probability, static_cast<double>(p));
+          if (!e.has_mask) e.mask_reason = c.reason;
+          break;
+        }
+    } else if (!e.has_mask) {
+      e.mask_reason = "no moving object found";
+    }
+    e.box = box_near(w.masks, w.frames, w.prior.t_key_s());
+    for (const clip::RateTiming& r : w.rates) {
+      RateEstimate re;
+      re.fps = r.fps;
+      if (const vision::VideoEvent* ev = r.event()) {
+        re.t_video_s = ev->t_video_s;
+        re.uncertainty_s = ev->uncertainty_s;
+        re.quality = vision::to_string(ev->quality);
+        e.box = box_near(w.masks, w.frames, ev->t_video_s);
+        re.depth_physics_m = options_.chain.speed_of_sound_mps *
+                             (e.t_onset_s - ev->t_video_s - options_.av_offset_s);
+        if (depth_) {
+          const auto t = Clock::now();
+          re.depth_learned_m = depth_->depth_m(track, ev->t_video_s);
+          depth_s += since(t);
+        }
+      } else {
+        re.reason = r.result.found() ? r.choice.reason : r.result.reason;
+        if (re.reason.empty()) re.reason = "no contact found";
+      }
+      e.rates.push_back(std::move(re));
+    }
+    out.events.push_back(std::move(e));
+  };
+  const clip::ClipChainResult chain =
+      clip::run_clip_chain(reader, track, *masks, *flow, options_.chain, on_window);
+  out.onsets = chain.onsets;
+  out.groups = chain.groups;
+  out.warnings = chain.warnings;
+  out.seconds.chain = since(chain_start) - depth_s;
+  out.seconds.depth = depth_s;
+  if (mavnet)
+    for (const WindowCorrespondence& c : mavnet->log()) out.seconds.masks += c.seconds;
+  return out;
+}
+
+}  // namespace fbd::infer

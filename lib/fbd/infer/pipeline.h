@@ -1,0 +1,88 @@
+#pragma once
+// One recording to depths, with nothing known about its distance: the clip
+// chain (impacts → a prior that bounds the contact by the largest plausible
+// distance → window → masks → contact time per rate → event choice) with
+// MAVNet's or the automatic masks, then per rate the learned depth (the
+// regressor with the highlight at the video contact) and the physics depth
+// (speed of sound × the delay from the contact to the onset, less the
+// device's audio–video offset). fbd-eval and fbd-measure both run this.
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fbd/clip/clip_chain.h"
+#include "fbd/infer/correspondence_net.h"
+#include "fbd/infer/depth_estimator.h"
+#include "fbd/infer/mavnet_masks.h"
+#include "fbd/io/media_reader.h"
+
+namespace fbd::infer {
+
+enum class MaskMethod { kMavnet, kAutomatic };
+std::string to_string(MaskMethod m);
+MaskMethod parse_mask_method(const std::string& name);  // mavnet, automatic
+
+struct PipelineOptions {
+  clip::ClipChainOptions chain;  // its distance_m must stay empty
+  MaskMethod masks = MaskMethod::kMavnet;
+  MavnetMaskOptions mavnet;
+  double av_offset_s = 0;  // physics: the audio track runs late by this
+};
+
+struct RateEstimate {
+  int fps = 0;
+  std::optional<double> t_video_s;  // the chosen contact
+  double uncertainty_s = 0;
+  std::string quality;                    // good, fair, poor
+  std::optional<double> depth_learned_m;  // with a depth model
+  std::optional<double> depth_physics_m;
+  std::string reason;  // why there is no contact time
+};
+
+struct EventEstimate {
+  int group = 0;           // among the recording's impact groups
+  double t_onset_s = 0;    // the group's loudest onset
+  std::vector<double> onsets_s;
+  bool has_mask = false;   // the mask source found the object
+  std::string mask_reason;  // why not
+  double pair_probability = -1;  // MAVNet's best frame (−1 with automatic masks)
+  cv::Rect box;  // the object's box around the contact (source pixels), empty when unknown
+  std::vector<RateEstimate> rates;  // in the order of PipelineOptions::chain.fps
+};
+
+// Seconds spent per stage, summed over recordings.
+struct StageSeconds {
+  double audio = 0;    // reading the recording's audio (the caller's)
+  double chain = 0;    // the whole clip chain (decode, masks, timing)
+  double masks = 0;    // inside the chain: the mask source (MAVNet with its proposal)
+  double depth = 0;    // the regressor
+  StageSeconds& operator+=(const StageSeconds& o);
+};
+
+struct RecordingEstimate {
+  std::vector<audio::ImpactOnset> onsets;  // every candidate
+  int groups = 0;
+  std::vector<EventEstimate> events;  // one per impact group with a usable window
+  std::vector<std::string> warnings;
+  StageSeconds seconds;
+};
+
+class Pipeline {
+ public:
+  // `net` is required for MaskMethod::kMavnet; without `depth` only the
+  // physics depth is made. Throws fbd::Error (input) for bad options (a
+  // distance in the chain options among them: inference never knows one).
+  Pipeline(PipelineOptions options, std::shared_ptr<const CorrespondenceNet> net,
+           std::shared_ptr<const DepthEstimator> depth);
+  // `track` is the recording's audio at the depth model's rate.
+  RecordingEstimate run(io::MediaReader& reader, const io::AudioTrack& track) const;
+  const PipelineOptions& options() const { return options_; }
+
+ private:
+  PipelineOptions options_;
+  std::shared_ptr<const CorrespondenceNet> net_;
+  std::shared_ptr<const DepthEstimator> depth_;
+};
+
+}  // namespace fbd::infer

@@ -1,0 +1,11 @@
+#pragma once
+// LibTorch's OpenMP threads spin while they wait; on a shared 2-core machine
+// that made training 10-30x slower. libgomp reads the policy once, when it
+// loads, so a command that runs networks restarts itself with
+// OMP_WAIT_POLICY=PASSIVE unless the user chose a policy.
+namespace fbd::tool {
+
+// Call first in main(); returns only when no restart was needed or it failed.
+void restart_with_passive_openmp(char** argv);
+
+}  // namespace fbd::tool

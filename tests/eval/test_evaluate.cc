@@ -1,0 +1,255 @@
+// fbd-eval end to end: a simulated day built into a store, tiny networks
+// trained on its training split, the test split run through the inference
+// pipeline; then what must be refused.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "../support/temp_dir.h"
+#include "../train/tiny_store.h"
+#include "fbd/core/error.h"
+#include "fbd/core/log.h"
+#include "fbd/dataset/builder.h"
+#include "fbd/eval/evaluate.h"
+#include "fbd/eval/per_event.h"
+#include "fbd/eval/test_set.h"
+#include "fbd/io/csv.h"
+#include "fbd/io/manifest.h"
+#include "fbd/sim/dataset_writer.h"
+#include "fbd/sim/sim_config.h"
+#include "fbd/train/depth_model.h"
+#include "fbd/train/model_file.h"
+#include "fbd/train/trainer.h"
+
+namespace fbd::eval {
+namespace {
+namespace fs = std::filesystem;
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void write_text(const fs::path& p, const std::string& text) {
+  fs::create_directories(p.parent_path());
+  std::ofstream(p) << text;
+}
+
+class EvaluateTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    log::set_level(log::Level::kWarn);
+    root_ = new fs::path(fs::temp_directory_path() / ("fbd_eval_" + std::to_string(::getpid())));
+    fs::remove_all(*root_);
+    sim::SimulationConfig s = sim::simulation_profile("tiny");
+    s.out = *root_ / "day";
+    s.clips = 8;
+    s.lidar_duration_s = 2.0;
+    s.distance_max_m = 15.0;
+    s.human_motion_share = 0;
+    s.multi_collision_share = 0;
+    ASSERT_TRUE(sim::simulate_dataset(s).failed.empty());
+    dataset::BuildConfig b;
+    b.manifest = *root_ / "day" / "manifest.csv";
+    b.rig = *root_ / "day" / "rig.toml";
+    b.out = *root_ / "store";
+    b.train_share = 0.5;
+    b.keep_going = true;
+    dataset::build_dataset(b);
+    for (const char* task : {"mavnet", "depth"}) {
+      train::TrainConfig c;
+      c.task = task;
+      c.data = *root_ / "store";
+      c.out = *root_ / "runs" / task;
+      c.epochs = 1;
+      c.batch_size = 4;
+      c.val_share = 0.2;
+      train::testing::use_tiny_networks(c);
+      c.mavnet_input_size = 32;
+      c.samples_per_epoch = 64;
+      train::train(c);
+    }
+    write_text(experiment("frame-rate"), R"(title = "By frame rate"
+methods = ["fbdepth", "fbdepth-automatic-masks", "physics", "oracle"]
+group_by = "fps"
+[[study]]
+method = "fbdepth"
+group = "240"
+median_m = 0.69
+median_rel = 0.047
+)");
+    write_text(experiment("distance"), R"(methods = ["physics", "oracle"]
+group_by = "distance"
+distance_bands_m = [5, 10]
+fps = [240]
+)");
+    config_ = new EvalConfig(config(*root_ / "results"));
+    outcome_ = new EvalOutcome(evaluate(*config_));
+  }
+  static void TearDownTestSuite() {
+    if (!std::getenv("FBD_KEEP_TEST_FILES")) fs::remove_all(*root_);
+    delete root_;
+    delete config_;
+    delete outcome_;
+  }
+  static fs::path experiment(const std::string& name) { return *root_ / "exp" / (name + ".toml"); }
+  static EvalConfig config(const fs::path& out) {
+    EvalConfig c;
+    c.data = *root_ / "store";
+    c.models = *root_ / "runs";
+    c.experiment = {experiment("frame-rate"), experiment("distance")};
+    c.out = out;
+    return c;
+  }
+  static std::vector<const StoreSequence*> test_sequences() {
+    static const StoreRecordings store = read_store_recordings(*root_ / "store");
+    std::vector<const StoreSequence*> out;
+    for (const auto& clip : store.test_clips()) out.insert(out.end(), clip.begin(), clip.end());
+    return out;
+  }
+  static fs::path* root_;
+  static EvalConfig* config_;
+  static EvalOutcome* outcome_;
+};
+fs::path* EvaluateTest::root_ = nullptr;
+EvalConfig* EvaluateTest::config_ = nullptr;
+EvalOutcome* EvaluateTest::outcome_ = nullptr;
+
+TEST_F(EvaluateTest, EveryTestSequenceHasARowPerRateAndMethod) {
+  EXPECT_EQ(outcome_->failed, 0);
+  const auto sequences = test_sequences();
+  ASSERT_FALSE(sequences.empty());
+  const auto rows = read_event_rows(*root_ / "results" / "frame-rate" / "per_event.csv");
+  EXPECT_EQ(rows.size(), sequences.size() * 4 * 4);  // four rates, four methods
+  for (const EventRow& r : rows) {
+    EXPECT_FALSE(r.sequence.empty());
+    if (!r.est_m) {
+      EXPECT_TRUE(r.no_onset || r.no_mask || r.no_video_event) << r.clip_id << " " << r.method;
+      EXPECT_FALSE(r.reason.empty()) << r.clip_id << " " << r.method << " " << r.fps;
+    }
+    EXPECT_TRUE(r.t_video_true_s.has_value()) << "simulated clips have truth";
+  }
+  const auto distance = read_event_rows(*root_ / "results" / "distance" / "per_event.csv");
+  EXPECT_EQ(distance.size(), sequences.size() * 2);  // 240 fps only, two methods
+}
+
+TEST_F(EvaluateTest, OracleAndPhysicsLandNearTheTruth) {
+  const auto rows = read_event_rows(*root_ / "results" / "frame-rate" / "per_event.csv");
+  std::vector<double> physics;
+  for (const EventRow& r : rows) {
+    if (r.method == "oracle") {
+      // True times and a calibrated offset: only the LiDAR distance's error is left.
+      ASSERT_TRUE(r.abs_err_m()) << r.clip_id;
+      EXPECT_LT(*r.abs_err_m(), 0.3) << r.clip_id;
+    }
+    if (r.method == "physics" && r.est_m) {
+      physics.push_back(*r.abs_err_m());
+      // The pipeline's contact is its own, never the store's or the truth's.
+      ASSERT_TRUE(r.t_video_est_s && r.t_audio_est_s);
+      EXPECT_LT(*r.t_video_est_s, *r.t_audio_est_s);
+    }
+  }
+  // Without the distance the chain still finds most contacts, and the delay
+  // to the onset gives the depth to within a metre for most of them.
+  ASSERT_GE(physics.size(), 3u) << "contacts found without the distance";
+  std::sort(physics.begin(), physics.end());
+  EXPECT_LT(physics[physics.size() / 2], 1.0);
+}
+
+TEST_F(EvaluateTest, SummaryHoldsTheMediansOfItsRows) {
+  const fs::path dir = *root_ / "results" / "frame-rate";
+  const auto rows = read_event_rows(dir / "per_event.csv");
+  std::map<std::pair<std::string, std::string>, std::vector<double>> errors;
+  for (const EventRow& r : rows)
+    if (r.abs_err_m()) errors[{r.method, std::to_string(r.fps)}].push_back(*r.abs_err_m());
+  const io::CsvTable summary = io::CsvTable::read(dir / "summary.csv");
+  int checked = 0;
+  for (size_t i = 0; i < summary.rows(); ++i) {
+    auto v = errors[{summary.cell(i, "method"), summary.cell(i, "group")}];
+    if (v.empty()) continue;
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    const double median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    EXPECT_NEAR(*summary.number(i, "median_m"), median, 1e-6)
+        << summary.cell(i, "method") << " " << summary.cell(i, "group");
+    ++checked;
+  }
+  EXPECT_GT(checked, 0);
+  std::ifstream in(dir / "table.md");
+  const std::string md((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(md.find("Simulated"), std::string::npos);
+  EXPECT_NE(md.find("0.69"), std::string::npos) << "the study's number beside ours";
+  EXPECT_NE(md.find("events/s"), std::string::npos);
+}
+
+TEST_F(EvaluateTest, ModelThatSawATestSequenceIsRefused) {
+  testing::TempDir tmp;
+  const fs::path runs = tmp / "runs";
+  fs::copy(*root_ / "runs", runs, fs::copy_options::recursive);
+  // The depth run as if it had been selected on a test sequence.
+  const fs::path model = runs / "depth" / "model.pt";
+  train::ModelInfo info = train::read_model_info(model);
+  info.val_sequences.push_back(test_sequences().front()->id);
+  train::DepthModel net(train::depth_model_options_from_json(info.options_json));
+  train::load_model_weights(model, *net, train::Task::kDepth);
+  train::save_model(model, *net, info);
+  EvalConfig c = config(tmp / "out");
+  c.models = runs;
+  const std::string m = message_of([&] { evaluate(c); });
+  EXPECT_NE(m.find(model.string()), std::string::npos) << m;
+  EXPECT_NE(m.find(test_sequences().front()->id), std::string::npos) << m;
+  EXPECT_FALSE(fs::exists(tmp / "out")) << "refused before any work";
+}
+
+TEST_F(EvaluateTest, BadExperimentFilesAreRefusedBeforeAnyWork) {
+  testing::TempDir tmp;
+  write_text(tmp / "typo.toml", "methods = [\"physics\"]\ngrup_by = \"fps\"\n");
+  write_text(tmp / "method.toml", "methods = [\"sonar\"]\n");
+  EvalConfig c = config(tmp / "out");
+  c.experiment = {tmp / "typo.toml"};
+  std::string m = message_of([&] { evaluate(c); });
+  EXPECT_NE(m.find("typo.toml"), std::string::npos) << m;
+  EXPECT_NE(m.find("grup_by"), std::string::npos) << m;
+  c.experiment = {tmp / "method.toml"};
+  m = message_of([&] { evaluate(c); });
+  EXPECT_NE(m.find("sonar"), std::string::npos) << m;
+  EXPECT_FALSE(fs::exists(tmp / "out"));
+}
+
+TEST_F(EvaluateTest, AnUnreadableRecordingCostsOnlyItsRows) {
+  testing::TempDir tmp;
+  // The day as it would be after moving it, with one test recording damaged.
+  const fs::path day = tmp / "day";
+  fs::copy(*root_ / "day", day, fs::copy_options::recursive);
+  const StoreSequence& broken = *test_sequences().front();
+  const io::Manifest manifest = io::read_manifest(day / "manifest.csv");
+  write_text(manifest.resolve(broken.source_video), "not a video");
+  EvalConfig c = config(tmp / "out");
+  c.manifest = day / "manifest.csv";
+  c.experiment = {experiment("distance")};
+  const EvalOutcome o = evaluate(c);
+  EXPECT_EQ(o.failed, 1);
+  int broken_rows = 0, others_with_estimates = 0;
+  for (const EventRow& r : read_event_rows(tmp / "out" / "per_event.csv")) {
+    if (r.clip_id == broken.clip_id) {
+      ++broken_rows;
+      EXPECT_FALSE(r.est_m.has_value());
+      EXPECT_NE(r.reason.find(broken.source_video), std::string::npos) << r.reason;
+    } else if (r.est_m) {
+      ++others_with_estimates;
+    }
+  }
+  EXPECT_GT(broken_rows, 0);
+  EXPECT_GT(others_with_estimates, 0);
+}
+
+}  // namespace
+}  // namespace fbd::eval
