@@ -499,7 +499,7 @@ TEST(SummaryMarkdown, PutsTheStudyValueInOurRowAndSaysTheDataAreSimulated) {
   EXPECT_NE(real.find("\nphone set.\n"), std::string::npos);
 }
 
-TEST(SummaryMarkdown, VideoTimingShowsTheImprovementOverThirtyFps) {
+TEST(SummaryMarkdown, VideoTimingShowsTheFramePeriodOverTheError) {
   Experiment e;
   e.metric = Metric::kVideoTime;
   e.methods = {"fbdepth"};
@@ -516,10 +516,10 @@ TEST(SummaryMarkdown, VideoTimingShowsTheImprovementOverThirtyFps) {
   add(60, 1.005);   // 4 ms from the 240 fps estimate
   add(30, 1.009);   // 8 ms from it
   const std::string md = summary_table_markdown(e, summarize(e, rows), false, "");
-  EXPECT_NE(md.find("| 60 | fbdepth | 1 (0) | 5.0 | 5.0\u20135.0 | 4.0 | 2.0\u00d7 | 4.2 |"),
+  EXPECT_NE(md.find("| 60 | fbdepth | 1 (0) | 5.0 | 5.0\u20135.0 | 4.0 | 4.2\u00d7 | 4.2 |"),
             std::string::npos)
       << md;
-  EXPECT_NE(md.find("| 30 | fbdepth | 1 (0) | 9.0 | 9.0\u20139.0 | 8.0 | 1.0\u00d7 | \u2014 |"),
+  EXPECT_NE(md.find("| 30 | fbdepth | 1 (0) | 9.0 | 9.0\u20139.0 | 8.0 | 4.2\u00d7 | \u2014 |"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("| 240 | fbdepth | 1 (0) | 1.0 | 1.0\u20131.0 | \u2014 | \u2014 | \u2014 |"),

@@ -15,6 +15,8 @@
 #include "fbd/core/log.h"
 #include "fbd/dataset/builder.h"
 #include "fbd/eval/evaluate.h"
+#include "fbd/eval/experiment.h"
+#include "fbd/eval/methods.h"
 #include "fbd/eval/per_event.h"
 #include "fbd/eval/test_set.h"
 #include "fbd/io/csv.h"
@@ -249,6 +251,24 @@ TEST_F(EvaluateTest, AnUnreadableRecordingCostsOnlyItsRows) {
   }
   EXPECT_GT(broken_rows, 0);
   EXPECT_GT(others_with_estimates, 0);
+}
+
+}  // namespace
+}  // namespace fbd::eval
+
+namespace fbd::eval {
+namespace {
+
+// The experiment files the project ships parse, and name only methods the
+// evaluation runs.
+TEST(ShippedExperiments, EveryFileParses) {
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(FBD_SOURCE_DIR "/experiments")) {
+    if (e.path().extension() != ".toml") continue;
+    EXPECT_NO_THROW(read_experiment(e.path(), method_names())) << e.path();
+    ++files;
+  }
+  EXPECT_GE(files, 6);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "fbd/eval/summary.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -227,13 +228,9 @@ std::string summary_table_markdown(const Experiment& e, const std::vector<Summar
     return out;
   }
 
-  // Video timing: the study reports how much a higher rate improves on 30
-  // fps, as the ratio of the errors against the 240 fps estimate.
-  std::map<std::string, double> vs240_at_30;
-  if (e.group_by == GroupBy::kFps)
-    for (const auto& s : summary)
-      if (s.group == "30" && s.video_vs_240_ms.n > 0)
-        vs240_at_30[s.method] = s.video_vs_240_ms.median;
+  // Video timing: the study's improvement ratio is the frame period over the
+  // timing error against the 240 fps estimate: how much finer than a frame
+  // the contact is timed.
   out += table_row({"group", "method", "n (failed)", "median ms vs truth", "p25\u2013p75 ms",
                     "median ms vs 240 fps", "improvement ratio", "study median ms"});
   out += "|---|---|---:|---:|---:|---:|---:|---:|\n";
@@ -241,9 +238,9 @@ std::string summary_table_markdown(const Experiment& e, const std::vector<Summar
     const StudyValue* st = study_for(e, s.method, s.group);
     const auto& c = s.video_vs_240_ms;
     std::string ratio = kDash;
-    const auto base = vs240_at_30.find(s.method);
-    if (base != vs240_at_30.end() && c.n > 0 && c.median > 0)
-      ratio = fmt("%.1f", base->second / c.median) + "\u00d7";
+    const int fps = e.group_by == GroupBy::kFps ? std::atoi(s.group.c_str()) : 0;
+    if (fps > 0 && c.n > 0 && c.median > 0)
+      ratio = fmt("%.1f", 1000.0 / fps / c.median) + "\u00d7";
     out += table_row({s.group, s.method, counts(s), millis(median_of(s.video_err_ms)),
                       range(s.video_err_ms, "%.1f"), millis(median_of(c)), ratio,
                       st ? millis(st->median_ms) : kDash});
