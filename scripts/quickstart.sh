@@ -3,9 +3,9 @@
 # the pipeline on the simulated default dataset, then prints the results.
 # Safe to re-run: the build is reused and complete clips are not simulated again.
 #
-# Stages that exist today: simulate → build the store → summarize → train the
-# three networks (quick profile). Evaluation joins this script when it lands
-# (docs/roadmap.md).
+# Stages: simulate → build the store → summarize → train the three networks
+# (quick profile) → evaluate them on the store's test split with every
+# experiment under experiments/. Each stage's time is printed at the end.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${FBD_BUILD_DIR:-$root/build}"
@@ -13,26 +13,44 @@ data="${FBD_QUICKSTART_DATA:-$root/data/quickstart}"
 results="$root/results/quickstart"
 profile="${FBD_QUICKSTART_PROFILE:-quick}"
 start=$(date +%s)
+stage_start=$start
+timings=()
+# Records how long the stage that just ended took.
+stage_done() {
+  local now
+  now=$(date +%s)
+  timings+=("$1: $((now - stage_start)) s")
+  stage_start=$now
+}
 
 bash "$root/scripts/install-deps.sh"
 bash "$root/scripts/build.sh"
+stage_done "install and build"
 
 store="$data-store"
-echo "quickstart: 1/4 simulating the default dataset (profile $profile) into $data"
+echo "quickstart: 1/5 simulating the default dataset (profile $profile) into $data"
 "$build/bin/fbd-simulate" --config "$root/configs/fbd-simulate.toml" --profile "$profile" --out "$data"
+stage_done "simulate"
 
-echo "quickstart: 2/4 building the training store into $store"
+echo "quickstart: 2/5 building the training store into $store"
 "$build/bin/fbd-build-dataset" --config "$root/configs/fbd-build-dataset.toml" \
   --manifest "$data/manifest.csv" --rig "$data/rig.toml" --out "$store" --keep-going
+stage_done "build the store"
 
-echo "quickstart: 3/4 summarizing into $results"
+echo "quickstart: 3/5 summarizing into $results"
 mkdir -p "$results"
 /usr/bin/python3 "$root/scripts/summarize-dataset.py" "$data" "$results"
 cp "$store/report.md" "$results/build-report.md"
 cp "$store/events.csv" "$results/video-events.csv"
+stage_done "summarize"
 
-echo "quickstart: 4/4 training the audio encoder, MAVNet and the depth regressor into $data-runs"
+echo "quickstart: 4/5 training the audio encoder, MAVNet and the depth regressor into $data-runs"
 bash "$root/scripts/train-quickstart.sh" "$store" "$data-runs" "$results" >/dev/null
+stage_done "train"
+
+echo "quickstart: 5/5 evaluating on the test split (every experiment) into $results/eval"
+bash "$root/scripts/eval-quickstart.sh" "$store" "$data-runs" "$results" >/dev/null
+stage_done "evaluate"
 
 echo
 cat "$results/dataset.md"
@@ -41,8 +59,12 @@ cat "$results/build-report.md"
 echo
 cat "$results/training.md"
 echo
+cat "$results/eval/frame-rate/table.md"
+echo
 echo "quickstart: done in $(( $(date +%s) - start )) s"
+for t in "${timings[@]}"; do echo "  $t"; done
 echo "  dataset: $data (manifest.csv, rig.toml, clips/, lidar/, truth/)"
 echo "  store:   $store (store.h5, report.md, report.csv, events.csv)"
 echo "  runs:    $data-runs/{audio,mavnet,depth} (model.pt, metrics.csv, checkpoint.pt, config.toml)"
-echo "  results: $results (dataset.csv, dataset.md, distances.png, build-report.md, video-events.csv, training.md)"
+echo "  results: $results (dataset.csv, dataset.md, distances.png, build-report.md, video-events.csv, training.md,"
+echo "           evaluation.md, eval/<experiment>/{per_event.csv,summary.csv,table.md,errors.png,cdf.png})"

@@ -11,6 +11,8 @@
 
 #include "../support/temp_dir.h"
 #include "../train/tiny_store.h"
+#include "fbd/core/atomic_file.h"
+#include "fbd/core/config_text.h"
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
 #include "fbd/dataset/builder.h"
@@ -107,7 +109,7 @@ fps = [240]
     EvalConfig c;
     c.data = *root_ / "store";
     c.models = *root_ / "runs";
-    c.experiment = {experiment("frame-rate"), experiment("distance")};
+    c.experiment = {experiment("frame-rate").string(), experiment("distance").string()};
     c.out = out;
     return c;
   }
@@ -216,11 +218,11 @@ TEST_F(EvaluateTest, BadExperimentFilesAreRefusedBeforeAnyWork) {
   write_text(tmp / "typo.toml", "methods = [\"physics\"]\ngrup_by = \"fps\"\n");
   write_text(tmp / "method.toml", "methods = [\"sonar\"]\n");
   EvalConfig c = config(tmp / "out");
-  c.experiment = {tmp / "typo.toml"};
+  c.experiment = {(tmp / "typo.toml").string()};
   std::string m = message_of([&] { evaluate(c); });
   EXPECT_NE(m.find("typo.toml"), std::string::npos) << m;
   EXPECT_NE(m.find("grup_by"), std::string::npos) << m;
-  c.experiment = {tmp / "method.toml"};
+  c.experiment = {(tmp / "method.toml").string()};
   m = message_of([&] { evaluate(c); });
   EXPECT_NE(m.find("sonar"), std::string::npos) << m;
   EXPECT_FALSE(fs::exists(tmp / "out"));
@@ -236,7 +238,7 @@ TEST_F(EvaluateTest, AnUnreadableRecordingCostsOnlyItsRows) {
   write_text(manifest.resolve(broken.source_video), "not a video");
   EvalConfig c = config(tmp / "out");
   c.manifest = day / "manifest.csv";
-  c.experiment = {experiment("distance")};
+  c.experiment = {experiment("distance").string()};
   const EvalOutcome o = evaluate(c);
   EXPECT_EQ(o.failed, 1);
   int broken_rows = 0, others_with_estimates = 0;
@@ -269,6 +271,29 @@ TEST(ShippedExperiments, EveryFileParses) {
     ++files;
   }
   EXPECT_GE(files, 6);
+}
+
+}  // namespace
+}  // namespace fbd::eval
+
+namespace fbd::eval {
+namespace {
+
+// configs/fbd-eval.toml documents every option at its default.
+TEST(EvalConfigFile, ListsEveryKeyWithItsHelp) {
+  const std::string text = read_text_file(std::string(FBD_SOURCE_DIR) + "/configs/fbd-eval.toml");
+  const EvalConfig defaults;
+  int keys = 0;
+  visit_eval_fields([&](const char* name, auto member, const char* help) {
+    ++keys;
+    ConfigText line;
+    line.add(ConfigText::flag_name(name), defaults.*member);
+    std::string expected = line.str();
+    expected.pop_back();
+    EXPECT_NE(text.find("# " + expected + "\n"), std::string::npos) << expected;
+    EXPECT_NE(text.find(help), std::string::npos) << name;
+  });
+  EXPECT_GE(keys, 8);
 }
 
 }  // namespace

@@ -172,7 +172,8 @@ EvalOutcome evaluate(const EvalConfig& config) {
   // Everything that can be refused is refused before the first recording.
   std::vector<Experiment> experiments;
   std::set<std::string> names;
-  for (const fs::path& p : config.experiment) {
+  for (const std::string& file : config.experiment) {
+    const fs::path p(file);
     experiments.push_back(read_experiment(p, method_names()));
     if (!names.insert(experiments.back().name).second)
       throw_input_error(p.string(), "another experiment is also named '" +

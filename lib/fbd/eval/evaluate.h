@@ -12,7 +12,7 @@ namespace fbd::eval {
 struct EvalConfig {
   std::filesystem::path data;      // store.h5 or its folder
   std::filesystem::path models;    // a runs folder (fbd-train outputs)
-  std::vector<std::filesystem::path> experiment;  // experiment files
+  std::vector<std::string> experiment;  // experiment files
   std::filesystem::path out;       // one experiment: its files; several: a folder each
   std::filesystem::path manifest;  // where the recordings are; empty: the store's
   double max_distance_m = 80;      // the contact prior's bound: no distance is known

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Evaluates the quickstart's trained networks on the test split of its store
+# with every experiment under experiments/, then draws each one's plots:
+#   scripts/eval-quickstart.sh STORE RUNS RESULTS
+# RESULTS/eval/<experiment>/ gets per_event.csv, summary.csv, table.md,
+# errors.png and cdf.png; RESULTS/evaluation.md all the tables in one file.
+# quickstart.sh calls it; the tables in docs/results.md come from it.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${FBD_BUILD_DIR:-$root/build}"
+store="${1:?usage: eval-quickstart.sh STORE RUNS RESULTS}"
+runs="${2:?usage: eval-quickstart.sh STORE RUNS RESULTS}"
+results="${3:?usage: eval-quickstart.sh STORE RUNS RESULTS}"
+experiments=("$root"/experiments/*.toml)
+args=()
+for e in "${experiments[@]}"; do args+=(--experiment "$e"); done
+mkdir -p "$results/eval"
+"$build/bin/fbd-eval" --config "$root/configs/fbd-eval.toml" --data "$store" --models "$runs" \
+  "${args[@]}" --out "$results/eval"
+: >"$results/evaluation.md.tmp"
+for e in "${experiments[@]}"; do
+  name="$(basename "$e" .toml)"
+  /usr/bin/python3 "$root/scripts/plot-eval.py" --simulated "$results/eval/$name"
+  cat "$results/eval/$name/table.md" >>"$results/evaluation.md.tmp"
+  echo >>"$results/evaluation.md.tmp"
+done
+mv "$results/evaluation.md.tmp" "$results/evaluation.md"
+cat "$results/eval/frame-rate/table.md"
