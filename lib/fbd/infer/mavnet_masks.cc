@@ -1,6 +1,7 @@
 #include "fbd/infer/mavnet_masks.h"
 
 #include <chrono>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 #include "fbd/audio/impact_clip.h"
@@ -20,9 +21,14 @@ MavnetMasks::MavnetMasks(std::shared_ptr<const CorrespondenceNet> net,
   if (options_.crop_size < 8) throw_input_error("crop size", "must be at least 8 pixels");
 }
 
+namespace {
+int64_t micros(double t_s) { return static_cast<int64_t>(std::llround(t_s * 1e6)); }
+}  // namespace
+
 vision::MovingRegion MavnetMasks::masks(const clip::FrameWindow& window,
                                         const clip::ContactPrior& prior) const {
   const auto start = std::chrono::steady_clock::now();
+  std::lock_guard<std::mutex> busy(cache_mutex_);
   WindowCorrespondence c;
   c.t_onset_s = prior.t_onset_s;
   c.t_s = window.t_s;
@@ -37,42 +43,64 @@ vision::MovingRegion MavnetMasks::masks(const clip::FrameWindow& window,
   if (window.empty()) return finish("empty window");
   out.masks.assign(window.size(), cv::Mat());
   out.boxes.assign(window.size(), cv::Rect());
-
-  const vision::MovingRegion proposal = vision::segment_moving_region(
-      window.bgr, window.nearest_frame(prior.t_key_s()), options_.proposal);
-  if (proposal.found_frames == 0) return finish("no moving region to crop");
   const cv::Size frame_size = window.bgr[0].size();
-  c.box = vision::square_crop(proposal.union_box, frame_size, options_.crop_size);
-  const std::vector<cv::Mat> crops = clip::crop_frames(window.bgr, c.box, options_.crop_size);
-  std::vector<clip::PairInput> pairs;
-  pairs.reserve(crops.size());
-  for (size_t k = 0; k < crops.size(); ++k)
-    pairs.push_back(clip::make_pair_input(crops, k, *flow_));
 
-  // Correspondence: each frame with the audio of its own time.
-  std::vector<std::vector<float>> own_audio;
-  own_audio.reserve(pairs.size());
-  for (double t : window.t_s)
-    own_audio.push_back(
-        audio::extract_clip(track_, t - options_.impact_lead_s, options_.impact_clip_s).samples);
-  for (const PairScore& s : net_->score(pairs, own_audio)) {
-    c.pair_probability.push_back(s.pair_probability);
-    if (s.pair_probability > options_.pair_threshold) ++c.paired_frames;
+  // The crop: proposed by the first window of this impact, kept by the rest.
+  const int64_t impact_key = micros(prior.t_onset_s);
+  auto found = cache_.find(impact_key);
+  if (found == cache_.end()) {
+    ImpactCache fresh;
+    const vision::MovingRegion proposal = vision::segment_moving_region(
+        window.bgr, window.nearest_frame(prior.t_key_s()), options_.proposal);
+    if (proposal.found_frames > 0)
+      fresh.box = vision::square_crop(proposal.union_box, frame_size, options_.crop_size);
+    found = cache_.emplace(impact_key, std::move(fresh)).first;
+  }
+  ImpactCache& cache = found->second;
+  c.box = cache.box;
+  if (cache.box.empty()) return finish("no moving region to crop");
+
+  // Score the frames this impact has not seen yet.
+  const std::vector<cv::Mat> crops = clip::crop_frames(window.bgr, cache.box, options_.crop_size);
+  std::vector<size_t> todo;
+  for (size_t k = 0; k < window.size(); ++k)
+    if (!cache.frames.count(micros(window.t_s[k]))) todo.push_back(k);
+  if (!todo.empty()) {
+    std::vector<clip::PairInput> pairs;
+    std::vector<std::vector<float>> own_audio;
+    for (size_t k : todo) {
+      pairs.push_back(clip::make_pair_input(crops, k, *flow_));
+      // Correspondence: the frame with the audio of its own time.
+      own_audio.push_back(audio::extract_clip(track_, window.t_s[k] - options_.impact_lead_s,
+                                              options_.impact_clip_s)
+                              .samples);
+    }
+    const std::vector<PairScore> paired = net_->score(pairs, own_audio);
+    // Masks: every frame with the impact clip of this window's sound.
+    const std::vector<float> impact =
+        audio::extract_clip(track_, prior.t_onset_s - options_.impact_lead_s,
+                            options_.impact_clip_s)
+            .samples;
+    const std::vector<PairScore> drawn =
+        net_->score(pairs, std::vector<std::vector<float>>(pairs.size(), impact));
+    for (size_t i = 0; i < todo.size(); ++i)
+      cache.frames[micros(window.t_s[todo[i]])] = {paired[i].pair_probability, drawn[i].mask};
+  }
+
+  std::vector<const FrameScore*> scores;
+  for (size_t k = 0; k < window.size(); ++k) {
+    scores.push_back(&cache.frames.at(micros(window.t_s[k])));
+    c.pair_probability.push_back(scores.back()->pair_probability);
+    if (scores.back()->pair_probability > options_.pair_threshold) ++c.paired_frames;
   }
   if (c.paired_frames == 0) return finish("no frame paired with the impact sound");
-
-  // Masks: every frame with the impact clip of this window's sound.
-  const std::vector<float> impact =
-      audio::extract_clip(track_, prior.t_onset_s - options_.impact_lead_s, options_.impact_clip_s)
-          .samples;
-  const std::vector<PairScore> scored =
-      net_->score(pairs, std::vector<std::vector<float>>(pairs.size(), impact));
-  for (size_t k = 0; k < scored.size(); ++k) {
-    if (cv::countNonZero(scored[k].mask) == 0) continue;
+  for (size_t k = 0; k < window.size(); ++k) {
+    const cv::Mat& mask = scores[k]->mask;
+    if (cv::countNonZero(mask) == 0) continue;
     cv::Mat in_box;
-    cv::resize(scored[k].mask, in_box, c.box.size(), 0, 0, cv::INTER_NEAREST);
+    cv::resize(mask, in_box, cache.box.size(), 0, 0, cv::INTER_NEAREST);
     cv::Mat full = cv::Mat::zeros(frame_size, CV_8UC1);
-    in_box.copyTo(full(c.box));
+    in_box.copyTo(full(cache.box));
     const cv::Rect b = cv::boundingRect(full);
     out.masks[k] = full;
     out.boxes[k] = b;

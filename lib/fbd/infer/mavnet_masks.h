@@ -10,6 +10,10 @@
 //     window where no frame pairs with the sound has no mask.
 //  3. Masks: each frame with the window's impact clip (the training's valid
 //     pairs), the network's mask resized back into the crop's box.
+// Low rates time their contact in wider windows that hold most of the first
+// window's frames again: one impact keeps the first window's crop, and a
+// frame the network has scored for it is not scored again.
+#include <map>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -61,8 +65,18 @@ class MavnetMasks : public clip::MaskSource {
   const io::AudioTrack& track_;
   MavnetMaskOptions options_;
   std::unique_ptr<vision::OpticalFlow> flow_;
+  struct FrameScore {
+    float pair_probability = 0;
+    cv::Mat mask;  // at the crop's size
+  };
+  struct ImpactCache {
+    cv::Rect box;  // empty: no proposal
+    std::map<int64_t, FrameScore> frames;  // by frame time in µs
+  };
   mutable std::mutex mutex_;
   mutable std::vector<WindowCorrespondence> log_;
+  mutable std::mutex cache_mutex_;  // masks() is const; its cache is not
+  mutable std::map<int64_t, ImpactCache> cache_;  // by onset time in µs
 };
 
 }  // namespace fbd::infer
