@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <tuple>
 
 #include "../support/temp_dir.h"
 #include "../train/tiny_store.h"
@@ -68,11 +69,12 @@ class EvaluateTest : public ::testing::Test {
     b.train_share = 0.5;
     b.keep_going = true;
     dataset::build_dataset(b);
-    for (const char* task : {"mavnet", "depth"}) {
+    for (const std::string run : {"mavnet", "depth", "depth-indirect"}) {
       train::TrainConfig c;
-      c.task = task;
+      c.task = run.substr(0, run.find('-'));
+      if (run == "depth-indirect") c.target = "indirect";
       c.data = *root_ / "store";
-      c.out = *root_ / "runs" / task;
+      c.out = *root_ / "runs" / run;
       c.epochs = 1;
       c.batch_size = 4;
       c.val_share = 0.2;
@@ -82,7 +84,7 @@ class EvaluateTest : public ::testing::Test {
       train::train(c);
     }
     write_text(experiment("frame-rate"), R"(title = "By frame rate"
-methods = ["fbdepth", "fbdepth-automatic-masks", "physics", "oracle"]
+methods = ["fbdepth", "fbdepth-automatic-masks", "physics", "oracle", "indirect-automatic-masks"]
 group_by = "fps"
 [[study]]
 method = "fbdepth"
@@ -132,7 +134,13 @@ TEST_F(EvaluateTest, EveryTestSequenceHasARowPerRateAndMethod) {
   const auto sequences = test_sequences();
   ASSERT_FALSE(sequences.empty());
   const auto rows = read_event_rows(*root_ / "results" / "frame-rate" / "per_event.csv");
-  EXPECT_EQ(rows.size(), sequences.size() * 4 * 4);  // four rates, four methods
+  EXPECT_EQ(rows.size(), sequences.size() * 4 * 5);  // four rates, five methods
+  // Both regressors answer wherever the automatic masks gave a contact.
+  std::map<std::tuple<std::string, int>, int> learned;
+  for (const EventRow& r : rows)
+    if (r.est_m && (r.method == "fbdepth-automatic-masks" || r.method == "indirect-automatic-masks"))
+      ++learned[{r.sequence, r.fps}];
+  for (const auto& [key, n] : learned) EXPECT_EQ(n, 2) << std::get<0>(key);
   for (const EventRow& r : rows) {
     EXPECT_FALSE(r.sequence.empty());
     if (!r.est_m) {
@@ -211,6 +219,18 @@ TEST_F(EvaluateTest, ModelThatSawATestSequenceIsRefused) {
   EXPECT_NE(m.find(model.string()), std::string::npos) << m;
   EXPECT_NE(m.find(test_sequences().front()->id), std::string::npos) << m;
   EXPECT_FALSE(fs::exists(tmp / "out")) << "refused before any work";
+}
+
+TEST_F(EvaluateTest, AMethodWithoutItsModelIsRefusedBeforeAnyWork) {
+  testing::TempDir tmp;
+  const fs::path runs = tmp / "runs";
+  fs::copy(*root_ / "runs", runs, fs::copy_options::recursive);
+  fs::remove_all(runs / "depth-indirect");
+  EvalConfig c = config(tmp / "out");
+  c.models = runs;
+  const std::string m = message_of([&] { evaluate(c); });
+  EXPECT_NE(m.find("indirect"), std::string::npos) << m;
+  EXPECT_FALSE(fs::exists(tmp / "out"));
 }
 
 TEST_F(EvaluateTest, BadExperimentFilesAreRefusedBeforeAnyWork) {

@@ -97,6 +97,14 @@ TEST_F(InferTest, DepthEstimatorCutsTheTrainingInput) {
   EXPECT_THROW(estimator.depth_m(slow, 0.5), Error) << "another audio rate is refused";
 }
 
+TEST_F(InferTest, TwoDepthModelsOfOneVariantAreRefused) {
+  auto d = std::make_shared<const DepthEstimator>(*root_ / "depth" / "model.pt");
+  PipelineOptions o;
+  o.masks = MaskMethod::kAutomatic;
+  EXPECT_NO_THROW(Pipeline(o, nullptr, {d}));
+  EXPECT_THROW(Pipeline(o, nullptr, {d, d}), Error);
+}
+
 TEST_F(InferTest, ModelFilesOfAnotherTaskAreRefusedByName) {
   const fs::path depth = *root_ / "depth" / "model.pt";
   const fs::path mavnet = *root_ / "mavnet" / "model.pt";
@@ -202,12 +210,12 @@ TEST_F(InferTest, MavnetMasksNeedAPairedFrame) {
 TEST(Pipeline, RefusesADistanceAndMavnetMasksWithoutANetwork) {
   PipelineOptions o;
   o.chain.distance_m = 10;
-  EXPECT_THROW(Pipeline(o, nullptr, nullptr), Error);
+  EXPECT_THROW(Pipeline(o, nullptr, {}), Error);
   o.chain.distance_m.reset();
   o.masks = MaskMethod::kMavnet;
-  EXPECT_THROW(Pipeline(o, nullptr, nullptr), Error);
+  EXPECT_THROW(Pipeline(o, nullptr, {}), Error);
   o.masks = MaskMethod::kAutomatic;
-  EXPECT_NO_THROW(Pipeline(o, nullptr, nullptr));
+  EXPECT_NO_THROW(Pipeline(o, nullptr, {}));
   EXPECT_EQ(parse_mask_method("mavnet"), MaskMethod::kMavnet);
   EXPECT_THROW(parse_mask_method("lidar"), Error);
 }

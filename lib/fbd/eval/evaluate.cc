@@ -146,7 +146,12 @@ EventRow pipeline_row(const StoreSequence& s, int fps, const MethodInfo& m,
     return r;
   }
   r.t_video_est_s = rate->t_video_s;
-  r.est_m = m.method == Method::kPhysics ? rate->depth_physics_m : rate->depth_learned_m;
+  if (m.method == Method::kPhysics) {
+    r.est_m = rate->depth_physics_m;
+  } else {
+    const auto learned = rate->learned_depth_m.find(m.depth_variant);
+    if (learned != rate->learned_depth_m.end()) r.est_m = learned->second;
+  }
   return r;
 }
 
@@ -181,12 +186,13 @@ EvalOutcome evaluate(const EvalConfig& config) {
   }
   std::set<std::string> wanted;
   for (const Experiment& e : experiments) wanted.insert(e.methods.begin(), e.methods.end());
-  bool need_mavnet = false, need_depth = false;
+  bool need_mavnet = false;
+  std::map<std::string, std::string> depth_variants;  // variant → the first method needing it
   std::set<infer::MaskMethod> runs;
   for (const std::string& name : wanted) {
     const MethodInfo& m = method_info(name);
     need_mavnet |= m.needs_mavnet;
-    need_depth |= m.needs_depth;
+    if (*m.depth_variant) depth_variants.emplace(m.depth_variant, m.name);
     if (m.method != Method::kOracle) runs.insert(m.masks);
   }
 
@@ -198,9 +204,12 @@ EvalOutcome evaluate(const EvalConfig& config) {
   if (need_mavnet && models.mavnet.empty())
     throw_input_error(config.models.string(), "holds no MAVNet model (fbd-train mavnet), which "
                                               "the method 'fbdepth' needs");
-  if (need_depth && models.depth.empty())
-    throw_input_error(config.models.string(),
-                      "holds no depth model (fbd-train depth), which the fbdepth methods need");
+  for (const auto& [variant, method] : depth_variants)
+    if (!models.depth.count(variant))
+      throw_input_error(config.models.string(),
+                        "holds no depth model of the variant '" + variant +
+                            "' (fbd-train depth; docs/evaluation.md), which the method '" +
+                            method + "' needs");
   for (const fs::path& m : models.all) check_provenance(m, test_ids);
 
   const fs::path manifest_path = config.manifest.empty() ? store.build.manifest : config.manifest;
@@ -214,14 +223,16 @@ EvalOutcome evaluate(const EvalConfig& config) {
   const dataset::BuildChoices choices = dataset::parse_choices(store.build);
 
   std::shared_ptr<const infer::CorrespondenceNet> net;
-  std::shared_ptr<const infer::DepthEstimator> depth;
+  std::vector<std::shared_ptr<const infer::DepthEstimator>> depth;
   if (need_mavnet) net = std::make_shared<infer::CorrespondenceNet>(models.mavnet);
-  if (need_depth) depth = std::make_shared<infer::DepthEstimator>(models.depth);
-  if (depth && depth->audio_rate_hz() != store.build.audio_rate_hz)
-    throw_input_error(models.depth.string(), "was trained at " +
-                                                 std::to_string(depth->audio_rate_hz()) +
-                                                 " Hz, the store holds " +
-                                                 std::to_string(store.build.audio_rate_hz) + " Hz");
+  for (const auto& [variant, method] : depth_variants) {
+    depth.push_back(std::make_shared<infer::DepthEstimator>(models.depth.at(variant)));
+    if (depth.back()->audio_rate_hz() != store.build.audio_rate_hz)
+      throw_input_error(depth.back()->path().string(),
+                        "was trained at " + std::to_string(depth.back()->audio_rate_hz()) +
+                            " Hz, the store holds " + std::to_string(store.build.audio_rate_hz) +
+                            " Hz");
+  }
   const Offsets offsets = calibrate(store, manifest, speed);
   log::info("eval: physics offset calibrated on ", offsets.physics_sequences,
             " training sequences; oracle offset on ", offsets.oracle_events, " truth events");

@@ -8,18 +8,26 @@ const std::vector<MethodInfo>& all_methods() {
   static const std::vector<MethodInfo> m = {
       {Method::kFbdepth, "fbdepth",
        "MAVNet's masks, video contact timing, the depth regressor (the study's pipeline)", true,
-       true, infer::MaskMethod::kMavnet},
+       "direct", infer::MaskMethod::kMavnet},
       {Method::kFbdepthAutomaticMasks, "fbdepth-automatic-masks",
-       "the labels-free masks instead of MAVNet's, then the same timing and regressor", false, true,
-       infer::MaskMethod::kAutomatic},
+       "the labels-free masks instead of MAVNet's, then the same timing and regressor", false,
+       "direct", infer::MaskMethod::kAutomatic},
       {Method::kPhysics, "physics",
        "no depth model: speed of sound x (impact onset - video contact - offset calibrated on the "
        "training split)",
-       false, false, infer::MaskMethod::kAutomatic},
+       false, "", infer::MaskMethod::kAutomatic},
       {Method::kOracle, "oracle",
        "true contact and sound arrival times (simulated data), only the offset estimated: the "
        "floor of any timing-based estimator",
-       false, false, infer::MaskMethod::kAutomatic},
+       false, "", infer::MaskMethod::kAutomatic},
+      {Method::kIndirect, "indirect-automatic-masks",
+       "the labels-free masks, the regressor trained on the onset's time (fbd-train depth "
+       "--target indirect): the study's indirect audio learning",
+       false, "indirect", infer::MaskMethod::kAutomatic},
+      {Method::kNoHighlight, "no-highlight-automatic-masks",
+       "the labels-free masks, the regressor without the highlight channel (fbd-train depth "
+       "--highlight=false)",
+       false, "no-highlight", infer::MaskMethod::kAutomatic},
   };
   return m;
 }

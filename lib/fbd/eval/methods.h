@@ -12,14 +12,17 @@ enum class Method {
   kFbdepthAutomaticMasks,  // the same with the labels-free masks instead of MAVNet's
   kPhysics,                // no depth model: speed of sound × (onset − contact − offset)
   kOracle,                 // true contact and arrival times, only the offset estimated
+  kIndirect,               // automatic masks, the regressor trained on onset labels
+  kNoHighlight,            // automatic masks, the regressor without the highlight channel
 };
 
 struct MethodInfo {
   Method method;
   const char* name;
   const char* description;
-  bool needs_mavnet, needs_depth;
-  infer::MaskMethod masks;  // which pipeline run it reads (not for the oracle)
+  bool needs_mavnet;
+  const char* depth_variant;  // the depth model it reads (train::variant_name); "" for none
+  infer::MaskMethod masks;    // which pipeline run it reads (not for the oracle)
 };
 
 const std::vector<MethodInfo>& all_methods();

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "fbd/core/error.h"
+#include "fbd/train/depth_model.h"
 #include "fbd/train/model_file.h"
 
 namespace fbd::eval {
@@ -19,24 +20,37 @@ ModelSet find_models(const fs::path& dir) {
     if (e.is_directory() && fs::exists(e.path() / "model.pt")) subdirs.push_back(e.path());
   std::sort(subdirs.begin(), subdirs.end());
   for (const fs::path& d : subdirs) files.push_back(d / "model.pt");
-  std::map<train::Task, std::vector<fs::path>> by_task;
-  for (const fs::path& f : files) by_task[train::read_model_info(f).task].push_back(f);
-  auto pick = [&](train::Task task) -> fs::path {
-    const auto it = by_task.find(task);
-    if (it == by_task.end()) return {};
-    if (it->second.size() == 1) return it->second.front();
-    for (const fs::path& f : it->second)
-      if (f.parent_path().filename() == train::to_string(task)) return f;
+  // Depth models are told apart by what they learned.
+  std::map<std::string, std::vector<fs::path>> by_role;
+  for (const fs::path& f : files) {
+    const train::ModelInfo info = train::read_model_info(f);
+    std::string role = train::to_string(info.task);
+    if (info.task == train::Task::kDepth)
+      role += ":" + train::variant_name(train::depth_model_options_from_json(info.options_json));
+    by_role[role].push_back(f);
+  }
+  auto pick = [&](const std::string& role, const std::vector<std::string>& folders) -> fs::path {
+    const std::vector<fs::path>& found = by_role[role];
+    if (found.empty()) return {};
+    if (found.size() == 1) return found.front();
+    for (const std::string& name : folders)
+      for (const fs::path& f : found)
+        if (f.parent_path().filename() == name) return f;
     std::string names;
-    for (const fs::path& f : it->second) names += (names.empty() ? "" : ", ") + f.string();
-    throw_input_error(dir.string(), "holds several " + train::to_string(task) + " models (" +
-                                        names + ") and none in a folder named '" +
-                                        train::to_string(task) + "'");
+    for (const fs::path& f : found) names += (names.empty() ? "" : ", ") + f.string();
+    throw_input_error(dir.string(), "holds several models for " + role + " (" + names +
+                                        ") and none in a folder named '" + folders.front() + "'");
   };
   ModelSet m;
   m.all = files;
-  m.mavnet = pick(train::Task::kMavNet);
-  m.depth = pick(train::Task::kDepth);
+  m.mavnet = pick("mavnet", {"mavnet"});
+  for (const auto& [role, found] : by_role) {
+    if (role.rfind("depth:", 0) != 0) continue;
+    const std::string variant = role.substr(6);
+    std::vector<std::string> folders{"depth-" + variant};
+    if (variant == "direct") folders.push_back("depth");
+    m.depth[variant] = pick(role, folders);
+  }
   return m;
 }
 

@@ -3,6 +3,7 @@
 // subfolder, as scripts/train-quickstart.sh lays them out), and the check
 // that none of them saw a test sequence.
 #include <filesystem>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -11,15 +12,16 @@ namespace fbd::eval {
 
 struct ModelSet {
   std::filesystem::path mavnet;  // empty when the folder holds none
-  std::filesystem::path depth;
+  std::map<std::string, std::filesystem::path> depth;  // by variant (train::variant_name)
   // Every model found (the audio encoder MAVNet started from too): each is
   // checked against the test split.
   std::vector<std::filesystem::path> all;
 };
 
-// `dir` holds model.pt itself or subfolders that do. Where a task has
-// several models the subfolder named after the task wins; otherwise it is
-// an fbd::Error (input) naming them.
+// `dir` holds model.pt itself or subfolders that do. Where there are several
+// MAVNet models, or several depth models of one variant, the subfolder named
+// after the task (`mavnet`, `depth`) or the variant (`depth-indirect`) wins;
+// otherwise it is an fbd::Error (input) naming them.
 ModelSet find_models(const std::filesystem::path& dir);
 
 // Throws fbd::Error (input) naming the model when it trained on or was

@@ -34,10 +34,7 @@ DepthEstimator::DepthEstimator(const std::filesystem::path& model_file)
 
 DepthEstimator::~DepthEstimator() = default;
 
-std::string DepthEstimator::variant() const {
-  if (impl_->options.target == train::DepthTarget::kOnset) return "indirect";
-  return impl_->options.regressor.highlight ? "direct" : "no-highlight";
-}
+std::string DepthEstimator::variant() const { return train::variant_name(impl_->options); }
 
 int DepthEstimator::audio_rate_hz() const {
   return static_cast<int>(std::lround(impl_->options.audio_rate_hz));

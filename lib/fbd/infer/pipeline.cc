@@ -1,6 +1,7 @@
 #include "fbd/infer/pipeline.h"
 
 #include <chrono>
+#include <set>
 
 #include "fbd/core/enum_names.h"
 #include "fbd/core/error.h"
@@ -44,8 +45,14 @@ StageSeconds& StageSeconds::operator+=(const StageSeconds& o) {
 }
 
 Pipeline::Pipeline(PipelineOptions options, std::shared_ptr<const CorrespondenceNet> net,
-                   std::shared_ptr<const DepthEstimator> depth)
+                   std::vector<std::shared_ptr<const DepthEstimator>> depth)
     : options_(std::move(options)), net_(std::move(net)), depth_(std::move(depth)) {
+  std::set<std::string> variants;
+  for (const auto& d : depth_)
+    if (!d || !variants.insert(d->variant()).second)
+      throw_input_error(d ? d->path().string() : "depth model",
+                        d ? "another depth model of the variant '" + d->variant() + "' is given"
+                          : "is missing");
   if (options_.chain.distance_m)
     throw_internal_error("inference", "the pipeline must not be given a distance");
   if (options_.masks == MaskMethod::kMavnet && !net_)
@@ -97,11 +104,9 @@ RecordingEstimate Pipeline::run(io::MediaReader& reader, const io::AudioTrack& t
         e.box = box_near(w.masks, w.frames, ev->t_video_s);
         re.depth_physics_m = options_.chain.speed_of_sound_mps *
                              (e.t_onset_s - ev->t_video_s - options_.av_offset_s);
-        if (depth_) {
-          const auto t = Clock::now();
-          re.depth_learned_m = depth_->depth_m(track, ev->t_video_s);
-          depth_s += since(t);
-        }
+        const auto t = Clock::now();
+        for (const auto& d : depth_) re.learned_depth_m[d->variant()] = d->depth_m(track, ev->t_video_s);
+        depth_s += since(t);
       } else {
         re.reason = r.result.found() ? r.choice.reason : r.result.reason;
         if (re.reason.empty()) re.reason = "no contact found";

@@ -6,6 +6,7 @@
 // regressor with the highlight at the video contact) and the physics depth
 // (speed of sound × the delay from the contact to the onset, less the
 // device's audio–video offset). fbd-eval and fbd-measure both run this.
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -35,7 +36,7 @@ struct RateEstimate {
   std::optional<double> t_video_s;  // the chosen contact
   double uncertainty_s = 0;
   std::string quality;                    // good, fair, poor
-  std::optional<double> depth_learned_m;  // with a depth model
+  std::map<std::string, double> learned_depth_m;  // by the depth model's variant
   std::optional<double> depth_physics_m;
   std::string reason;  // why there is no contact time
 };
@@ -70,11 +71,12 @@ struct RecordingEstimate {
 
 class Pipeline {
  public:
-  // `net` is required for MaskMethod::kMavnet; without `depth` only the
-  // physics depth is made. Throws fbd::Error (input) for bad options (a
-  // distance in the chain options among them: inference never knows one).
+  // `net` is required for MaskMethod::kMavnet; each of `depth` gives a
+  // learned depth at every contact (none: only the physics depth). Throws
+  // fbd::Error (input) for bad options (a distance in the chain options
+  // among them: inference never knows one) or two models of one variant.
   Pipeline(PipelineOptions options, std::shared_ptr<const CorrespondenceNet> net,
-           std::shared_ptr<const DepthEstimator> depth);
+           std::vector<std::shared_ptr<const DepthEstimator>> depth);
   // `track` is the recording's audio at the depth model's rate.
   RecordingEstimate run(io::MediaReader& reader, const io::AudioTrack& track) const;
   const PipelineOptions& options() const { return options_; }
@@ -82,7 +84,7 @@ class Pipeline {
  private:
   PipelineOptions options_;
   std::shared_ptr<const CorrespondenceNet> net_;
-  std::shared_ptr<const DepthEstimator> depth_;
+  std::vector<std::shared_ptr<const DepthEstimator>> depth_;
 };
 
 }  // namespace fbd::infer

@@ -111,4 +111,11 @@ DepthModelOptions depth_model_options_from_json(const std::string& text) {
   }
 }
 
+std::string variant_name(const DepthModelOptions& o) {
+  const std::string base = o.target == DepthTarget::kOnset ? "indirect"
+                           : o.regressor.highlight         ? "direct"
+                                                           : "no-highlight";
+  return o.object_features ? base + "+object" : base;
+}
+
 }  // namespace fbd::train

@@ -63,6 +63,10 @@ DepthInput make_depth_input(const torch::Tensor& audio, const std::vector<int64_
 std::string to_json(const DepthModelOptions& options);
 DepthModelOptions depth_model_options_from_json(const std::string& json);
 DepthTarget parse_depth_target(const std::string& name);  // depth, arrival, onset
+// The study's names for what the regressor learned: direct (the highlight,
+// metres out), no-highlight, indirect (onset labels); "+object" with the
+// object's crop.
+std::string variant_name(const DepthModelOptions& options);
 std::string to_string(DepthTarget target);
 
 }  // namespace fbd::train
