@@ -204,12 +204,18 @@ void write_summary_csv(const std::filesystem::path& path, const Experiment& e,
   w.save(path);
 }
 
-std::string summary_table_markdown(const Experiment& e, const std::vector<SummaryRow>& summary,
-                                   bool simulated, const std::string& provenance) {
+std::string table_heading_markdown(const Experiment& e, bool simulated,
+                                   const std::string& provenance) {
   std::string out = "## " + e.title + "\n\n";
   std::string line = simulated ? "Simulated data (fbd-simulate)" : "";
   if (!provenance.empty()) line += (line.empty() ? "" : "; ") + provenance;
   if (!line.empty()) out += line + (line.back() == '.' ? "\n\n" : ".\n\n");
+  return out;
+}
+
+std::string summary_table_markdown(const Experiment& e, const std::vector<SummaryRow>& summary,
+                                   bool simulated, const std::string& provenance) {
+  std::string out = table_heading_markdown(e, simulated, provenance);
 
   auto counts = [](const SummaryRow& s) {
     return std::to_string(s.events - s.failed) + " (" + std::to_string(s.failed) + ")";

@@ -35,6 +35,10 @@ std::vector<SummaryRow> summarize(const Experiment& e, const std::vector<EventRo
 
 void write_summary_csv(const std::filesystem::path& path, const Experiment& e,
                        const std::vector<SummaryRow>& summary);
+// The head of every experiment's table.md: "## <title>", then one line
+// saying the data are simulated when `simulated` and naming `provenance`.
+std::string table_heading_markdown(const Experiment& e, bool simulated,
+                                   const std::string& provenance);
 // The Markdown table: one row per (group, method), ours beside the study's
 // value where it published one, and a line saying the data are simulated
 // when `simulated` (every table made from fbd-simulate's data says so).
