@@ -219,6 +219,53 @@ note = "Fig. 12"
   EXPECT_EQ(e.study[0].note, "Fig. 12");
 }
 
+// The correspondence metric's groups are the pair sets; it scores MAVNet,
+// so the one method with it, and needs no grouping.
+TEST(ExperimentFile, CorrespondenceGroupsByPairSetWithoutAGroupBy) {
+  TempDir dir;
+  const auto path = write_file(dir, "pairs.toml", R"(
+methods = ["fbdepth"]
+metric = "correspondence"
+[[study]]
+method = "fbdepth"
+group = "multi_similar"
+precision = 0.945
+[[study]]
+method = "fbdepth"
+group = "all"
+recall = 1
+)");
+  const Experiment e = read_experiment(path, kKnown);
+  EXPECT_EQ(e.metric, Metric::kCorrespondence);
+  EXPECT_EQ(to_string(e.metric), "correspondence");
+  EXPECT_EQ(parse_metric("correspondence"), Metric::kCorrespondence);
+  EXPECT_EQ(e.group_by, GroupBy::kAll) << "defaults to all for this metric, not fps";
+  ASSERT_EQ(e.study.size(), 2u);
+  EXPECT_EQ(e.study[0].group, "multi_similar");
+  EXPECT_EQ(e.study[0].precision, 0.945);
+  EXPECT_FALSE(e.study[0].recall);
+  EXPECT_EQ(e.study[1].recall, 1.0);
+  EXPECT_EQ(correspondence_groups(),
+            (std::vector<std::string>{"single", "multi_similar", "multi_different", "all"}));
+
+  // Every set is a group, and group_by = "all" may be written out.
+  std::string text = "methods = [\"fbdepth\"]\nmetric = \"correspondence\"\ngroup_by = \"all\"\n";
+  for (const auto& g : correspondence_groups())
+    text += "[[study]]\nmethod = \"fbdepth\"\ngroup = \"" + g + "\"\nprecision = 0.5\n";
+  const Experiment all = read_experiment(write_file(dir, "all.toml", text), kKnown);
+  EXPECT_EQ(all.group_by, GroupBy::kAll);
+  EXPECT_EQ(all.study.size(), correspondence_groups().size());
+
+  // The other metrics keep their fps default and know no pair sets.
+  const auto depth = write_file(dir, "depth.toml",
+                                "methods = [\"fbdepth\"]\n[[study]]\nmethod = \"fbdepth\"\n"
+                                "group = \"single\"\nmedian_m = 1\n");
+  EXPECT_NE(error_of([&] { read_experiment(depth, kKnown); }).find("'single'"), std::string::npos);
+  EXPECT_EQ(
+      read_experiment(write_file(dir, "plain.toml", "methods = [\"mono\"]\n"), kKnown).group_by,
+      GroupBy::kFps);
+}
+
 struct BadFile {
   std::string name, toml, must_name, also;
 };
@@ -277,6 +324,27 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"bands", "methods = [\"fbdepth\"]\ndistance_bands_m = [30, 10]\n",
                 "distance_bands_m", "increasing"},
         BadFile{"no_methods", "group_by = \"fps\"\n", "methods", ""},
+        BadFile{"corr_group_by",
+                "methods = [\"fbdepth\"]\nmetric = \"correspondence\"\ngroup_by = \"fps\"\n",
+                "group_by 'fps'", "must be \"all\""},
+        BadFile{"corr_methods", "methods = [\"fbdepth\", \"mono\"]\nmetric = \"correspondence\"\n",
+                "methods must be [\"fbdepth\"]", "fbdepth, mono"},
+        BadFile{"corr_other_method", "methods = [\"mono\"]\nmetric = \"correspondence\"\n",
+                "scores MAVNet", "not [mono]"},
+        BadFile{"corr_study_group",
+                "methods = [\"fbdepth\"]\nmetric = \"correspondence\"\n[[study]]\n"
+                "method = \"fbdepth\"\ngroup = \"240\"\nprecision = 0.9\n",
+                "'240'", "single, multi_similar, multi_different, all"},
+        BadFile{"corr_fps", "methods = [\"fbdepth\"]\nmetric = \"correspondence\"\nfps = [240]\n",
+                "fps", "no frame rate"},
+        BadFile{"corr_study_metres",
+                "methods = [\"fbdepth\"]\nmetric = \"correspondence\"\n[[study]]\n"
+                "method = \"fbdepth\"\ngroup = \"single\"\nmedian_m = 0.9\n",
+                "median_m", "only the study's precision and recall"},
+        BadFile{"percent_not_ratio",
+                "methods = [\"fbdepth\"]\nmetric = \"correspondence\"\n[[study]]\n"
+                "method = \"fbdepth\"\ngroup = \"multi_similar\"\nprecision = 94.5\n",
+                "precision must be a ratio", "0.945"},
         BadFile{"syntax", "methods = [\"fbdepth\"\n", "malformed", ""}),
     [](const auto& info) { return info.param.name; });
 

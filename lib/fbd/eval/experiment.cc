@@ -21,8 +21,9 @@ constexpr EnumNames<GroupBy, 7> kGroupByNames{{{GroupBy::kAll, "all"},
                                                {GroupBy::kEnvironment, "environment"},
                                                {GroupBy::kObject, "object"}}};
 
-constexpr EnumNames<Metric, 2> kMetricNames{
-    {{Metric::kDepth, "depth"}, {Metric::kVideoTime, "video_time"}}};
+constexpr EnumNames<Metric, 3> kMetricNames{{{Metric::kDepth, "depth"},
+                                             {Metric::kVideoTime, "video_time"},
+                                             {Metric::kCorrespondence, "correspondence"}}};
 
 const std::set<std::string> kTopKeys{"name",   "title", "methods",          "group_by",
                                      "metric", "fps",   "distance_bands_m", "study"};
@@ -97,6 +98,11 @@ size_t band_of(const std::vector<double>& edges, double distance_m) {
 
 // Why `group` is not a label the experiment's grouping can produce, or "".
 std::string group_problem(const Experiment& e, const std::string& group) {
+  if (e.metric == Metric::kCorrespondence) {
+    const auto& sets = correspondence_groups();
+    if (std::find(sets.begin(), sets.end(), group) != sets.end()) return "";
+    return "the correspondence groups are " + join(sets);
+  }
   switch (e.group_by) {
     case GroupBy::kAll:
       return group == "all" ? "" : "group_by = \"all\" has only the group \"all\"";
@@ -154,6 +160,11 @@ std::string to_string(GroupBy g) {
 GroupBy parse_group_by(const std::string& name) {
   return parse_enum(kGroupByNames, name, "grouping", "group_by");
 }
+const std::vector<std::string>& correspondence_groups() {
+  static const std::vector<std::string> groups{"single", "multi_similar", "multi_different", "all"};
+  return groups;
+}
+
 std::string to_string(Metric m) {
   return enum_name(kMetricNames, m);
 }
@@ -191,14 +202,6 @@ Experiment read_experiment(const std::filesystem::path& path,
   if (e.methods.empty()) in.fail("methods is empty");
 
   // parse_* name the value as the subject; here the file is the subject.
-  if (data.contains("group_by")) {
-    const std::string g = in.string(data.at("group_by"), "group_by");
-    try {
-      e.group_by = parse_group_by(g);
-    } catch (const Error& err) {
-      in.fail("group_by '" + g + "': " + err.reason());
-    }
-  }
   if (data.contains("metric")) {
     const std::string m = in.string(data.at("metric"), "metric");
     try {
@@ -207,6 +210,26 @@ Experiment read_experiment(const std::filesystem::path& path,
       in.fail("metric '" + m + "': " + err.reason());
     }
   }
+  const bool correspondence = e.metric == Metric::kCorrespondence;
+  if (correspondence) e.group_by = GroupBy::kAll;  // its groups are the pair sets
+  if (data.contains("group_by")) {
+    const std::string g = in.string(data.at("group_by"), "group_by");
+    try {
+      e.group_by = parse_group_by(g);
+    } catch (const Error& err) {
+      in.fail("group_by '" + g + "': " + err.reason());
+    }
+    if (correspondence && e.group_by != GroupBy::kAll)
+      in.fail("group_by '" + g + "': metric \"correspondence\" groups the pairs by set (" +
+              join(correspondence_groups()) + "); group_by must be \"all\" or left out");
+  }
+  // The correspondence metric scores the network itself on the store's test
+  // pairs, not a method's depths: only the method that runs MAVNet has one.
+  if (correspondence && e.methods != std::vector<std::string>{kCorrespondenceMethod})
+    in.fail("methods: metric \"correspondence\" scores MAVNet itself; methods must be [\"" +
+            std::string(kCorrespondenceMethod) + "\"], not [" + join(e.methods) + "]");
+  if (correspondence && data.contains("fps"))
+    in.fail("fps: metric \"correspondence\" scores pairs, which have no frame rate");
   if (data.contains("fps")) {
     for (const auto& v : in.array(data.at("fps"), "fps")) {
       if (!v.is_integer() || v.as_integer() <= 0 || v.as_integer() > 100000)
@@ -234,6 +257,15 @@ Experiment read_experiment(const std::filesystem::path& path,
       const std::string context = "[[study]] #" + std::to_string(i + 1);
       if (!studies[i].is_table()) in.fail("study must be an array of tables ([[study]])");
       StudyValue s = read_study(in, studies[i], context);
+      for (const auto& [key, member] : kStudyNumbers) {
+        const std::optional<double>& v = s.*member;
+        const bool ratio = key == "precision" || key == "recall";
+        if (v && ratio && !(*v >= 0 && *v <= 1))
+          in.fail(context + "." + key + " must be a ratio in [0, 1] (0.945 for 94.5 %)");
+        if (v && correspondence && !ratio)
+          in.fail(context + "." + key +
+                  ": metric \"correspondence\" shows only the study's precision and recall");
+      }
       if (std::find(e.methods.begin(), e.methods.end(), s.method) == e.methods.end())
         in.fail(context + ": method '" + s.method + "' is not among methods (" + join(e.methods) +
                 ")");

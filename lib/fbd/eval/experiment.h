@@ -20,9 +20,18 @@ GroupBy parse_group_by(const std::string& name);  // throws fbd::Error (input)
 enum class Metric {
   kDepth,      // |est − distance| (m) and its ratio to the distance
   kVideoTime,  // |t_video_est − t_video_true| and |t_video_est − the 240 fps estimate| (ms)
+  // MAVNet's pairing precision and recall on the store's test pairs, by pair
+  // set (correspondence_eval.h); the groups are correspondence_groups().
+  kCorrespondence,
 };
 std::string to_string(Metric m);
 Metric parse_metric(const std::string& name);
+
+// The groups of Metric::kCorrespondence, in table order: the pair sets
+// (single collisions, multiple similar, multiple different), then "all".
+const std::vector<std::string>& correspondence_groups();
+// The one method Metric::kCorrespondence scores: the only one with MAVNet.
+inline constexpr const char* kCorrespondenceMethod = "fbdepth";
 
 // A number the study published for one (method, group) cell.
 struct StudyValue {
@@ -51,7 +60,10 @@ struct Experiment {
 // `known_methods` are the names the evaluation can run; an unknown key, an
 // unknown method, group or metric, or a study value naming a method or
 // group the experiment lacks is an fbd::Error (input) naming the file and
-// the key.
+// the key. With metric "correspondence" the grouping is the pair set
+// (group_by is "all", its default there), methods must be ["fbdepth"] (the
+// network scored is MAVNet itself), `fps` is refused and study values give
+// only precision and recall.
 Experiment read_experiment(const std::filesystem::path& path,
                            const std::vector<std::string>& known_methods);
 
