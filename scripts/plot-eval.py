@@ -10,6 +10,9 @@ Reads RESULTS_DIR/summary.csv (write_summary_csv) and RESULTS_DIR/per_event.csv
   cdf.png     for metric depth, the CDF of abs_err_m per method, all groups
               pooled; for metric video_time, the CDF of |t_video_est -
               t_video_true| in ms per frame rate.
+For metric correspondence (write_correspondence_experiment: summary.csv and
+pairs.csv) it writes instead
+  precision_recall.png  MAVNet's precision and recall per pair set.
 Groups and methods without estimates are left out. Run it with Debian's
 /usr/bin/python3 (python3-numpy, python3-matplotlib), not a virtualenv's.
 """
@@ -169,12 +172,45 @@ def plot_cdf(summary, events, metric, simulated, path):
     plt.close(fig)
 
 
+def plot_precision_recall(summary, simulated, path):
+    """Precision and recall per pair set (the study's correspondence figure)."""
+    title = title_of(summary, "audio-visual correspondence", simulated)
+    sets = [r for r in summary if int(r.get("n") or 0) > 0]
+    if not sets:
+        empty_plot(path, title)
+        return
+    x = np.arange(len(sets))
+    fig, ax = plt.subplots(figsize=(1.6 * len(sets) + 2, 3.5))
+    for k, (key, label) in enumerate((("precision", "precision"), ("recall", "recall"))):
+        # An undefined ratio (nothing called valid, no valid pairs) draws no bar.
+        values = [number(r.get(key)) for r in sets]
+        heights = [100 * v if v is not None else 0 for v in values]
+        ax.bar(x + (k - 0.5) * 0.38, heights, 0.38, label=label)
+    ax.set_xticks(x)
+    ax.set_xticklabels([f"{r['set']}\n(n={r['n']})" for r in sets])
+    ax.set_ylabel("%")
+    ax.set_ylim(0, 105)
+    ax.grid(axis="y", alpha=0.3)
+    ax.legend(fontsize="small")
+    ax.set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def main(argv):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("results_dir", help="folder with summary.csv and per_event.csv")
     p.add_argument("--simulated", action="store_true",
                    help="say in the titles that the data are simulated")
     args = p.parse_args(argv)
+    summary_path = os.path.join(args.results_dir, "summary.csv")
+    if os.path.exists(summary_path):
+        summary = read_csv(summary_path)
+        if metric_of(summary) == "correspondence":
+            plot_precision_recall(summary, args.simulated,
+                                  os.path.join(args.results_dir, "precision_recall.png"))
+            return 0
     paths = {n: os.path.join(args.results_dir, n) for n in ("summary.csv", "per_event.csv")}
     for path in paths.values():
         if not os.path.exists(path):

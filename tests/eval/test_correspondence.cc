@@ -336,6 +336,22 @@ TEST_F(CorrespondenceTest, WritesPairsSummaryAndTableWithTheStudysNumber) {
   EXPECT_NE(real.find("\nphone set.\n"), std::string::npos) << real;
 }
 
+TEST_F(CorrespondenceTest, PlotScriptSmokeDrawsPrecisionAndRecall) {
+  ASSERT_EQ(fbd::testing::run_quiet("/usr/bin/python3 -c 'import matplotlib, numpy'"), 0)
+      << "/usr/bin/python3 has no matplotlib or numpy (scripts/install-deps.sh installs them)";
+  Experiment e;
+  e.name = "correspondence";
+  e.title = "pairs";
+  e.metric = Metric::kCorrespondence;
+  e.methods = {kCorrespondenceMethod};
+  TempDir dir;
+  write_correspondence_experiment(e, *rows_, 0.5, dir.path(), true, "");
+  const std::string cmd =
+      "/usr/bin/python3 " FBD_SOURCE_DIR "/scripts/plot-eval.py --simulated " + dir.path().string();
+  ASSERT_EQ(fbd::testing::run_quiet(cmd), 0) << cmd;
+  EXPECT_EQ(read_text_file(dir / "precision_recall.png").substr(1, 3), "PNG");
+}
+
 // A store built without multi pairs has only single rows; one without test
 // pairs is refused by name.
 TEST_F(CorrespondenceTest, SinglesOnlyWithoutMultiPairsAndNoTestPairsIsAnError) {
