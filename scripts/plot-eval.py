@@ -207,7 +207,9 @@ def main(argv):
     summary_path = os.path.join(args.results_dir, "summary.csv")
     if os.path.exists(summary_path):
         summary = read_csv(summary_path)
-        if metric_of(summary) == "correspondence":
+        # Per-pair tables have a set column; per-event ones of the same metric
+        # (an fbd-eval that does not score pairs yet) are plotted as below.
+        if metric_of(summary) == "correspondence" and summary and "set" in summary[0]:
             plot_precision_recall(summary, args.simulated,
                                   os.path.join(args.results_dir, "precision_recall.png"))
             return 0
