@@ -23,6 +23,7 @@
 #include "fbd/eval/per_event.h"
 #include "fbd/eval/test_set.h"
 #include "fbd/io/csv.h"
+#include "fbd/io/h5_store.h"
 #include "fbd/io/manifest.h"
 #include "fbd/sim/dataset_writer.h"
 #include "fbd/sim/sim_config.h"
@@ -97,7 +98,11 @@ group_by = "distance"
 distance_bands_m = [5, 10]
 fps = [240]
 )");
+    write_text(experiment("pairs"), R"(methods = ["fbdepth"]
+metric = "correspondence"
+)");
     config_ = new EvalConfig(config(*root_ / "results"));
+    config_->experiment.push_back(experiment("pairs").string());
     outcome_ = new EvalOutcome(evaluate(*config_));
   }
   static void TearDownTestSuite() {
@@ -151,6 +156,16 @@ TEST_F(EvaluateTest, EveryTestSequenceHasARowPerRateAndMethod) {
   }
   const auto distance = read_event_rows(*root_ / "results" / "distance" / "per_event.csv");
   EXPECT_EQ(distance.size(), sequences.size() * 2);  // 240 fps only, two methods
+}
+
+TEST_F(EvaluateTest, CorrespondenceExperimentScoresEveryTestPair) {
+  const io::H5Store store = io::H5Store::open_read(*root_ / "store" / "store.h5");
+  size_t pairs = store.read<uint8_t>("/pairs/test/label").size();
+  if (store.exists("/multi/test/label")) pairs += store.read<uint8_t>("/multi/test/label").size();
+  const io::CsvTable rows = io::CsvTable::read(*root_ / "results" / "pairs" / "pairs.csv");
+  EXPECT_EQ(rows.rows(), pairs);
+  EXPECT_TRUE(fs::exists(*root_ / "results" / "pairs" / "table.md"));
+  EXPECT_FALSE(fs::exists(*root_ / "results" / "pairs" / "per_event.csv"));
 }
 
 TEST_F(EvaluateTest, OracleAndPhysicsLandNearTheTruth) {

@@ -16,6 +16,7 @@
 #include "fbd/core/progress.h"
 #include "fbd/core/stats.h"
 #include "fbd/dataset/chain_settings.h"
+#include "fbd/eval/correspondence_eval.h"
 #include "fbd/eval/experiment.h"
 #include "fbd/eval/methods.h"
 #include "fbd/eval/model_set.h"
@@ -184,9 +185,17 @@ EvalOutcome evaluate(const EvalConfig& config) {
       throw_input_error(p.string(), "another experiment is also named '" +
                                         experiments.back().name + "'");
   }
+  // Correspondence experiments score the store's test pairs with MAVNet;
+  // the others read the recordings' rows of their methods.
   std::set<std::string> wanted;
-  for (const Experiment& e : experiments) wanted.insert(e.methods.begin(), e.methods.end());
-  bool need_mavnet = false;
+  bool need_pairs = false;
+  for (const Experiment& e : experiments) {
+    if (e.metric == Metric::kCorrespondence)
+      need_pairs = true;
+    else
+      wanted.insert(e.methods.begin(), e.methods.end());
+  }
+  bool need_mavnet = need_pairs;
   std::map<std::string, std::string> depth_variants;  // variant → the first method needing it
   std::set<infer::MaskMethod> runs;
   for (const std::string& name : wanted) {
@@ -242,18 +251,25 @@ EvalOutcome evaluate(const EvalConfig& config) {
     clips.resize(static_cast<size_t>(config.max_clips));
   const std::vector<int> rates = store.build.fps_variants;
   const double tolerance_s = 0.5 * store.build.min_window_gap_s;
+  bool simulated = false;
+  for (const auto& sequences : clips)
+    simulated |= fs::exists(manifest.path.parent_path() / "truth" /
+                            (sequences.front()->clip_id + ".json"));
+
+  std::vector<PairRow> pair_rows;
+  if (need_pairs) pair_rows = score_test_pairs(store.store_file, *net);
 
   std::vector<EventRow> rows;
   EvalOutcome outcome;
   infer::StageSeconds stages;
-  bool simulated = false;
   int events = 0;
-  Progress progress("evaluating", static_cast<int64_t>(clips.size()), "recordings");
+  Progress progress("evaluating", static_cast<int64_t>(wanted.empty() ? 0 : clips.size()),
+                    "recordings");
   for (const auto& sequences : clips) {
+    if (wanted.empty()) break;  // only correspondence experiments
     const StoreSequence& first = *sequences.front();
     const fs::path video = manifest.resolve(first.source_video);
     const std::optional<io::ClipTruth> truth = read_truth_of(manifest, first.clip_id);
-    simulated |= truth.has_value();
     std::map<infer::MaskMethod, infer::RecordingEstimate> estimates;
     std::string failure;
     try {
@@ -351,6 +367,12 @@ EvalOutcome evaluate(const EvalConfig& config) {
   for (const Experiment& e : experiments) {
     const fs::path dir = experiments.size() == 1 ? config.out : config.out / e.name;
     fs::create_directories(dir);
+    if (e.metric == Metric::kCorrespondence) {
+      write_correspondence_experiment(e, pair_rows, config.pair_threshold, dir, simulated,
+                                      provenance);
+      log::info("eval: ", e.name, " → ", dir.string());
+      continue;
+    }
     std::vector<EventRow> mine;
     for (const EventRow& r : rows)
       if (std::find(e.methods.begin(), e.methods.end(), r.method) != e.methods.end() &&
