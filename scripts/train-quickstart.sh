@@ -2,7 +2,9 @@
 # Trains the three networks on a store with fbd-train's quick profile (sized
 # for 2 CPU cores) and summarizes what they reached:
 #   scripts/train-quickstart.sh STORE RUNS RESULTS
-# RUNS/{audio,mavnet,depth}/ get each run (model.pt, metrics.csv, checkpoint.pt);
+# RUNS/{audio,mavnet,depth,depth-indirect,depth-no-highlight}/ get each run
+# (model.pt, metrics.csv, checkpoint.pt); the last two are the study's
+# audio-learning ablation (experiments/audio-learning.toml);
 # RESULTS/training.md the table. Rerunning resumes or skips finished runs.
 # quickstart.sh calls it; the table in docs/results.md comes from it.
 set -euo pipefail
@@ -21,6 +23,9 @@ echo "train: MAVNet, its audio encoder starting from the audio run, into $runs/m
 "$train" mavnet "${common[@]}" --out "$runs/mavnet" --audio-model "$runs/audio/model.pt"
 echo "train: depth regressor into $runs/depth"
 "$train" depth "${common[@]}" --out "$runs/depth"
+echo "train: the ablations: depth regressor on onset labels, and without the highlight"
+"$train" depth "${common[@]}" --out "$runs/depth-indirect" --target indirect
+"$train" depth "${common[@]}" --out "$runs/depth-no-highlight" --highlight=false
 
 /usr/bin/python3 "$root/scripts/summarize-training.py" "$runs/audio" "$runs/mavnet" "$runs/depth" \
   > "$results/training.md"
