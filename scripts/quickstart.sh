@@ -49,7 +49,7 @@ bash "$root/scripts/train-quickstart.sh" "$store" "$data-runs" "$results" >/dev/
 stage_done "train"
 
 echo "quickstart: 5/5 evaluating on the test split (every experiment) into $results/eval"
-bash "$root/scripts/eval-quickstart.sh" "$store" "$data-runs" "$results" >/dev/null
+bash "$root/scripts/evaluate-experiments.sh" "$store" "$data-runs" "$results" >/dev/null
 stage_done "evaluate"
 
 echo

@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
-# Evaluates the quickstart's trained networks on the test split of its store
+# Evaluates trained networks on the test split of a store
 # with every experiment under experiments/, then draws each one's plots:
-#   scripts/eval-quickstart.sh STORE RUNS RESULTS
+#   scripts/evaluate-experiments.sh STORE RUNS RESULTS
 # RESULTS/eval/<experiment>/ gets per_event.csv, summary.csv, table.md,
 # errors.png and cdf.png; RESULTS/evaluation.md all the tables in one file.
-# quickstart.sh calls it; the tables in docs/results.md come from it.
+# quickstart.sh and reproduce-paper.sh call it; the tables in docs/results.md
+# come from it.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${FBD_BUILD_DIR:-$root/build}"
-store="${1:?usage: eval-quickstart.sh STORE RUNS RESULTS}"
-runs="${2:?usage: eval-quickstart.sh STORE RUNS RESULTS}"
-results="${3:?usage: eval-quickstart.sh STORE RUNS RESULTS}"
+store="${1:?usage: evaluate-experiments.sh STORE RUNS RESULTS}"
+runs="${2:?usage: evaluate-experiments.sh STORE RUNS RESULTS}"
+results="${3:?usage: evaluate-experiments.sh STORE RUNS RESULTS}"
 experiments=("$root"/experiments/*.toml)
 args=()
 for e in "${experiments[@]}"; do args+=(--experiment "$e"); done
