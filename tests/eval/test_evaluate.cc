@@ -138,7 +138,10 @@ TEST_F(EvaluateTest, EveryTestSequenceHasARowPerRateAndMethod) {
   EXPECT_EQ(outcome_->failed, 0);
   const auto sequences = test_sequences();
   ASSERT_FALSE(sequences.empty());
-  const auto rows = read_event_rows(*root_ / "results" / "frame-rate" / "per_event.csv");
+  const auto all = read_event_rows(*root_ / "results" / "frame-rate" / "per_event.csv");
+  std::vector<EventRow> rows;  // of stored sequences; the others are impacts the store lacks
+  for (const EventRow& r : all)
+    if (!r.sequence.empty()) rows.push_back(r);
   EXPECT_EQ(rows.size(), sequences.size() * 4 * 5);  // four rates, five methods
   // Both regressors answer wherever the automatic masks gave a contact.
   std::map<std::tuple<std::string, int>, int> learned;
@@ -147,15 +150,16 @@ TEST_F(EvaluateTest, EveryTestSequenceHasARowPerRateAndMethod) {
       ++learned[{r.sequence, r.fps}];
   for (const auto& [key, n] : learned) EXPECT_EQ(n, 2) << std::get<0>(key);
   for (const EventRow& r : rows) {
-    EXPECT_FALSE(r.sequence.empty());
     if (!r.est_m) {
       EXPECT_TRUE(r.no_onset || r.no_mask || r.no_video_event) << r.clip_id << " " << r.method;
       EXPECT_FALSE(r.reason.empty()) << r.clip_id << " " << r.method << " " << r.fps;
     }
     EXPECT_TRUE(r.t_video_true_s.has_value()) << "simulated clips have truth";
   }
-  const auto distance = read_event_rows(*root_ / "results" / "distance" / "per_event.csv");
-  EXPECT_EQ(distance.size(), sequences.size() * 2);  // 240 fps only, two methods
+  size_t stored = 0;
+  for (const EventRow& r : read_event_rows(*root_ / "results" / "distance" / "per_event.csv"))
+    stored += !r.sequence.empty();
+  EXPECT_EQ(stored, sequences.size() * 2);  // 240 fps only, two methods
 }
 
 TEST_F(EvaluateTest, CorrespondenceExperimentScoresEveryTestPair) {

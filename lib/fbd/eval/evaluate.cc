@@ -259,6 +259,15 @@ EvalOutcome evaluate(const EvalConfig& config) {
   std::vector<PairRow> pair_rows;
   if (need_pairs) pair_rows = score_test_pairs(store.store_file, *net);
 
+  // The physics rows take the offset calibrated at their rate, where the
+  // training split has one.
+  auto physics_offset = [&](EventRow r) {
+    const auto off = offsets.physics_s.find(r.fps);
+    if (r.method == method_info("physics").name && r.est_m && r.t_audio_est_s && r.t_video_est_s &&
+        off != offsets.physics_s.end())
+      r.est_m = speed * (*r.t_audio_est_s - *r.t_video_est_s - off->second);
+    return r;
+  };
   std::vector<EventRow> rows;
   EvalOutcome outcome;
   infer::StageSeconds stages;
@@ -333,19 +342,34 @@ EvalOutcome evaluate(const EvalConfig& config) {
             }
           } else {
             const auto it = estimates.find(m.masks);
-            r = pipeline_row(*s, fps, m, it == estimates.end() ? nullptr : &it->second, failure,
-                             tolerance_s);
-            if (m.method == Method::kPhysics && r.est_m) {
-              // The offset calibrated at this rate, where the training split has one.
-              const auto off = offsets.physics_s.find(fps);
-              if (off != offsets.physics_s.end() && r.t_audio_est_s && r.t_video_est_s)
-                r.est_m = speed * (*r.t_audio_est_s - *r.t_video_est_s - off->second);
-            }
+            r = physics_offset(pipeline_row(*s, fps, m, it == estimates.end() ? nullptr : &it->second,
+                                            failure, tolerance_s));
           }
           if (heard) r.t_video_true_s = heard->t_contact_s;
           rows.push_back(std::move(r));
         }
     }
+    // Impacts the pipeline found that no stored sequence was built around:
+    // scored against the recording's distance, with an empty sequence.
+    for (const auto& [masks, est] : estimates)
+      for (const infer::EventEstimate& e : est.events) {
+        bool stored = false;
+        for (const StoreSequence* s : sequences)
+          stored |= match(est, s->t_onset_s, tolerance_s) == &e;
+        if (stored) continue;
+        StoreSequence unstored = first;
+        unstored.id.clear();
+        unstored.t_onset_s = e.t_onset_s;
+        const io::TruthEvent* heard = truth ? heard_event(*truth, e.t_onset_s) : nullptr;
+        for (int fps : rates)
+          for (const std::string& name : wanted) {
+            const MethodInfo& m = method_info(name);
+            if (m.method == Method::kOracle || m.masks != masks) continue;
+            EventRow r = physics_offset(pipeline_row(unstored, fps, m, &est, failure, tolerance_s));
+            if (heard) r.t_video_true_s = heard->t_contact_s;
+            rows.push_back(std::move(r));
+          }
+      }
     progress.advance();
   }
   progress.finish();
