@@ -14,5 +14,9 @@ if ! cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release "$@" >"$log" 2>&1; 
   echo "error: CMake configure failed (log: $log)" >&2
   exit 1
 fi
-cmake --build "$build" -j "$jobs"
+# FBD_BUILD_TARGETS (space-separated) builds only those, e.g. the commands
+# without the test programs (quickstart.sh).
+targets=()
+for t in ${FBD_BUILD_TARGETS:-}; do targets+=(--target "$t"); done
+cmake --build "$build" -j "$jobs" "${targets[@]}"
 echo "build: commands in $build/bin, test programs in $build/tests"

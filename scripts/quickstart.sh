@@ -24,7 +24,8 @@ stage_done() {
 }
 
 bash "$root/scripts/install-deps.sh"
-bash "$root/scripts/build.sh"
+# The commands only: the test programs are scripts/test.sh's.
+FBD_BUILD_TARGETS="fbd-simulate fbd-build-dataset fbd-train fbd-eval" bash "$root/scripts/build.sh"
 stage_done "install and build"
 
 store="$data-store"
