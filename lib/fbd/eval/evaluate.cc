@@ -19,9 +19,10 @@
 #include "fbd/eval/correspondence_eval.h"
 #include "fbd/eval/experiment.h"
 #include "fbd/eval/methods.h"
-#include "fbd/eval/model_set.h"
+#include "fbd/eval/provenance.h"
 #include "fbd/eval/summary.h"
 #include "fbd/eval/test_set.h"
+#include "fbd/infer/model_folder.h"
 #include "fbd/infer/pipeline.h"
 #include "fbd/io/manifest.h"
 #include "fbd/io/media_reader.h"
@@ -209,7 +210,7 @@ EvalOutcome evaluate(const EvalConfig& config) {
   std::set<std::string> test_ids;
   for (const StoreSequence& s : store.sequences)
     if (s.split == "test") test_ids.insert(s.id);
-  const ModelSet models = find_models(config.models);
+  const infer::ModelSet models = infer::find_models(config.models);
   if (need_mavnet && models.mavnet.empty())
     throw_input_error(config.models.string(), "holds no MAVNet model (fbd-train mavnet), which "
                                               "the method 'fbdepth' needs");

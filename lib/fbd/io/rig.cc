@@ -52,7 +52,11 @@ void write_rig(const std::filesystem::path& path, const Rig& rig) {
   o << "# Recording rig (docs/formats.md). Camera axes: x right, y down, z forward.\n"
     << "format_version = " << rig.format_version << "\n"
     << "temperature_c = " << num(rig.temperature_c) << "\n"
-    << "hfov_deg = " << num(rig.hfov_deg) << "\n"
+    << "hfov_deg = " << num(rig.hfov_deg) << "\n";
+  if (rig.has_av_offset)
+    o << "av_offset_s = " << num(rig.av_offset_s) << "\n"
+      << "av_offset_spread_s = " << num(rig.av_offset_spread_s) << "\n";
+  o
     << "default_camera = " << quoted(rig.default_camera) << "\n\n";
   for (const auto& c : rig.cameras) {
     o << "[[camera]]\nname = " << quoted(c.name) << "\nwidth = " << c.width << "\nheight = " << c.height
@@ -90,6 +94,9 @@ Rig read_rig(const std::filesystem::path& path) {
       throw_input_error(where, "format_version " + std::to_string(rig.format_version) + " is not supported");
     rig.temperature_c = toml::find_or<double>(data, "temperature_c", 20.0);
     rig.hfov_deg = toml::find_or<double>(data, "hfov_deg", 67.0);
+    rig.has_av_offset = data.contains("av_offset_s");
+    rig.av_offset_s = toml::find_or<double>(data, "av_offset_s", 0.0);
+    rig.av_offset_spread_s = toml::find_or<double>(data, "av_offset_spread_s", 0.0);
     rig.default_camera = toml::find_or<std::string>(data, "default_camera", "");
     if (data.contains("camera")) {
       for (const auto& c : toml::find<toml::array>(data, "camera")) {

@@ -23,6 +23,11 @@ struct Rig {
   int format_version = 1;
   double temperature_c = 20.0;
   double hfov_deg = 67.0;  // of the bare phone camera (zoom 1)
+  // The device's audio track runs late against its video by this (seconds),
+  // with the spread of that estimate; measured by calibration at a known
+  // distance. Absent from a rig that was never calibrated.
+  bool has_av_offset = false;
+  double av_offset_s = 0, av_offset_spread_s = 0;
   std::vector<CameraIntrinsics> cameras;
   std::string default_camera;                     // used by clips not listed in clip_camera
   std::map<std::string, std::string> clip_camera;  // clip_id → camera name

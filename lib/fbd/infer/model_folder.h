@@ -1,20 +1,17 @@
 #pragma once
-// The trained models an evaluation uses, found in a runs folder (one run per
-// subfolder, as scripts/train-quickstart.sh lays them out), and the check
-// that none of them saw a test sequence.
+// The trained models in a runs folder (one fbd-train run per subfolder, as
+// scripts/train-quickstart.sh lays them out), for evaluation and measuring.
 #include <filesystem>
 #include <map>
-#include <set>
 #include <string>
 #include <vector>
 
-namespace fbd::eval {
+namespace fbd::infer {
 
 struct ModelSet {
   std::filesystem::path mavnet;  // empty when the folder holds none
   std::map<std::string, std::filesystem::path> depth;  // by variant (train::variant_name)
-  // Every model found (the audio encoder MAVNet started from too): each is
-  // checked against the test split.
+  // Every model found (the audio encoder MAVNet started from too).
   std::vector<std::filesystem::path> all;
 };
 
@@ -24,9 +21,4 @@ struct ModelSet {
 // otherwise it is an fbd::Error (input) naming them.
 ModelSet find_models(const std::filesystem::path& dir);
 
-// Throws fbd::Error (input) naming the model when it trained on or was
-// selected with any of `test_sequences`.
-void check_provenance(const std::filesystem::path& model,
-                      const std::set<std::string>& test_sequences);
-
-}  // namespace fbd::eval
+}  // namespace fbd::infer

@@ -1,14 +1,12 @@
-#include "fbd/eval/model_set.h"
+#include "fbd/infer/model_folder.h"
 
 #include <algorithm>
-#include <map>
-#include <vector>
 
 #include "fbd/core/error.h"
 #include "fbd/train/depth_model.h"
 #include "fbd/train/model_file.h"
 
-namespace fbd::eval {
+namespace fbd::infer {
 namespace fs = std::filesystem;
 
 ModelSet find_models(const fs::path& dir) {
@@ -54,17 +52,4 @@ ModelSet find_models(const fs::path& dir) {
   return m;
 }
 
-void check_provenance(const fs::path& model, const std::set<std::string>& test_sequences) {
-  const train::ModelInfo info = train::read_model_info(model);
-  auto check = [&](const std::vector<std::string>& seen, const char* how) {
-    for (const std::string& s : seen)
-      if (test_sequences.count(s))
-        throw_input_error(model.string(), std::string("was ") + how + " test sequence '" + s +
-                                              "' of this store; evaluate it on sequences it "
-                                              "never saw");
-  };
-  check(info.train_sequences, "trained on");
-  check(info.val_sequences, "selected on");
-}
-
-}  // namespace fbd::eval
+}  // namespace fbd::infer

@@ -1,0 +1,247 @@
+#include "fbd/infer/measure.h"
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "fbd/clip/impacts.h"
+#include "fbd/core/acoustics.h"
+#include "fbd/core/atomic_file.h"
+#include "fbd/core/error.h"
+#include "fbd/infer/model_folder.h"
+#include "fbd/infer/pipeline.h"
+#include "fbd/io/csv.h"
+#include "fbd/io/media_reader.h"
+#include "fbd/io/rig.h"
+
+namespace fbd::infer {
+namespace fs = std::filesystem;
+namespace {
+
+std::string fmt(double v, const char* f) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+struct Window {
+  double t0_s = -1e300, t1_s = 1e300;
+};
+
+Window parse_window(const std::string& text) {
+  Window w;
+  if (text.empty()) return w;
+  const size_t colon = text.find(':');
+  try {
+    if (colon == std::string::npos) throw std::invalid_argument("no colon");
+    size_t used = 0;
+    w.t0_s = std::stod(text.substr(0, colon), &used);
+    if (used != colon) throw std::invalid_argument("start");
+    const std::string end = text.substr(colon + 1);
+    w.t1_s = std::stod(end, &used);
+    if (used != end.size()) throw std::invalid_argument("end");
+  } catch (const std::exception&) {
+    throw_input_error("--window", "'" + text + "' is not START:END in seconds");
+  }
+  if (!(w.t1_s > w.t0_s)) throw_input_error("--window", "'" + text + "' ends before it starts");
+  return w;
+}
+
+}  // namespace
+
+Measurement measure(const MeasureConfig& config, bool temperature_given) {
+  if (config.clip.empty()) throw_input_error("clip", "give the recording to measure");
+  if (fs::is_directory(config.clip))
+    throw_input_error(config.clip.string(), "is a folder, not a recording");
+  if (config.method != "auto" && config.method != "physics" && config.method != "learned")
+    throw_input_error("--method", "'" + config.method + "' is not auto, physics or learned");
+  const bool learned = config.method == "learned" || (config.method == "auto" && !config.models.empty());
+  const bool physics = config.method != "learned";
+  if (learned && config.models.empty())
+    throw_input_error("--method", "learned needs --models (a folder of fbd-train runs)");
+  if (!(config.max_distance_m > 0)) throw_input_error("--max-distance-m", "must be positive");
+  const Window window = parse_window(config.window);
+
+  Measurement m;
+  m.clip = config.clip.string();
+  std::optional<io::Rig> rig;
+  if (!config.rig.empty()) rig = io::read_rig(config.rig);
+  m.temperature_c = temperature_given ? config.temperature_c : rig ? rig->temperature_c : 20.0;
+  m.temperature_source = temperature_given ? "--temperature-c" : rig ? "rig" : "default";
+  m.speed_of_sound_mps = speed_of_sound_mps(m.temperature_c);
+  if (rig && rig->has_av_offset) {
+    m.av_offset_s = rig->av_offset_s;
+    m.av_offset_spread_s = rig->av_offset_spread_s;
+    m.offset_source = "rig";
+  } else {
+    m.offset_source = "none (assumed 0)";
+    m.notes.push_back("no audio-video offset (av_offset_s) in a rig: assumed 0");
+  }
+
+  // Models first, so a bad folder is refused before the clip is decoded.
+  std::shared_ptr<const CorrespondenceNet> net;
+  std::shared_ptr<const DepthEstimator> depth;
+  if (learned) {
+    const ModelSet models = find_models(config.models);
+    if (models.mavnet.empty() || !models.depth.count("direct"))
+      throw_input_error(config.models.string(),
+                        "needs a MAVNet run and a depth run (direct) for the learned method");
+    net = std::make_shared<CorrespondenceNet>(models.mavnet);
+    depth = std::make_shared<DepthEstimator>(models.depth.at("direct"));
+  }
+
+  io::MediaReader reader(config.clip);
+  const io::MediaInfo& info = reader.info();
+  if (!info.video) throw_input_error(m.clip, "has no video stream (the collision must be seen)");
+  if (!reader.has_audio())
+    throw_input_error(m.clip, "has no audio stream (the collision must be heard)");
+  const int rate_hz = depth ? depth->audio_rate_hz() : 48000;
+  const io::AudioTrack track = reader.read_audio(rate_hz);
+  if (track.samples.empty()) throw_input_error(m.clip, "has an empty audio stream");
+
+  io::CameraIntrinsics camera =
+      io::default_intrinsics(info.video->width, info.video->height, rig ? rig->hfov_deg : 67.0);
+  if (rig && !rig->cameras.empty()) {
+    try {
+      camera = rig->camera_for(config.clip.stem().string());
+    } catch (const Error&) {
+      m.notes.push_back("the rig describes no camera for this clip: its readout is taken as 0");
+    }
+  }
+
+  PipelineOptions po;
+  po.chain.max_distance_m = config.max_distance_m;
+  po.chain.speed_of_sound_mps = m.speed_of_sound_mps;
+  po.chain.fps = config.fps;
+  po.chain.timing.events.fine.readout_s = camera.rolling_shutter_readout_s;
+  po.chain.timing.events.fine.exposure_s = camera.exposure_s;
+  po.av_offset_s = m.av_offset_s;
+  po.mavnet.pair_threshold = config.pair_threshold;
+  if (!config.window.empty()) {
+    std::vector<audio::ImpactOnset> kept;
+    for (const auto& o : clip::find_impacts(track, po.chain.impacts).onsets)
+      if (o.t_onset_s >= window.t0_s && o.t_onset_s <= window.t1_s) kept.push_back(o);
+    po.chain.given_onsets = kept;
+  }
+
+  auto add_events = [&](const RecordingEstimate& est, const std::string& method) {
+    m.impacts = std::max(m.impacts, est.groups);
+    for (const std::string& w : est.warnings) m.notes.push_back(method + ": " + w);
+    for (const EventEstimate& e : est.events)
+      for (const RateEstimate& r : e.rates) {
+        MeasuredEvent ev;
+        ev.index = e.group;
+        ev.fps = r.fps;
+        ev.method = method;
+        ev.t_video_s = r.t_video_s;
+        ev.quality = r.quality;
+        if (method == "physics") ev.t_audio_s = e.t_onset_s;
+        if (!e.box.empty()) {
+          ev.box[0] = e.box.x, ev.box[1] = e.box.y, ev.box[2] = e.box.width;
+          ev.box[3] = e.box.height;
+        }
+        if (!e.has_mask) {
+          ev.reason = e.mask_reason.empty() ? "no object mask" : e.mask_reason;
+        } else if (!r.t_video_s) {
+          ev.reason = r.reason;
+        } else if (method == "physics") {
+          ev.depth_m = r.depth_physics_m;
+          ev.uncertainty_m = m.speed_of_sound_mps * std::hypot(r.uncertainty_s, m.av_offset_spread_s);
+        } else {
+          const auto d = r.learned_depth_m.find("direct");
+          if (d != r.learned_depth_m.end()) ev.depth_m = d->second;
+          ev.uncertainty_m = m.speed_of_sound_mps * r.uncertainty_s;
+        }
+        if (ev.depth_m)
+          m.events.push_back(ev);
+        else
+          m.notes.push_back("impact " + std::to_string(ev.index) + " at " +
+                            std::to_string(ev.fps) + " fps, " + method + ": no depth (" +
+                            ev.reason + ")");
+      }
+  };
+  if (learned) {
+    po.masks = MaskMethod::kMavnet;
+    add_events(Pipeline(po, net, {depth}).run(reader, track), "learned");
+  }
+  if (physics) {
+    po.masks = MaskMethod::kAutomatic;
+    add_events(Pipeline(po, nullptr, {}).run(reader, track), "physics");
+  }
+  std::stable_sort(m.events.begin(), m.events.end(), [](const MeasuredEvent& a, const MeasuredEvent& b) {
+    return a.index != b.index ? a.index < b.index : a.fps > b.fps;
+  });
+  if (m.impacts == 0)
+    m.notes.push_back(config.window.empty() ? "no impact sound found in the audio"
+                                            : "no impact sound found in the window " + config.window);
+  return m;
+}
+
+void write_measurement_json(const fs::path& path, const Measurement& m) {
+  nlohmann::json events = nlohmann::json::array();
+  for (const MeasuredEvent& e : m.events) {
+    nlohmann::json j{{"index", e.index},
+                     {"fps", e.fps},
+                     {"method", e.method},
+                     {"quality", e.quality},
+                     {"box", {e.box[0], e.box[1], e.box[2], e.box[3]}},
+                     {"uncertainty_m", e.uncertainty_m}};
+    j["t_video_s"] = e.t_video_s ? nlohmann::json(*e.t_video_s) : nlohmann::json();
+    j["t_audio_s"] = e.t_audio_s ? nlohmann::json(*e.t_audio_s) : nlohmann::json();
+    j["depth_m"] = e.depth_m ? nlohmann::json(*e.depth_m) : nlohmann::json();
+    if (!e.reason.empty()) j["reason"] = e.reason;
+    events.push_back(j);
+  }
+  const nlohmann::json root{{"clip", m.clip},
+                            {"temperature_c", m.temperature_c},
+                            {"temperature_source", m.temperature_source},
+                            {"speed_of_sound_mps", m.speed_of_sound_mps},
+                            {"av_offset_s", m.av_offset_s},
+                            {"av_offset_spread_s", m.av_offset_spread_s},
+                            {"offset_source", m.offset_source},
+                            {"impacts", m.impacts},
+                            {"events", events}};
+  write_text_file_atomic(path, root.dump(2) + "\n");
+}
+
+void write_measurement_csv(const fs::path& path, const Measurement& m) {
+  io::CsvWriter csv({"index", "fps", "method", "t_video_s", "t_audio_s", "depth_m",
+                     "uncertainty_m", "box_x", "box_y", "box_w", "box_h", "quality", "reason"});
+  auto opt = [](const std::optional<double>& v) { return v ? fmt(*v, "%.9g") : std::string(); };
+  for (const MeasuredEvent& e : m.events)
+    csv.add_row({std::to_string(e.index), std::to_string(e.fps), e.method, opt(e.t_video_s),
+                 opt(e.t_audio_s), opt(e.depth_m), fmt(e.uncertainty_m, "%.6g"),
+                 std::to_string(e.box[0]), std::to_string(e.box[1]), std::to_string(e.box[2]),
+                 std::to_string(e.box[3]), e.quality, e.reason});
+  csv.save(path);
+}
+
+std::string measurement_table(const Measurement& m) {
+  std::ostringstream o;
+  o << m.clip << ": " << m.impacts << " impact(s); temperature " << fmt(m.temperature_c, "%.1f")
+    << " °C (" << m.temperature_source << "), speed of sound " << fmt(m.speed_of_sound_mps, "%.1f")
+    << " m/s; audio-video offset " << fmt(m.av_offset_s * 1e3, "%.2f") << " ms (" << m.offset_source
+    << ")\n";
+  if (m.events.empty()) return o.str();
+  o << "index  fps  method   t_video_s  t_audio_s  depth_m   ±m     quality  box / reason\n";
+  auto cell = [](const std::optional<double>& v, const char* f) {
+    return v ? fmt(*v, f) : std::string("—");
+  };
+  for (const MeasuredEvent& e : m.events) {
+    char line[256];
+    std::snprintf(line, sizeof line, "%-6d %-4d %-8s %-10s %-10s %-9s %-6s %-8s ", e.index, e.fps,
+                  e.method.c_str(), cell(e.t_video_s, "%.4f").c_str(),
+                  cell(e.t_audio_s, "%.4f").c_str(), cell(e.depth_m, "%.2f").c_str(),
+                  e.depth_m ? fmt(e.uncertainty_m, "%.2f").c_str() : "—",
+                  e.quality.empty() ? "—" : e.quality.c_str());
+    o << line;
+    if (e.depth_m)
+      o << e.box[0] << "," << e.box[1] << "," << e.box[2] << "," << e.box[3] << "\n";
+    else
+      o << e.reason << "\n";
+  }
+  return o.str();
+}
+
+}  // namespace fbd::infer

@@ -1,0 +1,83 @@
+#pragma once
+// fbd-measure: the distance of every impact in one recording nobody
+// labelled. The physics method needs no trained model (the delay from the
+// video contact to the sound's onset, less the device's offset from the
+// rig); the learned one runs MAVNet and the depth regressor of a runs
+// folder through the same pipeline as fbd-eval. Nothing uses a distance.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fbd::infer {
+
+struct MeasureConfig {
+  std::filesystem::path clip;
+  std::filesystem::path models;  // a runs folder (fbd-train outputs); empty: physics only
+  std::string method = "auto";   // auto (both when --models is given), physics, learned
+  std::filesystem::path rig;     // optional: the device's offset, temperature, cameras
+  double temperature_c = 20;     // air temperature; the rig's when only it gives one
+  std::string window;            // "START:END" seconds: impacts heard in it only
+  std::filesystem::path json, csv;
+  std::vector<int> fps;  // rates to time the contact at (empty: the source's)
+  double max_distance_m = 80;
+  double pair_threshold = 0.5;
+};
+
+template <typename Visitor>
+void visit_measure_fields(Visitor&& v) {
+  v("models", &MeasureConfig::models,
+    "Folder of trained runs (mavnet/, depth/) for the learned method; without it only physics");
+  v("method", &MeasureConfig::method,
+    "auto (learned and physics side by side when --models is given), physics or learned");
+  v("rig", &MeasureConfig::rig,
+    "rig.toml: the device's audio-video offset (av_offset_s), temperature, cameras");
+  v("temperature_c", &MeasureConfig::temperature_c,
+    "Air temperature for the speed of sound (default 20; the rig's when only it gives one)");
+  v("window", &MeasureConfig::window, "START:END (seconds): only impacts heard in this window");
+  v("json", &MeasureConfig::json, "Write the events as JSON here");
+  v("csv", &MeasureConfig::csv, "Write the events as CSV here");
+  v("fps", &MeasureConfig::fps, "Frame rates to time the contact at (default: the clip's own)");
+  v("max_distance_m", &MeasureConfig::max_distance_m,
+    "Largest plausible distance: bounds how long before its sound a contact can lie");
+  v("pair_threshold", &MeasureConfig::pair_threshold,
+    "MAVNet: probability above which a frame is paired with the impact sound");
+}
+
+struct MeasuredEvent {
+  int index = 0;  // the impact, in time order
+  int fps = 0;
+  std::string method;  // physics or learned
+  std::optional<double> t_video_s, t_audio_s;
+  std::optional<double> depth_m;
+  double uncertainty_m = 0;  // from the contact's timing spread and the offset's
+  int box[4] = {0, 0, 0, 0};  // x, y, w, h in source pixels (zeros: unknown)
+  std::string quality;  // the contact timing's: good, fair, poor
+  std::string reason;   // why there is no depth (only in notes: events all have one)
+};
+
+struct Measurement {
+  std::string clip;
+  double temperature_c = 20;
+  std::string temperature_source;  // "--temperature-c", "rig", "default"
+  double speed_of_sound_mps = 0;
+  double av_offset_s = 0, av_offset_spread_s = 0;
+  std::string offset_source;  // "rig" or "none (assumed 0)"
+  int impacts = 0;            // impact groups heard (in the window)
+  std::vector<MeasuredEvent> events;  // one per impact, rate and method that gave a depth
+  std::vector<std::string> notes;     // for stderr: why there is no event, warnings
+};
+
+// `temperature_given`: --temperature-c was set (it wins over the rig's).
+// Throws fbd::Error (input) naming the file for an unreadable clip, a clip
+// without an audio stream, a bad window or method, or a runs folder without
+// the models the method needs.
+Measurement measure(const MeasureConfig& config, bool temperature_given);
+
+// Writes through a temporary name. JSON: {"clip", "temperature_c",
+// "speed_of_sound_mps", "av_offset_s", "offset_source", "events": [...]}.
+void write_measurement_json(const std::filesystem::path& path, const Measurement& m);
+void write_measurement_csv(const std::filesystem::path& path, const Measurement& m);
+std::string measurement_table(const Measurement& m);  // for stdout
+
+}  // namespace fbd::infer

@@ -1,0 +1,238 @@
+// fbd-measure's library on simulated recordings: the physics method lands
+// near the truth with no model and no distance, the rig's offset enters as
+// it should, and bad input is refused with the file's name.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "../support/temp_dir.h"
+#include "fbd/core/atomic_file.h"
+#include "fbd/core/config_text.h"
+#include "fbd/core/error.h"
+#include "fbd/core/log.h"
+#include "fbd/infer/measure.h"
+#include "fbd/io/audio_file.h"
+#include "fbd/io/manifest.h"
+#include "fbd/io/media_writer.h"
+#include "fbd/io/rig.h"
+#include "fbd/io/truth.h"
+#include "fbd/sim/dataset_writer.h"
+#include "fbd/sim/sim_config.h"
+
+namespace fbd::infer {
+namespace {
+namespace fs = std::filesystem;
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+class MeasureTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    log::set_level(log::Level::kError);
+    root_ = new fs::path(fs::temp_directory_path() / ("fbd_measure_" + std::to_string(::getpid())));
+    fs::remove_all(*root_);
+    sim::SimulationConfig s = sim::simulation_profile("tiny");
+    s.out = *root_ / "day";
+    s.clips = 6;
+    s.distance_max_m = 15.0;
+    s.human_motion_share = 0;
+    s.multi_collision_share = 0;
+    ASSERT_TRUE(sim::simulate_dataset(s).failed.empty());
+  }
+  static void TearDownTestSuite() {
+    if (!std::getenv("FBD_KEEP_TEST_FILES")) fs::remove_all(*root_);
+    delete root_;
+  }
+  static std::vector<std::pair<fs::path, io::ClipTruth>> clips() {
+    std::vector<std::pair<fs::path, io::ClipTruth>> out;
+    const io::Manifest manifest = io::read_manifest(*root_ / "day" / "manifest.csv");
+    for (const auto& e : manifest.entries)
+      out.emplace_back(manifest.resolve(e.video),
+                       io::read_truth(*root_ / "day" / "truth" / (e.clip_id + ".json")));
+    return out;
+  }
+  // The truth's distance of the body heard nearest `t_audio_s`.
+  static double true_distance(const io::ClipTruth& truth, double t_audio_s) {
+    const io::TruthEvent* best = nullptr;
+    for (const auto& e : truth.events)
+      if (e.audible && (!best || std::abs(e.t_audio_arrival_s - t_audio_s) <
+                                     std::abs(best->t_audio_arrival_s - t_audio_s)))
+        best = &e;
+    return best ? best->distance_m : -1;
+  }
+  static fs::path* root_;
+};
+fs::path* MeasureTest::root_ = nullptr;
+
+// Without calibration the depths carry a constant bias (the onset detector
+// finds an onset a little after the sound's first arrival, and the device's
+// offset is unknown); calibration at a known distance absorbs it. Around it
+// the depths agree with the truth.
+TEST_F(MeasureTest, PhysicsLandsNearTheTruthAt240And30Fps) {
+  for (int fps : {240, 30}) {
+    std::vector<double> errors;
+    for (const auto& [clip, truth] : clips()) {
+      MeasureConfig c;
+      c.clip = clip;
+      c.fps = {fps};
+      const Measurement m = measure(c, false);
+      EXPECT_EQ(m.offset_source, "none (assumed 0)");
+      for (const MeasuredEvent& e : m.events) {
+        ASSERT_EQ(e.method, "physics");
+        ASSERT_TRUE(e.depth_m && e.t_video_s && e.t_audio_s);
+        EXPECT_LT(*e.t_video_s, *e.t_audio_s);
+        errors.push_back(*e.depth_m - true_distance(truth, *e.t_audio_s));
+      }
+    }
+    ASSERT_GE(errors.size(), 4u) << fps << " fps: too few impacts measured";
+    std::sort(errors.begin(), errors.end());
+    const double bias = errors[errors.size() / 2];
+    EXPECT_LT(std::abs(bias), 1.5) << fps << " fps";
+    std::vector<double> spread;
+    for (double e : errors) spread.push_back(std::abs(e - bias));
+    std::sort(spread.begin(), spread.end());
+    EXPECT_LT(spread[spread.size() / 2], 0.5) << fps << " fps";
+  }
+}
+
+TEST_F(MeasureTest, TheRigsOffsetAndTemperatureEnterTheDepth) {
+  testing::TempDir tmp;
+  const fs::path clip = clips().front().first;
+  MeasureConfig c;
+  c.clip = clip;
+  const Measurement plain = measure(c, false);
+  ASSERT_FALSE(plain.events.empty());
+  io::Rig rig;
+  rig.has_av_offset = true;
+  rig.av_offset_s = 0.004;
+  rig.av_offset_spread_s = 0.001;
+  rig.temperature_c = 35;
+  io::write_rig(tmp / "rig.toml", rig);
+  c.rig = tmp / "rig.toml";
+  const Measurement calibrated = measure(c, false);
+  EXPECT_EQ(calibrated.offset_source, "rig");
+  EXPECT_EQ(calibrated.temperature_source, "rig");
+  ASSERT_EQ(calibrated.events.size(), plain.events.size());
+  const double v = calibrated.speed_of_sound_mps;
+  EXPECT_GT(v, plain.speed_of_sound_mps);
+  for (size_t i = 0; i < plain.events.size(); ++i) {
+    const double delay = *plain.events[i].depth_m / plain.speed_of_sound_mps;
+    EXPECT_NEAR(*calibrated.events[i].depth_m, v * (delay - 0.004), 1e-6);
+    EXPECT_GE(calibrated.events[i].uncertainty_m, v * 0.001 - 1e-9);
+  }
+  c.temperature_c = 0;
+  EXPECT_EQ(measure(c, true).temperature_source, "--temperature-c");
+}
+
+TEST_F(MeasureTest, JsonAndCsvHoldOneRecordPerEvent) {
+  testing::TempDir tmp;
+  MeasureConfig c;
+  c.clip = clips().front().first;
+  const Measurement m = measure(c, false);
+  write_measurement_json(tmp / "m.json", m);
+  write_measurement_csv(tmp / "m.csv", m);
+  std::ifstream in(tmp / "m.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j.at("clip").get<std::string>(), c.clip.string());
+  EXPECT_DOUBLE_EQ(j.at("temperature_c").get<double>(), 20.0);
+  ASSERT_EQ(j.at("events").size(), m.events.size());
+  for (size_t i = 0; i < m.events.size(); ++i) {
+    const auto& e = j.at("events")[i];
+    EXPECT_DOUBLE_EQ(e.at("depth_m").get<double>(), *m.events[i].depth_m);
+    EXPECT_EQ(e.at("box").size(), 4u);
+    for (const char* key : {"index", "fps", "t_video_s", "t_audio_s", "uncertainty_m", "method",
+                            "quality"})
+      EXPECT_TRUE(e.contains(key)) << key;
+  }
+  std::ifstream csv(tmp / "m.csv");
+  const std::string text((std::istreambuf_iterator<char>(csv)), {});
+  EXPECT_EQ(static_cast<size_t>(std::count(text.begin(), text.end(), '\n')), m.events.size() + 1);
+  EXPECT_NE(measurement_table(m).find("physics"), std::string::npos);
+}
+
+TEST_F(MeasureTest, AWindowWithoutImpactsGivesNoEventsAndSaysWhy) {
+  MeasureConfig c;
+  c.clip = clips().front().first;
+  c.window = "100:101";
+  const Measurement m = measure(c, false);
+  EXPECT_TRUE(m.events.empty());
+  EXPECT_EQ(m.impacts, 0);
+  ASSERT_FALSE(m.notes.empty());
+  EXPECT_NE(m.notes.back().find("no impact"), std::string::npos);
+  c.window = "5";
+  EXPECT_NE(message_of([&] { measure(c, false); }).find("--window"), std::string::npos);
+}
+
+TEST_F(MeasureTest, BadInputIsRefusedWithTheFilesName) {
+  testing::TempDir tmp;
+  auto refused = [&](const fs::path& clip, const std::string& why) {
+    MeasureConfig c;
+    c.clip = clip;
+    const std::string m = message_of([&] { measure(c, false); });
+    EXPECT_NE(m.find(clip.string()), std::string::npos) << m;
+    EXPECT_NE(m.find(why), std::string::npos) << m;
+  };
+  // Video without audio, audio without video, an empty file, a folder.
+  {
+    io::MediaWriterConfig w;
+    w.width = 64, w.height = 48, w.audio_codec = io::AudioCodec::kNone;
+    io::MediaWriter writer(tmp / "silent.mp4", w);
+    for (int k = 0; k < 24; ++k) writer.write_frame(cv::Mat(48, 64, CV_8UC3, cv::Scalar(k * 4)));
+    writer.finish();
+  }
+  refused(tmp / "silent.mp4", "no audio stream");
+  io::AudioBuffer sound;
+  sound.sample_rate_hz = 48000;
+  sound.channels = 1;
+  sound.samples.assign(48000, 0.f);
+  io::write_wav(tmp / "sound.wav", sound);
+  refused(tmp / "sound.wav", "no video stream");
+  std::ofstream(tmp / "empty.mov").close();
+  refused(tmp / "empty.mov", "");
+  refused(tmp.path(), "folder");
+  MeasureConfig c;
+  c.clip = clips().front().first;
+  c.method = "sonar";
+  EXPECT_NE(message_of([&] { measure(c, false); }).find("sonar"), std::string::npos);
+  c.method = "learned";
+  EXPECT_NE(message_of([&] { measure(c, false); }).find("--models"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fbd::infer
+
+namespace fbd::infer {
+namespace {
+
+// configs/fbd-measure.toml documents every option at its default.
+TEST(MeasureConfigFile, ListsEveryKeyWithItsHelp) {
+  const std::string text =
+      read_text_file(std::string(FBD_SOURCE_DIR) + "/configs/fbd-measure.toml");
+  const MeasureConfig defaults;
+  int keys = 0;
+  visit_measure_fields([&](const char* name, auto member, const char* help) {
+    ++keys;
+    ConfigText line;
+    line.add(ConfigText::flag_name(name), defaults.*member);
+    std::string expected = line.str();
+    expected.pop_back();
+    EXPECT_NE(text.find("# " + expected + "\n"), std::string::npos) << expected;
+    EXPECT_NE(text.find(help), std::string::npos) << name;
+  });
+  EXPECT_GE(keys, 10);
+}
+
+}  // namespace
+}  // namespace fbd::infer
