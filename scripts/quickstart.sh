@@ -25,7 +25,7 @@ stage_done() {
 
 bash "$root/scripts/install-deps.sh"
 # The commands only: the test programs are scripts/test.sh's.
-FBD_BUILD_TARGETS="fbd-simulate fbd-build-dataset fbd-train fbd-eval" bash "$root/scripts/build.sh"
+FBD_BUILD_TARGETS="fbd-simulate fbd-build-dataset fbd-train fbd-eval fbd-measure" bash "$root/scripts/build.sh"
 stage_done "install and build"
 
 store="$data-store"

@@ -32,7 +32,7 @@ stage_done() {
 }
 
 bash "$root/scripts/install-deps.sh"
-FBD_BUILD_TARGETS="fbd-simulate fbd-build-dataset fbd-train fbd-eval" bash "$root/scripts/build.sh"
+FBD_BUILD_TARGETS="fbd-simulate fbd-build-dataset fbd-train fbd-eval fbd-measure" bash "$root/scripts/build.sh"
 stage_done "install and build"
 
 echo "reproduce: 1/4 simulating (profile $sim_profile) into $data"
