@@ -70,10 +70,11 @@ class EvaluateTest : public ::testing::Test {
     b.train_share = 0.5;
     b.keep_going = true;
     dataset::build_dataset(b);
-    for (const std::string run : {"mavnet", "depth", "depth-indirect"}) {
+    for (const std::string run : {"mavnet", "depth", "depth-indirect", "depth-no-highlight"}) {
       train::TrainConfig c;
       c.task = run.substr(0, run.find('-'));
       if (run == "depth-indirect") c.target = "indirect";
+      if (run == "depth-no-highlight") c.highlight = false;
       c.data = *root_ / "store";
       c.out = *root_ / "runs" / run;
       c.epochs = 1;
@@ -160,6 +161,26 @@ TEST_F(EvaluateTest, EveryTestSequenceHasARowPerRateAndMethod) {
   for (const EventRow& r : read_event_rows(*root_ / "results" / "distance" / "per_event.csv"))
     stored += !r.sequence.empty();
   EXPECT_EQ(stored, sequences.size() * 2);  // 240 fps only, two methods
+}
+
+// Every experiment the project ships runs end to end on the tiny store.
+TEST_F(EvaluateTest, EveryShippedExperimentRuns) {
+  testing::TempDir tmp;
+  EvalConfig c = config(tmp / "out");
+  c.experiment.clear();
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(FBD_SOURCE_DIR "/experiments"))
+    if (e.path().extension() == ".toml") {
+      c.experiment.push_back(e.path().string());
+      names.push_back(e.path().stem().string());
+    }
+  ASSERT_GE(names.size(), 8u);
+  const EvalOutcome o = evaluate(c);
+  EXPECT_EQ(o.failed, 0);
+  for (const std::string& name : names) {
+    EXPECT_TRUE(fs::exists(tmp / "out" / name / "table.md")) << name;
+    EXPECT_TRUE(fs::exists(tmp / "out" / name / "summary.csv")) << name;
+  }
 }
 
 TEST_F(EvaluateTest, CorrespondenceExperimentScoresEveryTestPair) {
