@@ -13,6 +13,7 @@
 #   FBD_SIM_PROFILE   simulator profile (paper)
 #   FBD_TRAIN_PROFILE fbd-train profile (study; quick for 2 cores)
 #   FBD_SHARDS        build processes (1)
+#   FBD_TRAIN_ARGS    more fbd-train flags for every run (e.g. "--batch-size 4" on a tiny store)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${FBD_BUILD_DIR:-$root/build}"
@@ -61,7 +62,9 @@ stage_done "build the store"
 
 echo "reproduce: 3/4 training (profile $train_profile) into $runs"
 train="$build/bin/fbd-train"
-common=(--config "$root/configs/fbd-train.toml" --profile "$train_profile" --data "$store")
+# shellcheck disable=SC2206 # FBD_TRAIN_ARGS is a list of flags, split on purpose
+common=(--config "$root/configs/fbd-train.toml" --profile "$train_profile" --data "$store"
+  ${FBD_TRAIN_ARGS:-})
 "$train" audio "${common[@]}" --out "$runs/audio"
 "$train" mavnet "${common[@]}" --out "$runs/mavnet" --audio-model "$runs/audio/model.pt"
 "$train" depth "${common[@]}" --out "$runs/depth"
