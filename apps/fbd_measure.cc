@@ -1,7 +1,11 @@
-// fbd-measure: the distance of every impact in a recording (docs/measuring.md).
+// fbd-measure: the distance of every impact in a recording, and the device's
+// audio-video offset from recordings at a known distance (docs/measuring.md).
+#include <cstdio>
 #include <iostream>
 
+#include "fbd/core/error.h"
 #include "fbd/core/log.h"
+#include "fbd/infer/calibrate.h"
 #include "fbd/infer/measure.h"
 #include "fbd/tool/command.h"
 #include "fbd/tool/field_options.h"
@@ -13,16 +17,41 @@ int main(int argc, char** argv) {
       "fbd-measure",
       "Measure the distance of every impact in a recording from the delay between seeing and "
       "hearing it: the physics method needs no trained model; with --models the learned "
-      "method (MAVNet and the depth regressor) runs beside it. No distance is known.");
+      "method (MAVNet and the depth regressor) runs beside it. No distance is known. "
+      "'fbd-measure calibrate --known-distance-m D --rig RIG CLIP...' writes the device's "
+      "audio-video offset into the rig.");
   fbd::infer::MeasureConfig shown;
   fbd::tool::FieldOptions<fbd::infer::MeasureConfig> fields(
       cmd.app(), shown, [](auto v) { fbd::infer::visit_measure_fields(v); });
   std::string clip;
-  cmd.app().add_option("clip", clip, "The recording (any clip FFmpeg reads)")->required();
+  cmd.app().add_option("clip", clip, "The recording (any clip FFmpeg reads)");
+  CLI::App* calibrate = cmd.app().add_subcommand(
+      "calibrate", "Estimate the audio-video offset from impacts at a known distance");
+  calibrate->fallthrough();  // --rig, --temperature-c and the rest belong to the parent
+  double known_distance_m = 0;
+  std::vector<std::string> clips;
+  calibrate->add_option("--known-distance-m", known_distance_m,
+                        "Distance from the phone to every impact in the clips (m)")
+      ->required();
+  calibrate->add_option("clips", clips, "Recordings at that distance")->required();
   return cmd.run(argc, argv, [&] {
     fbd::infer::MeasureConfig config = fields.apply(fbd::infer::MeasureConfig{});
-    config.clip = clip;
     const bool temperature_given = cmd.app().get_option("--temperature-c")->count() > 0;
+    if (calibrate->parsed()) {
+      std::vector<std::pair<std::filesystem::path, double>> at;
+      for (const std::string& c : clips) at.emplace_back(c, known_distance_m);
+      const fbd::infer::Calibration cal =
+          fbd::infer::calibrate_offset(at, config, temperature_given);
+      for (const std::string& note : cal.notes) fbd::log::warn(note);
+      fbd::infer::write_calibration(config.rig, cal);
+      std::printf("calibrate: %zu impact(s); audio-video offset %.3f ms, spread %.3f ms; written "
+                  "to %s\n",
+                  cal.offsets_s.size(), cal.av_offset_s * 1e3, cal.av_offset_spread_s * 1e3,
+                  config.rig.string().c_str());
+      return;
+    }
+    if (clip.empty()) fbd::throw_input_error("clip", "give the recording to measure");
+    config.clip = clip;
     const fbd::infer::Measurement m = fbd::infer::measure(config, temperature_given);
     for (const std::string& note : m.notes) fbd::log::warn(note);
     std::cout << fbd::infer::measurement_table(m);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -15,6 +16,7 @@
 #include "fbd/core/config_text.h"
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
+#include "fbd/infer/calibrate.h"
 #include "fbd/infer/measure.h"
 #include "fbd/io/audio_file.h"
 #include "fbd/io/manifest.h"
@@ -232,6 +234,65 @@ TEST(MeasureConfigFile, ListsEveryKeyWithItsHelp) {
     EXPECT_NE(text.find(help), std::string::npos) << name;
   });
   EXPECT_GE(keys, 10);
+}
+
+}  // namespace
+}  // namespace fbd::infer
+
+namespace fbd::infer {
+namespace {
+
+// Two simulated days that differ only in the device's offset: calibration
+// at the true distances recovers the difference (the onset detector's own
+// lag is common to both and cancels), and measuring with the calibrated rig
+// gives the calibration clip's distance back.
+TEST(Calibrate, RecoversAKnownOffset) {
+  log::set_level(log::Level::kError);
+  fbd::testing::TempDir tmp;
+  std::map<double, Calibration> by_offset;
+  for (double offset_ms : {1.0, 11.0}) {
+    sim::SimulationConfig s = sim::simulation_profile("tiny");
+    s.out = tmp / ("day" + std::to_string(static_cast<int>(offset_ms)));
+    s.clips = 4;
+    s.distance_max_m = 12.0;
+    s.human_motion_share = 0;
+    s.multi_collision_share = 0;
+    s.av_offset_mean_ms = offset_ms;
+    s.av_offset_std_ms = 0;
+    ASSERT_TRUE(sim::simulate_dataset(s).failed.empty());
+    const io::Manifest manifest = io::read_manifest(s.out / "manifest.csv");
+    std::vector<std::pair<fs::path, double>> clips;
+    for (const auto& e : manifest.entries) {
+      const io::ClipTruth truth = io::read_truth(s.out / "truth" / (e.clip_id + ".json"));
+      clips.emplace_back(manifest.resolve(e.video), truth.distance_m);
+    }
+    MeasureConfig base;
+    base.rig = tmp / ("rig" + std::to_string(static_cast<int>(offset_ms)) + ".toml");
+    const Calibration c = calibrate_offset(clips, base, false);
+    ASSERT_GE(c.offsets_s.size(), 3u);
+    write_calibration(base.rig, c);
+    const io::Rig rig = io::read_rig(base.rig);
+    EXPECT_TRUE(rig.has_av_offset);
+    EXPECT_NEAR(rig.av_offset_s, c.av_offset_s, 1e-9);
+    by_offset[offset_ms] = c;
+
+    // Measuring the calibration clips with the rig gives most of their
+    // distances back (the offset is a median: one odd clip stays odd).
+    std::vector<double> errors;
+    for (const auto& [clip, distance_m] : clips) {
+      MeasureConfig m;
+      m.clip = clip;
+      m.rig = base.rig;
+      const Measurement got = measure(m, false);
+      EXPECT_EQ(got.offset_source, "rig");
+      if (!got.events.empty()) errors.push_back(std::abs(*got.events.front().depth_m - distance_m));
+    }
+    ASSERT_GE(errors.size(), 3u);
+    std::sort(errors.begin(), errors.end());
+    EXPECT_LT(errors[errors.size() / 2], 0.3);
+  }
+  EXPECT_NEAR(by_offset[11.0].av_offset_s - by_offset[1.0].av_offset_s, 0.010, 0.0015);
+  EXPECT_THROW(calibrate_offset({{tmp / "none.mov", -1.0}}, MeasureConfig{}, false), Error);
 }
 
 }  // namespace

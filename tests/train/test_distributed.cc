@@ -387,10 +387,13 @@ TEST(DistributedTwoRanks, LostPeerIsAnError) {
     DistributedOptions options = with(2, rank, master);
     options.timeout_s = 5;
     Distributed dist(options);
+    // Both ranks finish joining first: a rank that left while the other was
+    // still connecting its pairs made the join fail instead (seen under load).
+    dist.barrier();
     if (rank == 1) return;  // leaves: its group and sockets close
     try {
-      dist.barrier();
       dist.sum({1});
+      dist.barrier();
     } catch (const Error& e) {
       error = e.what();
     }
