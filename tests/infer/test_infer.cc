@@ -16,6 +16,7 @@
 #include "fbd/infer/depth_estimator.h"
 #include "fbd/infer/mavnet_masks.h"
 #include "fbd/infer/pipeline.h"
+#include "fbd/infer/segmentation_cache.h"
 #include "fbd/io/h5_store.h"
 #include "fbd/models/mavnet.h"
 #include "fbd/train/depth_model.h"
@@ -205,6 +206,35 @@ TEST_F(InferTest, MavnetMasksNeedAPairedFrame) {
       EXPECT_EQ(cv::countNonZero(some.masks[k]), cv::countNonZero(some.masks[k](box)));
       EXPECT_EQ(some.boxes[k] & box, some.boxes[k]);
     }
+}
+
+// Two runs over one recording share its segmentations; a caller that edits
+// its masks does not change the next run's.
+TEST(SegmentationCache, SegmentsAWindowOnceAndHandsOutCopies) {
+  clip::FrameWindow w;
+  cv::Mat background(120, 160, CV_8UC3);
+  cv::RNG rng(5);
+  rng.fill(background, cv::RNG::UNIFORM, 60, 120);
+  cv::GaussianBlur(background, background, {5, 5}, 1.5);
+  for (int k = 0; k < 24; ++k) {
+    cv::Mat f = background.clone();
+    cv::rectangle(f, {70, 10 + 3 * k, 10, 10}, {40, 200, 240}, cv::FILLED);
+    w.bgr.push_back(f);
+    w.t_s.push_back(k / 240.0);
+  }
+  SegmentationCache cache;
+  vision::MovingRegion first = cache.segment(w, 12);
+  ASSERT_GT(first.found_frames, 0);
+  const vision::MovingRegion direct = vision::segment_moving_region(w.bgr, 12);
+  EXPECT_EQ(first.union_box, direct.union_box);
+  for (cv::Mat& m : first.masks)
+    if (!m.empty()) m.setTo(0);
+  const vision::MovingRegion second = cache.segment(w, 12);
+  EXPECT_EQ(second.found_frames, direct.found_frames);
+  for (size_t k = 0; k < second.masks.size(); ++k) {
+    if (direct.masks[k].empty()) continue;
+    EXPECT_EQ(cv::countNonZero(second.masks[k]), cv::countNonZero(direct.masks[k])) << k;
+  }
 }
 
 TEST(Pipeline, RefusesADistanceAndMavnetMasksWithoutANetwork) {

@@ -289,6 +289,8 @@ EvalOutcome evaluate(const EvalConfig& config) {
         return io::default_intrinsics(probe.info().video->width, probe.info().video->height,
                                       store.build.hfov_deg);
       }();
+      // The runs segment the same windows: once per recording.
+      auto segmentations = std::make_shared<infer::SegmentationCache>();
       for (infer::MaskMethod masks : runs) {
         const auto t_audio = Clock::now();
         io::MediaReader reader(video);
@@ -307,7 +309,7 @@ EvalOutcome evaluate(const EvalConfig& config) {
         po.mavnet.flow.backend = choices.flow;
         const infer::Pipeline pipeline(po, masks == infer::MaskMethod::kMavnet ? net : nullptr,
                                        depth);
-        infer::RecordingEstimate est = pipeline.run(reader, track);
+        infer::RecordingEstimate est = pipeline.run(reader, track, segmentations);
         est.seconds.audio = audio_s;
         stages += est.seconds;
         events += static_cast<int>(est.events.size());

@@ -12,11 +12,14 @@
 namespace fbd::infer {
 
 MavnetMasks::MavnetMasks(std::shared_ptr<const CorrespondenceNet> net,
-                         const io::AudioTrack& track, MavnetMaskOptions options)
+                         const io::AudioTrack& track, MavnetMaskOptions options,
+                         std::shared_ptr<SegmentationCache> segmentations)
     : net_(std::move(net)),
       track_(track),
       options_(options),
-      flow_(vision::make_optical_flow(options.flow)) {
+      flow_(vision::make_optical_flow(options.flow)),
+      segmentations_(segmentations ? std::move(segmentations)
+                                   : std::make_shared<SegmentationCache>(options.proposal)) {
   if (!net_) throw_internal_error("MavnetMasks", "needs a network");
   if (options_.crop_size < 8) throw_input_error("crop size", "must be at least 8 pixels");
 }
@@ -50,8 +53,8 @@ vision::MovingRegion MavnetMasks::masks(const clip::FrameWindow& window,
   auto found = cache_.find(impact_key);
   if (found == cache_.end()) {
     ImpactCache fresh;
-    const vision::MovingRegion proposal = vision::segment_moving_region(
-        window.bgr, window.nearest_frame(prior.t_key_s()), options_.proposal);
+    const vision::MovingRegion proposal =
+        segmentations_->segment(window, window.nearest_frame(prior.t_key_s()));
     if (proposal.found_frames > 0)
       fresh.box = vision::square_crop(proposal.union_box, frame_size, options_.crop_size);
     found = cache_.emplace(impact_key, std::move(fresh)).first;

@@ -20,6 +20,7 @@
 
 #include "fbd/clip/mask_source.h"
 #include "fbd/infer/correspondence_net.h"
+#include "fbd/infer/segmentation_cache.h"
 #include "fbd/io/media.h"
 #include "fbd/vision/moving_region.h"
 #include "fbd/vision/optical_flow.h"
@@ -49,9 +50,12 @@ struct WindowCorrespondence {
 
 class MavnetMasks : public clip::MaskSource {
  public:
-  // `track` must outlive this and be at the network's audio rate.
+  // `track` must outlive this and be at the network's audio rate. The
+  // proposals go through `segmentations` when given (shared with another
+  // run over the same recording).
   MavnetMasks(std::shared_ptr<const CorrespondenceNet> net, const io::AudioTrack& track,
-              MavnetMaskOptions options = {});
+              MavnetMaskOptions options = {},
+              std::shared_ptr<SegmentationCache> segmentations = nullptr);
   vision::MovingRegion masks(const clip::FrameWindow& window,
                              const clip::ContactPrior& prior) const override;
   std::string name() const override { return "mavnet"; }
@@ -65,6 +69,7 @@ class MavnetMasks : public clip::MaskSource {
   const io::AudioTrack& track_;
   MavnetMaskOptions options_;
   std::unique_ptr<vision::OpticalFlow> flow_;
+  std::shared_ptr<SegmentationCache> segmentations_;
   struct FrameScore {
     float pair_probability = 0;
     cv::Mat mask;  // at the crop's size

@@ -161,13 +161,14 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
                             ev.reason + ")");
       }
   };
+  auto segmentations = std::make_shared<SegmentationCache>(po.mavnet.proposal);
   if (learned) {
     po.masks = MaskMethod::kMavnet;
-    add_events(Pipeline(po, net, {depth}).run(reader, track), "learned");
+    add_events(Pipeline(po, net, {depth}).run(reader, track, segmentations), "learned");
   }
   if (physics) {
     po.masks = MaskMethod::kAutomatic;
-    add_events(Pipeline(po, nullptr, {}).run(reader, track), "physics");
+    add_events(Pipeline(po, nullptr, {}).run(reader, track, segmentations), "physics");
   }
   std::stable_sort(m.events.begin(), m.events.end(), [](const MeasuredEvent& a, const MeasuredEvent& b) {
     return a.index != b.index ? a.index < b.index : a.fps > b.fps;

@@ -59,16 +59,18 @@ Pipeline::Pipeline(PipelineOptions options, std::shared_ptr<const Correspondence
     throw_input_error("--masks", "mavnet masks need a MAVNet model");
 }
 
-RecordingEstimate Pipeline::run(io::MediaReader& reader, const io::AudioTrack& track) const {
+RecordingEstimate Pipeline::run(io::MediaReader& reader, const io::AudioTrack& track,
+                                std::shared_ptr<SegmentationCache> segmentations) const {
   RecordingEstimate out;
+  if (!segmentations) segmentations = std::make_shared<SegmentationCache>(options_.mavnet.proposal);
   std::shared_ptr<clip::MaskSource> masks;
   MavnetMasks* mavnet = nullptr;
   if (options_.masks == MaskMethod::kMavnet) {
-    auto m = std::make_shared<MavnetMasks>(net_, track, options_.mavnet);
+    auto m = std::make_shared<MavnetMasks>(net_, track, options_.mavnet, segmentations);
     mavnet = m.get();
     masks = m;
   } else {
-    masks = std::make_shared<clip::AutomaticMasks>(options_.mavnet.proposal);
+    masks = std::make_shared<CachedAutomaticMasks>(segmentations);
   }
   auto flow = vision::make_optical_flow(options_.chain.timing.events.flow);
   const auto chain_start = Clock::now();

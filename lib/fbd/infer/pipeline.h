@@ -16,6 +16,7 @@
 #include "fbd/infer/correspondence_net.h"
 #include "fbd/infer/depth_estimator.h"
 #include "fbd/infer/mavnet_masks.h"
+#include "fbd/infer/segmentation_cache.h"
 #include "fbd/io/media_reader.h"
 
 namespace fbd::infer {
@@ -77,8 +78,11 @@ class Pipeline {
   // among them: inference never knows one) or two models of one variant.
   Pipeline(PipelineOptions options, std::shared_ptr<const CorrespondenceNet> net,
            std::vector<std::shared_ptr<const DepthEstimator>> depth);
-  // `track` is the recording's audio at the depth model's rate.
-  RecordingEstimate run(io::MediaReader& reader, const io::AudioTrack& track) const;
+  // `track` is the recording's audio at the depth model's rate. Runs of
+  // several pipelines over one recording can share its `segmentations`
+  // (made with PipelineOptions::mavnet.proposal); without, each run makes its own.
+  RecordingEstimate run(io::MediaReader& reader, const io::AudioTrack& track,
+                        std::shared_ptr<SegmentationCache> segmentations = nullptr) const;
   const PipelineOptions& options() const { return options_; }
 
  private:
