@@ -10,6 +10,7 @@
 #include <map>
 #include <tuple>
 
+#include "../support/config_keys.h"
 #include "../support/temp_dir.h"
 #include "../train/tiny_store.h"
 #include "fbd/core/atomic_file.h"
@@ -341,19 +342,8 @@ namespace {
 
 // configs/fbd-eval.toml documents every option at its default.
 TEST(EvalConfigFile, ListsEveryKeyWithItsHelp) {
-  const std::string text = read_text_file(std::string(FBD_SOURCE_DIR) + "/configs/fbd-eval.toml");
-  const EvalConfig defaults;
-  int keys = 0;
-  visit_eval_fields([&](const char* name, auto member, const char* help) {
-    ++keys;
-    ConfigText line;
-    line.add(ConfigText::flag_name(name), defaults.*member);
-    std::string expected = line.str();
-    expected.pop_back();
-    EXPECT_NE(text.find("# " + expected + "\n"), std::string::npos) << expected;
-    EXPECT_NE(text.find(help), std::string::npos) << name;
-  });
-  EXPECT_GE(keys, 8);
+  testing::expect_config_file_lists_every_key(
+      "fbd-eval.toml", EvalConfig{}, [](auto v) { visit_eval_fields(v); }, 8);
 }
 
 }  // namespace

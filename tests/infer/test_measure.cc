@@ -11,6 +11,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "../support/config_keys.h"
 #include "../support/temp_dir.h"
 #include "fbd/core/atomic_file.h"
 #include "fbd/core/config_text.h"
@@ -220,20 +221,8 @@ namespace {
 
 // configs/fbd-measure.toml documents every option at its default.
 TEST(MeasureConfigFile, ListsEveryKeyWithItsHelp) {
-  const std::string text =
-      read_text_file(std::string(FBD_SOURCE_DIR) + "/configs/fbd-measure.toml");
-  const MeasureConfig defaults;
-  int keys = 0;
-  visit_measure_fields([&](const char* name, auto member, const char* help) {
-    ++keys;
-    ConfigText line;
-    line.add(ConfigText::flag_name(name), defaults.*member);
-    std::string expected = line.str();
-    expected.pop_back();
-    EXPECT_NE(text.find("# " + expected + "\n"), std::string::npos) << expected;
-    EXPECT_NE(text.find(help), std::string::npos) << name;
-  });
-  EXPECT_GE(keys, 10);
+  fbd::testing::expect_config_file_lists_every_key(
+      "fbd-measure.toml", MeasureConfig{}, [](auto v) { visit_measure_fields(v); }, 10);
 }
 
 }  // namespace

@@ -38,12 +38,7 @@ double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+double median_or_zero(const std::vector<double>& v) { return v.empty() ? 0 : median(v); }
 
 // The truth event whose sound is the one heard at `t_onset_s`.
 const io::TruthEvent* heard_event(const io::ClipTruth& truth, double t_onset_s) {
@@ -86,8 +81,8 @@ Offsets calibrate(const StoreRecordings& store, const io::Manifest& manifest, do
         if (e.audible && e.distance_m > 0)
           oracle.push_back(e.t_audio_arrival_s - e.t_contact_s - e.distance_m / speed_mps);
   }
-  for (auto& [fps, v] : per_rate) o.physics_s[fps] = median_of(v);
-  o.oracle_s = median_of(oracle);
+  for (auto& [fps, v] : per_rate) o.physics_s[fps] = median_or_zero(v);
+  o.oracle_s = median_or_zero(oracle);
   o.oracle_events = static_cast<int>(oracle.size());
   return o;
 }

@@ -8,19 +8,11 @@
 #include <map>
 #include <tuple>
 
+#include "fbd/core/stats.h"
 #include "fbd/io/csv.h"
 
 namespace fbd::eval {
 namespace {
-
-// numpy.percentile's default ("linear"): interpolate between the order
-// statistics at rank q·(n−1).
-double percentile_sorted(const std::vector<double>& v, double q) {
-  const double rank = q * static_cast<double>(v.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(rank));
-  const size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (v[hi] - v[lo]) * (rank - static_cast<double>(lo));
-}
 
 std::string fmt(const char* f, double v) {
   char buf[64];
@@ -90,13 +82,11 @@ Spread spread_of(std::vector<double> values) {
   Spread s;
   s.n = static_cast<int>(values.size());
   if (values.empty()) return s;
-  std::sort(values.begin(), values.end());
-  s.median = percentile_sorted(values, 0.5);
-  s.p25 = percentile_sorted(values, 0.25);
-  s.p75 = percentile_sorted(values, 0.75);
-  double sum = 0;
-  for (double v : values) sum += v;
-  s.mean = sum / static_cast<double>(values.size());
+  // fbd::percentile interpolates as numpy.percentile's default ("linear").
+  s.median = percentile(values, 50);
+  s.p25 = percentile(values, 25);
+  s.p75 = percentile(values, 75);
+  s.mean = mean(values);
   return s;
 }
 

@@ -4,19 +4,11 @@
 #include <cmath>
 
 #include "fbd/core/error.h"
+#include "fbd/core/stats.h"
 #include "fbd/io/rig.h"
 
 namespace fbd::infer {
 namespace fs = std::filesystem;
-namespace {
-
-double median_of(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-}  // namespace
 
 Calibration calibrate_offset(const std::vector<std::pair<fs::path, double>>& clips,
                              const MeasureConfig& base, bool temperature_given) {
@@ -46,10 +38,8 @@ Calibration calibrate_offset(const std::vector<std::pair<fs::path, double>>& cli
   }
   if (out.offsets_s.empty())
     throw_input_error("calibrate", "no impact with a video contact in any of the recordings");
-  out.av_offset_s = median_of(out.offsets_s);
-  std::vector<double> deviation;
-  for (double o : out.offsets_s) deviation.push_back(std::abs(o - out.av_offset_s));
-  out.av_offset_spread_s = out.offsets_s.size() > 1 ? 1.4826 * median_of(deviation) : 0.0;
+  out.av_offset_s = median(out.offsets_s);
+  out.av_offset_spread_s = out.offsets_s.size() > 1 ? robust_sigma(out.offsets_s) : 0.0;
   return out;
 }
 
