@@ -13,15 +13,8 @@ data="${FBD_QUICKSTART_DATA:-$root/data/quickstart}"
 results="$root/results/quickstart"
 profile="${FBD_QUICKSTART_PROFILE:-quick}"
 start=$(date +%s)
-stage_start=$start
-timings=()
-# Records how long the stage that just ended took.
-stage_done() {
-  local now
-  now=$(date +%s)
-  timings+=("$1: $((now - stage_start)) s")
-  stage_start=$now
-}
+# shellcheck source=stage-times.sh
+source "$root/scripts/stage-times.sh"
 
 bash "$root/scripts/install-deps.sh"
 # The commands only: the test programs are scripts/test.sh's.
@@ -63,7 +56,7 @@ echo
 cat "$results/eval/frame-rate/table.md"
 echo
 echo "quickstart: done in $(( $(date +%s) - start )) s"
-for t in "${timings[@]}"; do echo "  $t"; done
+print_stage_times
 echo "  dataset: $data (manifest.csv, rig.toml, clips/, lidar/, truth/)"
 echo "  store:   $store (store.h5, report.md, report.csv, events.csv)"
 echo "  runs:    $data-runs/{audio,mavnet,depth} (model.pt, metrics.csv, checkpoint.pt, config.toml)"

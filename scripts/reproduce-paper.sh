@@ -23,14 +23,8 @@ train_profile="${FBD_TRAIN_PROFILE:-study}"
 shards="${FBD_SHARDS:-1}"
 data="$out/dataset" store="$out/store" runs="$out/runs" results="$out/results"
 start=$(date +%s)
-stage_start=$start
-timings=()
-stage_done() {
-  local now
-  now=$(date +%s)
-  timings+=("$1: $((now - stage_start)) s")
-  stage_start=$now
-}
+# shellcheck source=stage-times.sh
+source "$root/scripts/stage-times.sh"
 
 bash "$root/scripts/install-deps.sh"
 FBD_BUILD_TARGETS="fbd-simulate fbd-build-dataset fbd-train fbd-eval fbd-measure" bash "$root/scripts/build.sh"
@@ -81,5 +75,5 @@ stage_done "evaluate"
 
 cat "$results/evaluation.md"
 echo "reproduce: done in $(($(date +%s) - start)) s"
-for t in "${timings[@]}"; do echo "  $t"; done
+print_stage_times
 echo "  results: $results (training.md, evaluation.md, eval/<experiment>/)"

@@ -278,21 +278,21 @@ EvalOutcome evaluate(const EvalConfig& config) {
     std::map<infer::MaskMethod, infer::RecordingEstimate> estimates;
     std::string failure;
     try {
-      const io::CameraIntrinsics camera = [&] {
-        if (rig && !rig->cameras.empty()) return rig->camera_for(first.clip_id);
-        io::MediaReader probe(video);
-        return io::default_intrinsics(probe.info().video->width, probe.info().video->height,
-                                      store.build.hfov_deg);
-      }();
+      // One reader and one audio track serve every run over the recording.
+      const auto t_audio = Clock::now();
+      io::MediaReader reader(video);
+      if (!reader.has_audio())
+        throw_input_error(video.string(), "has no audio stream (the collision sound is needed)");
+      const io::AudioTrack track = reader.read_audio(store.build.audio_rate_hz);
+      stages.audio += since(t_audio);
+      const io::CameraIntrinsics camera =
+          rig && !rig->cameras.empty()
+              ? rig->camera_for(first.clip_id)
+              : io::default_intrinsics(reader.info().video->width, reader.info().video->height,
+                                       store.build.hfov_deg);
       // The runs segment the same windows: once per recording.
       auto segmentations = std::make_shared<infer::SegmentationCache>();
       for (infer::MaskMethod masks : runs) {
-        const auto t_audio = Clock::now();
-        io::MediaReader reader(video);
-        if (!reader.has_audio())
-          throw_input_error(video.string(), "has no audio stream (the collision sound is needed)");
-        const io::AudioTrack track = reader.read_audio(store.build.audio_rate_hz);
-        const double audio_s = since(t_audio);
         infer::PipelineOptions po;
         po.chain = dataset::chain_options(store.build, choices, camera, std::nullopt, speed);
         po.chain.max_distance_m = config.max_distance_m;
@@ -305,7 +305,6 @@ EvalOutcome evaluate(const EvalConfig& config) {
         const infer::Pipeline pipeline(po, masks == infer::MaskMethod::kMavnet ? net : nullptr,
                                        depth);
         infer::RecordingEstimate est = pipeline.run(reader, track, segmentations);
-        est.seconds.audio = audio_s;
         stages += est.seconds;
         events += static_cast<int>(est.events.size());
         estimates[masks] = std::move(est);
