@@ -54,6 +54,10 @@ int main(int argc, char** argv) {
     config.clip = clip;
     const fbd::infer::Measurement m = fbd::infer::measure(config, temperature_given);
     for (const std::string& note : m.notes) fbd::log::warn(note);
+    std::string stages;
+    for (const auto& [stage, s] : m.stage_seconds)
+      stages += (stages.empty() ? "" : ", ") + stage + " " + std::to_string(s) + " s";
+    fbd::log::debug("stage seconds: ", stages);
     std::cout << fbd::infer::measurement_table(m);
     if (!config.json.empty()) fbd::infer::write_measurement_json(config.json, m);
     if (!config.csv.empty()) fbd::infer::write_measurement_csv(config.csv, m);

@@ -49,3 +49,13 @@ target_link_libraries(bench_train_loop PRIVATE fbd::train)
 add_test(NAME bench_train_loop_smoke COMMAND bench_train_loop --quick --reps=1)
 set_tests_properties(bench_train_loop_smoke PROPERTIES TIMEOUT 300)
 # ---- end training loop ------------------------------------------------------
+
+# ---- fbd-measure vs the decode of the same clip -----------------------------
+# A plain main (scripts/bench-measure.sh); the smoke test runs it on a small clip.
+add_executable(bench_measure bench_measure.cc)
+target_compile_options(bench_measure PRIVATE -Wall -Wextra)
+target_link_libraries(bench_measure PRIVATE fbd::infer fbd::sim)
+add_test(NAME bench_measure_smoke
+         COMMAND bench_measure --reps=1 --width=320 --height=180 --duration-s=0.8)
+set_tests_properties(bench_measure_smoke PROPERTIES TIMEOUT 300)
+# ---- end fbd-measure ---------------------------------------------------------

@@ -1,10 +1,16 @@
 #include "fbd/clip/clip_chain.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 
 namespace fbd::clip {
 namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 std::string seconds(double t) {
   char buf[32];
@@ -36,6 +42,7 @@ ClipChainResult run_clip_chain(
     const std::function<void(ContactWindow&&, const ClipChainResult&)>& on_window) {
   ClipChainResult out;
   std::vector<ImpactGroup> groups;
+  auto t = Clock::now();
   if (o.given_onsets) {
     out.onsets = *o.given_onsets;
     groups = group_impacts(out.onsets, o.impacts);
@@ -44,6 +51,7 @@ ClipChainResult run_clip_chain(
     out.onsets = std::move(found.onsets);
     groups = std::move(found.groups);
   }
+  out.seconds.impacts = since(t);
   const std::vector<int> rates = o.fps.empty() ? std::vector<int>{0} : o.fps;
   out.groups = static_cast<int>(groups.size());
   const double side_s = (o.timing.side_frames + 0.5) * source_period_s(reader);
@@ -57,13 +65,18 @@ ClipChainResult run_clip_chain(
     if (w.prior.kind == PriorKind::kMaxDistance)
       for (const auto& onset : out.onsets) w.prior.onsets_s.push_back(onset.t_onset_s);
     w.span = window_around(w.prior, before_s, after_s);
+    t = Clock::now();
     w.frames = decode_window(reader, w.span.t0_s, w.span.t1_s);
+    out.seconds.decode += since(t);
     if (static_cast<int>(w.frames.size()) < o.min_window_frames) {
       out.warnings.push_back("window at " + seconds(g.t_onset_s()) + " has only " +
                              std::to_string(w.frames.size()) + " frames");
       continue;
     }
+    t = Clock::now();
     w.masks = masks.masks(w.frames, w.prior);
+    out.seconds.masks += since(t);
+    t = Clock::now();
     for (int fps : rates) {
       RateTiming r =
           time_contact_at_rate(reader, w.frames, w.masks, fps, w.prior, masks, flow, o.timing);
@@ -73,6 +86,7 @@ ClipChainResult run_clip_chain(
                                std::to_string(r.fps) + " fps: " + r.choice.reason);
       w.rates.push_back(std::move(r));
     }
+    out.seconds.timing += since(t);
     w.impact = std::move(g);
     if (on_window)
       on_window(std::move(w), out);

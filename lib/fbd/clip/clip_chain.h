@@ -49,11 +49,20 @@ struct ContactWindow {
   std::vector<RateTiming> rates;  // in the order of ClipChainOptions::fps
 };
 
+// Seconds spent in the chain's stages (the caller's audio read excluded).
+struct ChainSeconds {
+  double impacts = 0;  // finding the onsets in the audio
+  double decode = 0;   // the windows' frames
+  double masks = 0;    // the mask source
+  double timing = 0;   // the contact time at every rate (its own decodes at other rates included)
+};
+
 struct ClipChainResult {
   std::vector<audio::ImpactOnset> onsets;  // every candidate
   int groups = 0;                          // impact groups, skipped windows included
   std::vector<ContactWindow> windows;
   std::vector<std::string> warnings;  // skipped windows; detections the prior refused
+  ChainSeconds seconds;               // so far (a window handed over is counted)
 };
 
 ContactPrior make_prior(const ClipChainOptions& options, double t_onset_s);

@@ -256,12 +256,13 @@ EvalOutcome evaluate(const EvalConfig& config) {
   if (need_pairs) pair_rows = score_test_pairs(store.store_file, *net);
 
   // The physics rows take the offset calibrated at their rate, where the
-  // training split has one.
+  // training split has one (else none). Both sides use the detector's onset
+  // (the store holds no first arrivals), so its lag is in the offset.
   auto physics_offset = [&](EventRow r) {
     const auto off = offsets.physics_s.find(r.fps);
-    if (r.method == method_info("physics").name && r.est_m && r.t_audio_est_s && r.t_video_est_s &&
-        off != offsets.physics_s.end())
-      r.est_m = speed * (*r.t_audio_est_s - *r.t_video_est_s - off->second);
+    if (r.method == method_info("physics").name && r.est_m && r.t_audio_est_s && r.t_video_est_s)
+      r.est_m = speed * (*r.t_audio_est_s - *r.t_video_est_s -
+                         (off != offsets.physics_s.end() ? off->second : 0.0));
     return r;
   };
   std::vector<EventRow> rows;
@@ -379,8 +380,9 @@ EvalOutcome evaluate(const EvalConfig& config) {
       std::to_string(events) + " events in " + fmt(pipeline_s, "%.1f") + " s of pipeline time (" +
       (pipeline_s > 0 ? fmt(events / pipeline_s, "%.2f") : std::string("—")) +
       " events/s over every mask method run); shares: audio " + share(stages.audio) +
-      ", chain (decode, masks, timing) " + share(stages.chain) + " of which masks " +
-      share(stages.masks) + ", depth regressor " + share(stages.depth);
+      ", chain " + share(stages.chain) + " (impacts " + share(stages.impacts) + ", decode " +
+      share(stages.decode) + ", masks " + share(stages.masks) + ", contact timing " +
+      share(stages.timing) + "), depth regressor " + share(stages.depth);
   const std::string provenance = "store " + store.store_file.string() + " (" +
                                  store.provenance.fingerprint + "), models " +
                                  config.models.string() + ", fbd " + FBD_VERSION;

@@ -1,5 +1,6 @@
 #include "fbd/infer/measure.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -18,6 +19,11 @@
 namespace fbd::infer {
 namespace fs = std::filesystem;
 namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 std::string fmt(double v, const char* f) {
   char buf[64];
@@ -91,6 +97,7 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
     depth = std::make_shared<DepthEstimator>(models.depth.at("direct"));
   }
 
+  auto t = Clock::now();
   io::MediaReader reader(config.clip);
   const io::MediaInfo& info = reader.info();
   if (!info.video) throw_input_error(m.clip, "has no video stream (the collision must be seen)");
@@ -99,6 +106,7 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
   const int rate_hz = depth ? depth->audio_rate_hz() : 48000;
   const io::AudioTrack track = reader.read_audio(rate_hz);
   if (track.samples.empty()) throw_input_error(m.clip, "has an empty audio stream");
+  const double audio_s = since(t);
 
   io::CameraIntrinsics camera =
       io::default_intrinsics(info.video->width, info.video->height, rig ? rig->hfov_deg : 67.0);
@@ -125,7 +133,9 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
     po.chain.given_onsets = kept;
   }
 
+  StageSeconds stages;
   auto add_events = [&](const RecordingEstimate& est, const std::string& method) {
+    stages += est.seconds;
     m.impacts = std::max(m.impacts, est.groups);
     for (const std::string& w : est.warnings) m.notes.push_back(method + ": " + w);
     for (const EventEstimate& e : est.events)
@@ -136,7 +146,7 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
         ev.method = method;
         ev.t_video_s = r.t_video_s;
         ev.quality = r.quality;
-        if (method == "physics") ev.t_audio_s = e.t_onset_s;
+        if (method == "physics") ev.t_audio_s = e.arrival.t_arrival_s;
         if (!e.box.empty()) {
           ev.box[0] = e.box.x, ev.box[1] = e.box.y, ev.box[2] = e.box.width;
           ev.box[3] = e.box.height;
@@ -147,7 +157,9 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
           ev.reason = r.reason;
         } else if (method == "physics") {
           ev.depth_m = r.depth_physics_m;
-          ev.uncertainty_m = m.speed_of_sound_mps * std::hypot(r.uncertainty_s, m.av_offset_spread_s);
+          ev.uncertainty_m = m.speed_of_sound_mps * std::sqrt(r.uncertainty_s * r.uncertainty_s +
+                                                              e.arrival.uncertainty_s * e.arrival.uncertainty_s +
+                                                              m.av_offset_spread_s * m.av_offset_spread_s);
         } else {
           const auto d = r.learned_depth_m.find("direct");
           if (d != r.learned_depth_m.end()) ev.depth_m = d->second;
@@ -173,6 +185,9 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
   std::stable_sort(m.events.begin(), m.events.end(), [](const MeasuredEvent& a, const MeasuredEvent& b) {
     return a.index != b.index ? a.index < b.index : a.fps > b.fps;
   });
+  m.stage_seconds = {{"open and audio", audio_s},    {"impacts", stages.impacts},
+                     {"decode", stages.decode},        {"masks", stages.masks},
+                     {"contact timing", stages.timing}, {"depth regressor", stages.depth}};
   if (m.impacts == 0)
     m.notes.push_back(config.window.empty() ? "no impact sound found in the audio"
                                             : "no impact sound found in the window " + config.window);

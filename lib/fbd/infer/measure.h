@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fbd::infer {
@@ -66,6 +67,9 @@ struct Measurement {
   int impacts = 0;            // impact groups heard (in the window)
   std::vector<MeasuredEvent> events;  // one per impact, rate and method that gave a depth
   std::vector<std::string> notes;     // for stderr: why there is no event, warnings
+  // Where the time went, in order (open, audio, impacts, decode, masks,
+  // timing, depth): for -v and the speed benchmark.
+  std::vector<std::pair<std::string, double>> stage_seconds;
 };
 
 // `temperature_given`: --temperature-c was set (it wins over the rig's).

@@ -39,7 +39,10 @@ MaskMethod parse_mask_method(const std::string& name) {
 StageSeconds& StageSeconds::operator+=(const StageSeconds& o) {
   audio += o.audio;
   chain += o.chain;
+  impacts += o.impacts;
+  decode += o.decode;
   masks += o.masks;
+  timing += o.timing;
   depth += o.depth;
   return *this;
 }
@@ -55,8 +58,20 @@ Pipeline::Pipeline(PipelineOptions options, std::shared_ptr<const Correspondence
                           : "is missing");
   if (options_.chain.distance_m)
     throw_internal_error("inference", "the pipeline must not be given a distance");
+  if (options_.arrival.highpass_hz == audio::FirstArrivalOptions{}.highpass_hz)
+    options_.arrival.highpass_hz = options_.chain.impacts.onset.highpass_hz;
   if (options_.masks == MaskMethod::kMavnet && !net_)
     throw_input_error("--masks", "mavnet masks need a MAVNet model");
+}
+
+audio::FirstArrival Pipeline::first_arrival(const io::AudioTrack& track,
+                                            const audio::ImpactOnset& onset,
+                                            const std::vector<audio::ImpactOnset>& onsets) const {
+  // The noise part must not reach back into an earlier sound.
+  double earliest_s = -1e300;
+  for (const audio::ImpactOnset& o : onsets)
+    if (o.t_onset_s < onset.t_onset_s - 1e-9) earliest_s = std::max(earliest_s, o.t_peak_s + 0.005);
+  return audio::pick_first_arrival(track, onset, earliest_s, options_.arrival);
 }
 
 RecordingEstimate Pipeline::run(io::MediaReader& reader, const io::AudioTrack& track,
@@ -76,10 +91,11 @@ RecordingEstimate Pipeline::run(io::MediaReader& reader, const io::AudioTrack& t
   const auto chain_start = Clock::now();
   double depth_s = 0;
 
-  auto on_window = [&](clip::ContactWindow&& w, const clip::ClipChainResult&) {
+  auto on_window = [&](clip::ContactWindow&& w, const clip::ClipChainResult& chain) {
     EventEstimate e;
     e.group = w.group_index;
     e.t_onset_s = w.impact.t_onset_s();
+    e.arrival = first_arrival(track, w.impact.key(), chain.onsets);
     for (const auto& o : w.impact.onsets) e.onsets_s.push_back(o.t_onset_s);
     e.has_mask = w.masks.found_frames > 0;
     if (mavnet) {
@@ -105,7 +121,7 @@ RecordingEstimate Pipeline::run(io::MediaReader& reader, const io::AudioTrack& t
         re.quality = vision::to_string(ev->quality);
         e.box = box_near(w.masks, w.frames, ev->t_video_s);
         re.depth_physics_m = options_.chain.speed_of_sound_mps *
-                             (e.t_onset_s - ev->t_video_s - options_.av_offset_s);
+                             (e.arrival.t_arrival_s - ev->t_video_s - options_.av_offset_s);
         const auto t = Clock::now();
         for (const auto& d : depth_) re.learned_depth_m[d->variant()] = d->depth_m(track, ev->t_video_s);
         depth_s += since(t);
@@ -124,8 +140,10 @@ RecordingEstimate Pipeline::run(io::MediaReader& reader, const io::AudioTrack& t
   out.warnings = chain.warnings;
   out.seconds.chain = since(chain_start) - depth_s;
   out.seconds.depth = depth_s;
-  if (mavnet)
-    for (const WindowCorrespondence& c : mavnet->log()) out.seconds.masks += c.seconds;
+  out.seconds.impacts = chain.seconds.impacts;
+  out.seconds.decode = chain.seconds.decode;
+  out.seconds.masks = chain.seconds.masks;
+  out.seconds.timing = chain.seconds.timing;
   return out;
 }
 

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "fbd/audio/first_arrival.h"
 #include "fbd/clip/clip_chain.h"
 #include "fbd/infer/correspondence_net.h"
 #include "fbd/infer/depth_estimator.h"
@@ -30,6 +31,9 @@ struct PipelineOptions {
   MaskMethod masks = MaskMethod::kMavnet;
   MavnetMaskOptions mavnet;
   double av_offset_s = 0;  // physics: the audio track runs late by this
+  // Physics: the group's onset refined to its first arrival (the band is the
+  // onset detector's unless set here).
+  audio::FirstArrivalOptions arrival;
 };
 
 struct RateEstimate {
@@ -38,13 +42,14 @@ struct RateEstimate {
   double uncertainty_s = 0;
   std::string quality;                    // good, fair, poor
   std::map<std::string, double> learned_depth_m;  // by the depth model's variant
-  std::optional<double> depth_physics_m;
+  std::optional<double> depth_physics_m;  // from the first arrival
   std::string reason;  // why there is no contact time
 };
 
 struct EventEstimate {
   int group = 0;           // among the recording's impact groups
-  double t_onset_s = 0;    // the group's loudest onset
+  double t_onset_s = 0;    // the group's loudest onset (the detector's, millisecond-level)
+  audio::FirstArrival arrival;  // that onset's first arrival, to the sample (physics)
   std::vector<double> onsets_s;
   bool has_mask = false;   // the mask source found the object
   std::string mask_reason;  // why not
@@ -56,8 +61,11 @@ struct EventEstimate {
 // Seconds spent per stage, summed over recordings.
 struct StageSeconds {
   double audio = 0;    // reading the recording's audio (the caller's)
-  double chain = 0;    // the whole clip chain (decode, masks, timing)
+  double chain = 0;    // the whole clip chain (impacts, decode, masks, timing)
+  double impacts = 0;  // inside the chain: the onsets in the audio
+  double decode = 0;   // inside the chain: the windows' frames
   double masks = 0;    // inside the chain: the mask source (MAVNet with its proposal)
+  double timing = 0;   // inside the chain: the contact time at every rate
   double depth = 0;    // the regressor
   StageSeconds& operator+=(const StageSeconds& o);
 };
@@ -86,6 +94,8 @@ class Pipeline {
   const PipelineOptions& options() const { return options_; }
 
  private:
+  audio::FirstArrival first_arrival(const io::AudioTrack& track, const audio::ImpactOnset& onset,
+                                    const std::vector<audio::ImpactOnset>& onsets) const;
   PipelineOptions options_;
   std::shared_ptr<const CorrespondenceNet> net_;
   std::vector<std::shared_ptr<const DepthEstimator>> depth_;
