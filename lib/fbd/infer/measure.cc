@@ -9,6 +9,7 @@
 #include "fbd/core/acoustics.h"
 #include "fbd/core/atomic_file.h"
 #include "fbd/core/error.h"
+#include "fbd/infer/flash_measure.h"
 #include "fbd/infer/model_folder.h"
 #include "fbd/infer/pipeline.h"
 #include "fbd/io/csv.h"
@@ -48,6 +49,45 @@ Window parse_window(const std::string& text) {
   return w;
 }
 
+// Flash events: each flash seen with the bang heard seconds later
+// (flash_measure.h), as physics rows of `m`.
+void add_flash_events(Measurement& m, const MeasureConfig& config, const Window& window,
+                      io::MediaReader& reader, const io::AudioTrack& track) {
+  FlashMeasureOptions o;
+  o.min_distance_m = config.flash_min_distance_m;
+  o.max_distance_m = config.flash_max_distance_m;
+  o.speed_of_sound_mps = m.speed_of_sound_mps;
+  o.av_offset_s = m.av_offset_s;
+  o.av_offset_spread_s = m.av_offset_spread_s;
+  o.t0_s = window.t0_s;
+  o.t1_s = window.t1_s;
+  const FlashMeasurement f = measure_flashes(reader, track, o);
+  const io::MediaInfo& info = reader.info();
+  const int fps = static_cast<int>(std::lround(info.video->nominal_frame_rate.to_double()));
+  m.flashes = static_cast<int>(f.pairs.size());
+  if (f.pairs.empty()) m.notes.push_back("no flash event: " + f.reason);
+  for (const FlashPair& p : f.pairs) {
+    MeasuredEvent ev;
+    ev.event = "flash";
+    ev.index = p.index;
+    ev.fps = fps;
+    ev.method = "physics";
+    ev.t_video_s = p.flash.t_flash_s;
+    if (p.bang) ev.t_audio_s = p.bang->t_bang_s;
+    ev.depth_m = p.depth_m;
+    ev.uncertainty_m = p.uncertainty_m;
+    ev.box[0] = p.flash.box.x, ev.box[1] = p.flash.box.y, ev.box[2] = p.flash.box.width;
+    ev.box[3] = p.flash.box.height;
+    ev.quality = p.quality;
+    ev.reason = p.reason;
+    if (ev.depth_m)
+      m.events.push_back(ev);
+    else
+      m.notes.push_back("flash " + std::to_string(ev.index) + " at " +
+                        std::to_string(p.flash.t_flash_s) + " s: no depth (" + ev.reason + ")");
+  }
+}
+
 }  // namespace
 
 Measurement measure(const MeasureConfig& config, bool temperature_given) {
@@ -56,8 +96,14 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
     throw_input_error(config.clip.string(), "is a folder, not a recording");
   if (config.method != "auto" && config.method != "physics" && config.method != "learned")
     throw_input_error("--method", "'" + config.method + "' is not auto, physics or learned");
-  const bool learned = config.method == "learned" || (config.method == "auto" && !config.models.empty());
-  const bool physics = config.method != "learned";
+  if (config.event != "auto" && config.event != "impact" && config.event != "flash")
+    throw_input_error("--event", "'" + config.event + "' is not auto, impact or flash");
+  if (config.event == "flash" && config.method == "learned")
+    throw_input_error("--event", "flash events have no learned method: use --method physics");
+  const bool impacts = config.event != "flash";
+  const bool learned = impacts && (config.method == "learned" ||
+                                   (config.method == "auto" && !config.models.empty()));
+  const bool physics = impacts && config.method != "learned";
   if (learned && config.models.empty())
     throw_input_error("--method", "learned needs --models (a folder of fbd-train runs)");
   if (!(config.max_distance_m > 0)) throw_input_error("--max-distance-m", "must be positive");
@@ -118,7 +164,7 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
   po.chain.timing.events.fine.exposure_s = camera.exposure_s;
   po.av_offset_s = m.av_offset_s;
   po.mavnet.pair_threshold = config.pair_threshold;
-  if (!config.window.empty()) {
+  if (impacts && !config.window.empty()) {
     std::vector<audio::ImpactOnset> kept;
     for (const auto& o : clip::find_impacts(track, po.chain.impacts).onsets)
       if (o.t_onset_s >= window.t0_s && o.t_onset_s <= window.t1_s) kept.push_back(o);
@@ -173,16 +219,24 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
   std::stable_sort(m.events.begin(), m.events.end(), [](const MeasuredEvent& a, const MeasuredEvent& b) {
     return a.index != b.index ? a.index < b.index : a.fps > b.fps;
   });
-  if (m.impacts == 0)
+  if (impacts && m.impacts == 0)
     m.notes.push_back(config.window.empty() ? "no impact sound found in the audio"
                                             : "no impact sound found in the window " + config.window);
+  if (config.event == "flash" || (config.event == "auto" && m.events.empty())) {
+    if (config.event == "auto")
+      m.notes.push_back("event auto: no impact gave a depth, so flash events were searched");
+    add_flash_events(m, config, window, reader, track);
+  } else if (config.event == "auto") {
+    m.notes.push_back("event auto: impacts gave depths, so flash events were not searched");
+  }
   return m;
 }
 
 void write_measurement_json(const fs::path& path, const Measurement& m) {
   nlohmann::json events = nlohmann::json::array();
   for (const MeasuredEvent& e : m.events) {
-    nlohmann::json j{{"index", e.index},
+    nlohmann::json j{{"event", e.event},
+                     {"index", e.index},
                      {"fps", e.fps},
                      {"method", e.method},
                      {"quality", e.quality},
@@ -202,17 +256,18 @@ void write_measurement_json(const fs::path& path, const Measurement& m) {
                             {"av_offset_spread_s", m.av_offset_spread_s},
                             {"offset_source", m.offset_source},
                             {"impacts", m.impacts},
+                            {"flashes", m.flashes},
                             {"events", events}};
   write_text_file_atomic(path, root.dump(2) + "\n");
 }
 
 void write_measurement_csv(const fs::path& path, const Measurement& m) {
-  io::CsvWriter csv({"index", "fps", "method", "t_video_s", "t_audio_s", "depth_m",
+  io::CsvWriter csv({"event", "index", "fps", "method", "t_video_s", "t_audio_s", "depth_m",
                      "uncertainty_m", "box_x", "box_y", "box_w", "box_h", "quality", "reason"});
   auto opt = [](const std::optional<double>& v) { return v ? fmt(*v, "%.9g") : std::string(); };
   for (const MeasuredEvent& e : m.events)
-    csv.add_row({std::to_string(e.index), std::to_string(e.fps), e.method, opt(e.t_video_s),
-                 opt(e.t_audio_s), opt(e.depth_m), fmt(e.uncertainty_m, "%.6g"),
+    csv.add_row({e.event, std::to_string(e.index), std::to_string(e.fps), e.method,
+                 opt(e.t_video_s), opt(e.t_audio_s), opt(e.depth_m), fmt(e.uncertainty_m, "%.6g"),
                  std::to_string(e.box[0]), std::to_string(e.box[1]), std::to_string(e.box[2]),
                  std::to_string(e.box[3]), e.quality, e.reason});
   csv.save(path);
@@ -220,18 +275,21 @@ void write_measurement_csv(const fs::path& path, const Measurement& m) {
 
 std::string measurement_table(const Measurement& m) {
   std::ostringstream o;
-  o << m.clip << ": " << m.impacts << " impact(s); temperature " << fmt(m.temperature_c, "%.1f")
+  o << m.clip << ": " << m.impacts << " impact(s)";
+  if (m.flashes > 0) o << ", " << m.flashes << " flash(es)";
+  o << "; temperature " << fmt(m.temperature_c, "%.1f")
     << " °C (" << m.temperature_source << "), speed of sound " << fmt(m.speed_of_sound_mps, "%.1f")
     << " m/s; audio-video offset " << fmt(m.av_offset_s * 1e3, "%.2f") << " ms (" << m.offset_source
     << ")\n";
   if (m.events.empty()) return o.str();
-  o << "index  fps  method   t_video_s  t_audio_s  depth_m   ±m     quality  box / reason\n";
+  o << "event   index  fps  method   t_video_s  t_audio_s  depth_m   ±m     quality  box / reason\n";
   auto cell = [](const std::optional<double>& v, const char* f) {
     return v ? fmt(*v, f) : std::string("—");
   };
   for (const MeasuredEvent& e : m.events) {
     char line[256];
-    std::snprintf(line, sizeof line, "%-6d %-4d %-8s %-10s %-10s %-9s %-6s %-8s ", e.index, e.fps,
+    std::snprintf(line, sizeof line, "%-7s %-6d %-4d %-8s %-10s %-10s %-9s %-6s %-8s ",
+                  e.event.c_str(), e.index, e.fps,
                   e.method.c_str(), cell(e.t_video_s, "%.4f").c_str(),
                   cell(e.t_audio_s, "%.4f").c_str(), cell(e.depth_m, "%.2f").c_str(),
                   e.depth_m ? fmt(e.uncertainty_m, "%.2f").c_str() : "—",

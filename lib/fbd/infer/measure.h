@@ -22,6 +22,8 @@ struct MeasureConfig {
   std::vector<int> fps;  // rates to time the contact at (empty: the source's)
   double max_distance_m = 80;
   double pair_threshold = 0.5;
+  std::string event = "auto";  // auto (impacts, else flashes), impact, flash
+  double flash_min_distance_m = 20, flash_max_distance_m = 10000;
 };
 
 template <typename Visitor>
@@ -42,17 +44,25 @@ void visit_measure_fields(Visitor&& v) {
     "Largest plausible distance: bounds how long before its sound a contact can lie");
   v("pair_threshold", &MeasureConfig::pair_threshold,
     "MAVNet: probability above which a frame is paired with the impact sound");
+  v("event", &MeasureConfig::event,
+    "auto (impacts; flashes when no impact gives a depth), impact, or flash (a luminance step "
+    "and its bang seconds later)");
+  v("flash_min_distance_m", &MeasureConfig::flash_min_distance_m,
+    "Flash events: the bang is searched from this distance's delay after the flash");
+  v("flash_max_distance_m", &MeasureConfig::flash_max_distance_m,
+    "Flash events: ... and up to this distance's delay (10 km: 29 s at 20 °C)");
 }
 
 struct MeasuredEvent {
-  int index = 0;  // the impact, in time order
+  std::string event = "impact";  // impact or flash
+  int index = 0;  // the impact (or flash), in time order
   int fps = 0;
   std::string method;  // physics or learned
   std::optional<double> t_video_s, t_audio_s;
   std::optional<double> depth_m;
   double uncertainty_m = 0;  // from the contact's timing spread and the offset's
   int box[4] = {0, 0, 0, 0};  // x, y, w, h in source pixels (zeros: unknown)
-  std::string quality;  // the contact timing's: good, fair, poor
+  std::string quality;  // good, fair, poor: the contact timing's (flash: both SNRs)
   std::string reason;   // why there is no depth (only in notes: events all have one)
 };
 
@@ -64,6 +74,7 @@ struct Measurement {
   double av_offset_s = 0, av_offset_spread_s = 0;
   std::string offset_source;  // "rig" or "none (assumed 0)"
   int impacts = 0;            // impact groups heard (in the window)
+  int flashes = 0;            // flashes seen (when the flash path ran)
   std::vector<MeasuredEvent> events;  // one per impact, rate and method that gave a depth
   std::vector<std::string> notes;     // for stderr: why there is no event, warnings
 };
