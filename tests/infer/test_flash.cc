@@ -32,7 +32,7 @@ std::vector<float> noise(size_t n, std::mt19937& rng) {
   return x;
 }
 
-// Wind: low-frequency noise whose level drifts by about ±50 % over seconds.
+// Wind: low-frequency noise whose level drifts by up to ±60 % over seconds.
 std::vector<float> wind(double duration_s, double rms, std::mt19937& rng) {
   const size_t n = static_cast<size_t>(duration_s * kRate);
   std::vector<float> x = audio::lowpass_butterworth(noise(n, rng), kRate, 150, 4);
