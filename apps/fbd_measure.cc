@@ -1,4 +1,4 @@
-// fbd-measure: the distance of every impact in a recording, and the device's
+// fbd-measure: the distance of every impact (or flash) in a recording, and the device's
 // audio-video offset from recordings at a known distance (docs/measuring.md).
 #include <cstdio>
 #include <iostream>
@@ -17,7 +17,9 @@ int main(int argc, char** argv) {
       "fbd-measure",
       "Measure the distance of every impact in a recording from the delay between seeing and "
       "hearing it: the physics method needs no trained model; with --models the learned "
-      "method (MAVNet and the depth regressor) runs beside it. No distance is known. "
+      "method (MAVNet and the depth regressor) runs beside it. --event flash (and auto, when "
+      "no impact gives a depth) measures a flash and its bang seconds later instead. No "
+      "distance is known. "
       "'fbd-measure calibrate --known-distance-m D --rig RIG CLIP...' writes the device's "
       "audio-video offset into the rig.");
   fbd::infer::MeasureConfig shown;

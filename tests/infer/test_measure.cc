@@ -169,6 +169,7 @@ TEST_F(MeasureTest, AWindowWithoutImpactsGivesNoEventsAndSaysWhy) {
   MeasureConfig c;
   c.clip = clips().front().first;
   c.window = "100:101";
+  c.event = "impact";  // auto would go on to look for flashes, and say so last
   const Measurement m = measure(c, false);
   EXPECT_TRUE(m.events.empty());
   EXPECT_EQ(m.impacts, 0);
