@@ -20,6 +20,9 @@ Calibration calibrate_offset(const std::vector<std::pair<fs::path, double>>& cli
     MeasureConfig c = base;
     c.clip = clip;
     c.method = "physics";
+    // One kind of event per calibration: the flash path's arrival pick lags
+    // differently from the impact detector's, so auto must not mix them.
+    if (c.event == "auto") c.event = "impact";
     c.models.clear();
     c.fps.clear();  // the clip's own rate: the finest timing it has
     c.json.clear();
