@@ -128,6 +128,13 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
   auto add_events = [&](const RecordingEstimate& est, const std::string& method) {
     m.impacts = std::max(m.impacts, est.groups);
     for (const std::string& w : est.warnings) m.notes.push_back(method + ": " + w);
+    for (const EventEstimate& e : est.events) {
+      if (!e.has_mask) continue;
+      EventTrace trace{e.group, method, e.trace, {}};
+      for (const RateEstimate& r : e.rates)
+        if (r.split) trace.contacts.push_back(*r.split);
+      m.traces.push_back(std::move(trace));
+    }
     for (const EventEstimate& e : est.events)
       for (const RateEstimate& r : e.rates) {
         MeasuredEvent ev;

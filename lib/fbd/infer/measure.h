@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "fbd/infer/object_trace.h"
+
 namespace fbd::infer {
 
 struct MeasureConfig {
@@ -66,6 +68,7 @@ struct Measurement {
   int impacts = 0;            // impact groups heard (in the window)
   std::vector<MeasuredEvent> events;  // one per impact, rate and method that gave a depth
   std::vector<std::string> notes;     // for stderr: why there is no event, warnings
+  std::vector<EventTrace> traces;     // per impact and method with an object: for the drawings
 };
 
 // `temperature_given`: --temperature-c was set (it wins over the rig's).

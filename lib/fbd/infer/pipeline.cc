@@ -96,6 +96,12 @@ RecordingEstimate Pipeline::run(io::MediaReader& reader, const io::AudioTrack& t
       e.mask_reason = "no moving object found";
     }
     e.box = box_near(w.masks, w.frames, w.prior.t_key_s());
+    e.trace = trace_object(w.frames.t_s, w.masks);
+    // A frame of the rate's search as a time, when it lies in the window.
+    auto kept_time = [&](const clip::RateTiming& r, int kept) -> std::optional<double> {
+      if (kept < 0 || kept >= static_cast<int>(r.kept.size())) return std::nullopt;
+      return w.frames.t_s[static_cast<size_t>(r.kept[static_cast<size_t>(kept)])];
+    };
     for (const clip::RateTiming& r : w.rates) {
       RateEstimate re;
       re.fps = r.fps;
@@ -103,6 +109,14 @@ RecordingEstimate Pipeline::run(io::MediaReader& reader, const io::AudioTrack& t
         re.t_video_s = ev->t_video_s;
         re.uncertainty_s = ev->uncertainty_s;
         re.quality = vision::to_string(ev->quality);
+        ContactSplit split;
+        split.fps = r.fps;
+        split.t_video_s = ev->t_video_s;
+        split.t_frame_before_s = kept_time(r, r.kept_frame_before());
+        split.t_frame_after_s = kept_time(r, r.kept_frame_after());
+        split.fit = ev->fit;
+        split.track = ev->track;
+        re.split = split;
         e.box = box_near(w.masks, w.frames, ev->t_video_s);
         re.depth_physics_m = options_.chain.speed_of_sound_mps *
                              (e.t_onset_s - ev->t_video_s - options_.av_offset_s);

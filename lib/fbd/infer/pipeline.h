@@ -16,6 +16,7 @@
 #include "fbd/infer/correspondence_net.h"
 #include "fbd/infer/depth_estimator.h"
 #include "fbd/infer/mavnet_masks.h"
+#include "fbd/infer/object_trace.h"
 #include "fbd/infer/segmentation_cache.h"
 #include "fbd/io/media_reader.h"
 
@@ -40,6 +41,7 @@ struct RateEstimate {
   std::map<std::string, double> learned_depth_m;  // by the depth model's variant
   std::optional<double> depth_physics_m;
   std::string reason;  // why there is no contact time
+  std::optional<ContactSplit> split;  // with t_video_s: for the drawings
 };
 
 struct EventEstimate {
@@ -51,6 +53,7 @@ struct EventEstimate {
   double pair_probability = -1;  // MAVNet's best frame (−1 with automatic masks)
   cv::Rect box;  // the object's box around the contact (source pixels), empty when unknown
   std::vector<RateEstimate> rates;  // in the order of PipelineOptions::chain.fps
+  ObjectTrace trace;                // the object in the window's frames (source rate)
 };
 
 // Seconds spent per stage, summed over recordings.
