@@ -2,11 +2,14 @@
 // audio-video offset from recordings at a known distance (docs/measuring.md).
 #include <cstdio>
 #include <iostream>
+#include <optional>
 
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
 #include "fbd/infer/calibrate.h"
 #include "fbd/infer/measure.h"
+#include "fbd/infer/overlay_video.h"
+#include "fbd/infer/timeline_plot.h"
 #include "fbd/tool/command.h"
 #include "fbd/tool/field_options.h"
 #include "fbd/tool/openmp_policy.h"
@@ -57,5 +60,22 @@ int main(int argc, char** argv) {
     std::cout << fbd::infer::measurement_table(m);
     if (!config.json.empty()) fbd::infer::write_measurement_json(config.json, m);
     if (!config.csv.empty()) fbd::infer::write_measurement_csv(config.csv, m);
+    // The drawings come last and each is tried, so one that cannot be written
+    // costs neither the measurement nor the other; the first failure is the error.
+    std::optional<fbd::Error> failed;
+    auto attempt = [&](const std::filesystem::path& out, const auto& write) {
+      if (out.empty()) return;
+      try {
+        write(out);
+      } catch (const fbd::Error& e) {
+        if (failed)
+          fbd::log::error(e.what());
+        else
+          failed = e;
+      }
+    };
+    attempt(config.plot, [&](const auto& out) { fbd::infer::write_timeline_plot(out, m); });
+    attempt(config.overlay, [&](const auto& out) { fbd::infer::write_overlay(out, m); });
+    if (failed) throw *failed;
   });
 }

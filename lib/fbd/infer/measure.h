@@ -24,6 +24,8 @@ struct MeasureConfig {
   std::vector<int> fps;  // rates to time the contact at (empty: the source's)
   double max_distance_m = 80;
   double pair_threshold = 0.5;
+  // For a person to look at (overlay_video.h, timeline_plot.h).
+  std::filesystem::path overlay, plot;
 };
 
 template <typename Visitor>
@@ -44,6 +46,10 @@ void visit_measure_fields(Visitor&& v) {
     "Largest plausible distance: bounds how long before its sound a contact can lie");
   v("pair_threshold", &MeasureConfig::pair_threshold,
     "MAVNet: probability above which a frame is paired with the impact sound");
+  v("overlay", &MeasureConfig::overlay,
+    "Write the clip (.mp4/.mov) with the object's box, contact frame and depth drawn on it");
+  v("plot", &MeasureConfig::plot,
+    "Write a timeline (.png): the waveform with the onsets, the object's track with its fits");
 }
 
 struct MeasuredEvent {
