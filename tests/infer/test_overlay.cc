@@ -230,6 +230,17 @@ TEST_F(OverlayTest, OverlayDecodesLikeItsSourceWithTheContactDrawn) {
   EXPECT_FALSE(is_red(b[before].bgr.at<cv::Vec3b>(src.height / 2, 1)));
 }
 
+TEST_F(OverlayTest, AWideClipIsScaledDownToAnEvenSize) {
+  fbd::testing::TempDir tmp;
+  OverlayOptions o;
+  o.max_width_px = 161;  // 320x180 → 161x91 → padded to 162x92
+  write_overlay(tmp / "small.mov", m(), o);
+  io::MediaReader reader(tmp / "small.mov");
+  EXPECT_EQ(reader.info().video->width, 162);
+  EXPECT_EQ(reader.info().video->height, 92);
+  EXPECT_EQ(reader.frame_times_s().size(), io::MediaReader(m().clip).frame_times_s().size());
+}
+
 int pixels_near(const cv::Mat& img, const cv::Scalar& colour, double tolerance) {
   int n = 0;
   for (int y = 0; y < img.rows; ++y)

@@ -172,10 +172,11 @@ void write_overlay(const std::filesystem::path& path, const Measurement& m,
   reader.for_each_frame([&](io::VideoFrame& f) {
     if (out_size != scaled) out.setTo(cv::Scalar::all(0));  // the pad row stays black
     cv::Mat view = out(cv::Rect({0, 0}, scaled));
-    if (scale < 1.0)
-      cv::resize(f.bgr, view, scaled, 0, 0, cv::INTER_AREA);
-    else
+    // Into the output's own buffer: a copy of another size would not land there.
+    if (f.bgr.size() == scaled)
       f.bgr.copyTo(view);
+    else
+      cv::resize(f.bgr, view, scaled, 0, 0, cv::INTER_AREA);
     Painter paint(out, scale);
     int text_y = 4;
     for (const Shown& s : shown) {
