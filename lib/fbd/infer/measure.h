@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include "fbd/infer/object_trace.h"
+
 namespace fbd::infer {
 
 struct MeasureConfig {
@@ -25,6 +27,8 @@ struct MeasureConfig {
   double pair_threshold = 0.5;
   std::string event = "auto";  // auto (impacts, else flashes), impact, flash
   double flash_min_distance_m = 20, flash_max_distance_m = 10000;
+  // For a person to look at (overlay_video.h, timeline_plot.h).
+  std::filesystem::path overlay, plot;
 };
 
 template <typename Visitor>
@@ -52,6 +56,10 @@ void visit_measure_fields(Visitor&& v) {
     "Flash events: the bang is searched from this distance's delay after the flash");
   v("flash_max_distance_m", &MeasureConfig::flash_max_distance_m,
     "Flash events: ... and up to this distance's delay (10 km: 29 s at 20 °C)");
+  v("overlay", &MeasureConfig::overlay,
+    "Write the clip (.mp4/.mov) with the object's box, contact frame and depth drawn on it");
+  v("plot", &MeasureConfig::plot,
+    "Write a timeline (.png): the waveform with the onsets, the object's track with its fits");
 }
 
 struct MeasuredEvent {
@@ -81,6 +89,7 @@ struct Measurement {
   // Where the time went, in order (open, audio, impacts, decode, masks,
   // timing, depth): for -v and the speed benchmark.
   std::vector<std::pair<std::string, double>> stage_seconds;
+  std::vector<EventTrace> traces;     // per impact and method with an object: for the drawings
 };
 
 // `temperature_given`: --temperature-c was set (it wins over the rig's).
