@@ -7,9 +7,10 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "../support/config_keys.h"
 #include "../support/temp_dir.h"
@@ -155,8 +156,8 @@ TEST_F(MeasureTest, JsonAndCsvHoldOneRecordPerEvent) {
     const auto& e = j.at("events")[i];
     EXPECT_DOUBLE_EQ(e.at("depth_m").get<double>(), *m.events[i].depth_m);
     EXPECT_EQ(e.at("box").size(), 4u);
-    for (const char* key : {"index", "fps", "t_video_s", "t_audio_s", "uncertainty_m", "method",
-                            "quality"})
+    for (const char* key :
+         {"index", "fps", "t_video_s", "t_audio_s", "uncertainty_m", "method", "quality"})
       EXPECT_TRUE(e.contains(key)) << key;
   }
   std::ifstream csv(tmp / "m.csv");
@@ -177,6 +178,49 @@ TEST_F(MeasureTest, AWindowWithoutImpactsGivesNoEventsAndSaysWhy) {
   EXPECT_NE(m.notes.back().find("no impact"), std::string::npos);
   c.window = "5";
   EXPECT_NE(message_of([&] { measure(c, false); }).find("--window"), std::string::npos);
+}
+
+// Several bodies colliding in one clip: every impact heard is its own event
+// (not one window per collision as the builder groups them), a contact
+// explains one sound only, and the impacts that get a depth get their own.
+TEST_F(MeasureTest, AMultiCollisionClipGivesOneRowPerImpact) {
+  sim::SimulationConfig s = sim::simulation_profile("tiny");
+  s.out = *root_ / "multi";
+  s.clips = 6;
+  s.seed = 3;
+  s.distance_max_m = 15.0;
+  s.human_motion_share = 0;
+  s.multi_collision_share = 1;
+  s.lidar = false;
+  ASSERT_TRUE(sim::simulate_dataset(s).failed.empty());
+  const io::Manifest manifest = io::read_manifest(s.out / "manifest.csv");
+  int clips_with_two = 0, several_impacts = 0;
+  for (const auto& entry : manifest.entries) {
+    MeasureConfig c;
+    c.clip = manifest.resolve(entry.video);
+    c.rig = s.out / "rig.toml";
+    c.event = "impact";
+    const Measurement m = measure(c, false);
+    const io::ClipTruth truth = io::read_truth(s.out / "truth" / (entry.clip_id + ".json"));
+    several_impacts += m.impacts >= 2;
+    std::set<int> indices;
+    for (size_t i = 0; i < m.events.size(); ++i) {
+      const MeasuredEvent& e = m.events[i];
+      EXPECT_TRUE(indices.insert(e.index).second)
+          << entry.clip_id << ": two rows for impact " << e.index;
+      EXPECT_LT(e.index, m.impacts);
+      for (size_t j = 0; j < i; ++j)
+        EXPECT_GT(std::abs(*m.events[j].t_video_s - *e.t_video_s), 0.5 / e.fps)
+            << entry.clip_id << ": one contact for two sounds";
+    }
+    int near_truth = 0;
+    for (const MeasuredEvent& e : m.events)
+      near_truth += std::abs(*e.depth_m - true_distance(truth, *e.t_audio_s)) < 2.5;
+    clips_with_two += near_truth >= 2;
+  }
+  std::printf("clips with several impacts: %d of %zu\n", several_impacts, manifest.entries.size());
+  EXPECT_GE(several_impacts, 3) << "impacts of one collision were merged";
+  EXPECT_GE(clips_with_two, 1) << "no clip measured two of its impacts";
 }
 
 TEST_F(MeasureTest, BadInputIsRefusedWithTheFilesName) {

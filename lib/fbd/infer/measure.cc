@@ -1,5 +1,6 @@
 #include "fbd/infer/measure.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -94,6 +95,30 @@ void add_flash_events(Measurement& m, const MeasureConfig& config, const Window&
   }
 }
 
+// One contact makes one sound. Windows of impacts close in time can time the
+// same contact; sounds from one place arrive in the order of their contacts,
+// so the earliest sound keeps it and a later one is dropped with a note.
+void keep_one_sound_per_contact(Measurement& m) {
+  std::vector<MeasuredEvent> kept;
+  for (const MeasuredEvent& e : m.events) {
+    const double half_frame_s = 0.5 / std::max(e.fps, 1);
+    const auto same = std::find_if(kept.begin(), kept.end(), [&](const MeasuredEvent& k) {
+      return k.event == e.event && k.method == e.method && k.fps == e.fps && k.t_video_s &&
+             e.t_video_s && std::abs(*k.t_video_s - *e.t_video_s) < half_frame_s;
+    });
+    if (same == kept.end()) {
+      kept.push_back(e);
+      continue;
+    }
+    char t[32];
+    std::snprintf(t, sizeof t, "%.4f", *e.t_video_s);
+    m.notes.push_back("impact " + std::to_string(e.index) + " at " + std::to_string(e.fps) +
+                      " fps, " + e.method + ": no depth (its contact at " + t +
+                      " s is impact " + std::to_string(same->index) + "'s, an earlier sound)");
+  }
+  m.events = std::move(kept);
+}
+
 }  // namespace
 
 Measurement measure(const MeasureConfig& config, bool temperature_given) {
@@ -113,6 +138,8 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
   if (learned && config.models.empty())
     throw_input_error("--method", "learned needs --models (a folder of fbd-train runs)");
   if (!(config.max_distance_m > 0)) throw_input_error("--max-distance-m", "must be positive");
+  if (!(config.impact_gap_s >= 0)) throw_input_error("--impact-gap-s", "must not be negative");
+  if (config.max_impacts < 1) throw_input_error("--max-impacts", "must be at least 1");
   const Window window = parse_window(config.window);
 
   Measurement m;
@@ -166,6 +193,9 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
 
   PipelineOptions po;
   po.chain.max_distance_m = config.max_distance_m;
+  po.chain.impacts.group_gap_s = config.impact_gap_s;
+  po.chain.impacts.max_groups = config.max_impacts;
+  po.chain.impacts.keep_within_db = config.impact_within_db;
   po.chain.speed_of_sound_mps = m.speed_of_sound_mps;
   po.chain.fps = config.fps;
   po.chain.timing.events.fine.readout_s = camera.rolling_shutter_readout_s;
@@ -238,6 +268,7 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
   std::stable_sort(m.events.begin(), m.events.end(), [](const MeasuredEvent& a, const MeasuredEvent& b) {
     return a.index != b.index ? a.index < b.index : a.fps > b.fps;
   });
+  keep_one_sound_per_contact(m);
   m.stage_seconds = {{"open and audio", audio_s},    {"impacts", stages.impacts},
                      {"decode", stages.decode},        {"masks", stages.masks},
                      {"contact timing", stages.timing}, {"depth regressor", stages.depth}};

@@ -24,6 +24,11 @@ struct MeasureConfig {
   std::filesystem::path json, csv;
   std::vector<int> fps;  // rates to time the contact at (empty: the source's)
   double max_distance_m = 80;
+  // Every impact is its own event: onsets closer than impact_gap_s are one
+  // sound (the builder groups a collision's bounces into one window instead).
+  double impact_gap_s = 0.03;
+  int max_impacts = 20;  // the loudest kept
+  double impact_within_db = 20;  // onsets this much quieter than the loudest are other sounds
   double pair_threshold = 0.5;
   std::string event = "auto";  // auto (impacts, else flashes), impact, flash
   double flash_min_distance_m = 20, flash_max_distance_m = 10000;
@@ -47,6 +52,11 @@ void visit_measure_fields(Visitor&& v) {
   v("fps", &MeasureConfig::fps, "Frame rates to time the contact at (default: the clip's own)");
   v("max_distance_m", &MeasureConfig::max_distance_m,
     "Largest plausible distance: bounds how long before its sound a contact can lie");
+  v("impact_gap_s", &MeasureConfig::impact_gap_s,
+    "Onsets closer than this are one impact; farther apart, each is measured on its own");
+  v("max_impacts", &MeasureConfig::max_impacts, "At most this many impacts, the loudest, are measured");
+  v("impact_within_db", &MeasureConfig::impact_within_db,
+    "Onsets this much quieter than the loudest are taken for other sounds, not impacts");
   v("pair_threshold", &MeasureConfig::pair_threshold,
     "MAVNet: probability above which a frame is paired with the impact sound");
   v("event", &MeasureConfig::event,
