@@ -29,6 +29,7 @@
 #include "fbd/io/media_reader.h"
 #include "fbd/sim/dataset_writer.h"
 #include "fbd/sim/sim_config.h"
+#include "fbd/tool/memory_policy.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -118,6 +119,7 @@ int main(int argc, char** argv) {
     }
   }
   fbd::log::set_level(fbd::log::Level::kError);
+  fbd::tool::retain_freed_memory();  // as every command does (tool::Command)
   const fs::path scratch =
       fs::temp_directory_path() / ("fbd_bench_measure_" + std::to_string(::getpid()));
   try {

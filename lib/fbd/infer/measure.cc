@@ -138,6 +138,7 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
   if (learned && config.models.empty())
     throw_input_error("--method", "learned needs --models (a folder of fbd-train runs)");
   if (!(config.max_distance_m > 0)) throw_input_error("--max-distance-m", "must be positive");
+  if (!(config.window_margin_s > 0)) throw_input_error("--window-margin-s", "must be positive");
   if (!(config.impact_gap_s >= 0)) throw_input_error("--impact-gap-s", "must not be negative");
   if (config.max_impacts < 1) throw_input_error("--max-impacts", "must be at least 1");
   const Window window = parse_window(config.window);
@@ -193,6 +194,7 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
 
   PipelineOptions po;
   po.chain.max_distance_m = config.max_distance_m;
+  po.chain.window_before_s = po.chain.window_after_s = config.window_margin_s;
   po.chain.impacts.group_gap_s = config.impact_gap_s;
   po.chain.impacts.max_groups = config.max_impacts;
   po.chain.impacts.keep_within_db = config.impact_within_db;

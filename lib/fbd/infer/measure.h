@@ -24,6 +24,10 @@ struct MeasureConfig {
   std::filesystem::path json, csv;
   std::vector<int> fps;  // rates to time the contact at (empty: the source's)
   double max_distance_m = 80;
+  // Decoded before the prior's earliest contact and after its latest (the
+  // prior spans max_distance_m / v already; the builder's windows, around a
+  // known delay, need wider margins).
+  double window_margin_s = 0.05;
   // Every impact is its own event: onsets closer than impact_gap_s are one
   // sound (the builder groups a collision's bounces into one window instead).
   double impact_gap_s = 0.03;
@@ -52,6 +56,8 @@ void visit_measure_fields(Visitor&& v) {
   v("fps", &MeasureConfig::fps, "Frame rates to time the contact at (default: the clip's own)");
   v("max_distance_m", &MeasureConfig::max_distance_m,
     "Largest plausible distance: bounds how long before its sound a contact can lie");
+  v("window_margin_s", &MeasureConfig::window_margin_s,
+    "Video decoded before the earliest and after the latest plausible contact of each impact");
   v("impact_gap_s", &MeasureConfig::impact_gap_s,
     "Onsets closer than this are one impact; farther apart, each is measured on its own");
   v("max_impacts", &MeasureConfig::max_impacts, "At most this many impacts, the loudest, are measured");

@@ -6,15 +6,20 @@
 #include "fbd/core/log.h"
 #include "fbd/core/threads.h"
 #include "fbd/io/versions.h"
+#include "fbd/tool/memory_policy.h"
 
 namespace fbd::tool {
 
-Command::Command(const std::string& name, const std::string& description) : app_(description, name) {
+Command::Command(const std::string& name, const std::string& description)
+    : app_(description, name) {
+  retain_freed_memory();
   app_.option_defaults()->always_capture_default();
-  app_.set_config("--config", "", "TOML file of option values; its keys are the long flag names, "
-                                  "and flags given on the command line override it");
+  app_.set_config("--config", "",
+                  "TOML file of option values; its keys are the long flag names, "
+                  "and flags given on the command line override it");
   app_.allow_config_extras(false);
-  app_.set_version_flag("--version", io::version_line(), "Print the version and the library versions");
+  app_.set_version_flag("--version", io::version_line(),
+                        "Print the version and the library versions");
   app_.add_option("--threads", common_.threads, "Worker threads (0: all cores)")
       ->check(CLI::NonNegativeNumber);
   app_.add_flag("--verbose,-v", common_.verbose, "Log debug messages");
@@ -59,8 +64,9 @@ int Command::run(int argc, const char* const* argv, const std::function<void()>&
   const int parsed = parse(argc, argv);
   if (parsed >= 0) return parsed;
   try {
-    log::set_level(common_.quiet ? log::Level::kWarn
-                                 : common_.verbose ? log::Level::kDebug : log::Level::kInfo);
+    log::set_level(common_.quiet     ? log::Level::kWarn
+                   : common_.verbose ? log::Level::kDebug
+                                     : log::Level::kInfo);
     set_num_threads(common_.threads);
     body();
     return 0;
