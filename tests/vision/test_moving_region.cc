@@ -218,3 +218,39 @@ TEST(MaskIou, CountsOverlapAndEmptyMasks) {
 
 }  // namespace
 }  // namespace fbd::vision
+
+namespace fbd::vision {
+namespace {
+
+// The mask is resized only around itself, and must come out exactly as
+// the whole frame's resize would give it, at the sizes phones record and
+// the working width makes of them.
+TEST(UpscaleMask, EqualsTheWholeFramesResizeAtEverySize) {
+  cv::RNG rng(7);
+  const std::vector<std::pair<cv::Size, cv::Size>> sizes = {
+      {{1280, 720}, {480, 270}}, {{1920, 1080}, {480, 270}}, {{640, 360}, {480, 270}},
+      {{1000, 562}, {480, 270}}, {{320, 180}, {320, 180}},   {{854, 480}, {480, 270}}};
+  for (const auto& [src, work] : sizes) {
+    for (int trial = 0; trial < 20; ++trial) {
+      cv::Mat m = cv::Mat::zeros(work, CV_8UC1);
+      const cv::Point c(rng.uniform(0, work.width), rng.uniform(0, work.height));
+      cv::ellipse(m, c, cv::Size(rng.uniform(1, 30), rng.uniform(1, 20)), rng.uniform(0, 180), 0,
+                  360, cv::Scalar(255), cv::FILLED);
+      if (trial % 5 == 0) m.at<uint8_t>(0, 0) = 255;  // touching the frame's corner
+      cv::Mat expected;
+      cv::resize(m, expected, src, 0, 0, work == src ? cv::INTER_NEAREST : cv::INTER_LINEAR);
+      expected = expected > 127;
+      cv::Rect box;
+      const cv::Mat got = upscale_mask(m, src, &box);
+      ASSERT_FALSE(got.empty());
+      ASSERT_EQ(got.size(), src);
+      EXPECT_EQ(cv::countNonZero(got != expected), 0) << src << " trial " << trial;
+      EXPECT_EQ(box, cv::boundingRect(expected)) << src << " trial " << trial;
+    }
+  }
+  cv::Rect box;
+  EXPECT_TRUE(upscale_mask(cv::Mat::zeros(270, 480, CV_8UC1), {1280, 720}, &box).empty());
+}
+
+}  // namespace
+}  // namespace fbd::vision

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
@@ -378,6 +379,51 @@ MaskWalk walk_masks(const Foreground& f, size_t start, const Blob& first,
 
 }  // namespace
 
+// A working-size mask at the source size, as cv::resize (bilinear) and a
+// 127 threshold give it, computed only around the mask: the object covers a
+// few hundred of a frame's million pixels. Where the scale is p/q with a
+// small q, a part of the mask aligned to q working pixels resizes to
+// exactly the pixels the whole would (the same sampling positions and
+// weights), and outside the mask's neighbourhood the result is 0. Sets
+// `box` to the result's bounding box; returns an empty Mat when nothing is set.
+cv::Mat upscale_mask(const cv::Mat& work_mask, cv::Size src, cv::Rect* box) {
+  const cv::Size work = work_mask.size();
+  cv::Mat full;
+  auto whole = [&] {
+    cv::resize(work_mask, full, src, 0, 0, work == src ? cv::INTER_NEAREST : cv::INTER_LINEAR);
+    full = full > 127;
+    if (cv::countNonZero(full) == 0) return cv::Mat();
+    *box = cv::boundingRect(full);
+    return full;
+  };
+  const cv::Rect nz = cv::boundingRect(work_mask);
+  if (nz.empty()) return cv::Mat();
+  if (work == src) return whole();
+  const int gx = std::gcd(src.width, work.width), gy = std::gcd(src.height, work.height);
+  const int qx = work.width / gx, px = src.width / gx, qy = work.height / gy, py = src.height / gy;
+  if (qx > 16 || qy > 16) return whole();
+  // Two working pixels of zeros around the mask, rounded out to whole steps.
+  auto down = [](int v, int q) { return v / q * q; };
+  auto up = [](int v, int q, int limit) { return std::min(limit, (v + q - 1) / q * q); };
+  const int x0 = down(std::max(0, nz.x - 2), qx), y0 = down(std::max(0, nz.y - 2), qy);
+  const int x1 = up(nz.x + nz.width + 2, qx, work.width),
+            y1 = up(nz.y + nz.height + 2, qy, work.height);
+  // A part reaching an edge of the frame that is not a whole step would
+  // change the scale; resize the whole then.
+  if ((x1 - x0) % qx != 0 || (y1 - y0) % qy != 0) return whole();
+  const cv::Rect part(x0, y0, x1 - x0, y1 - y0);
+  const cv::Rect dst(x0 / qx * px, y0 / qy * py, part.width / qx * px, part.height / qy * py);
+  cv::Mat up_part;
+  cv::resize(work_mask(part), up_part, dst.size(), 0, 0, cv::INTER_LINEAR);
+  up_part = up_part > 127;
+  if (cv::countNonZero(up_part) == 0) return cv::Mat();
+  full = cv::Mat::zeros(src, CV_8UC1);
+  up_part.copyTo(full(dst));
+  const cv::Rect b = cv::boundingRect(up_part);
+  *box = b + dst.tl();
+  return full;
+}
+
 MovingRegion segment_moving_region(const std::vector<cv::Mat>& frames, size_t key_frame,
                                    const MovingRegionOptions& o) {
   MovingRegion out;
@@ -427,12 +473,11 @@ MovingRegion segment_moving_region(const std::vector<cv::Mat>& frames, size_t ke
       cv::invertAffineTransform(s.to_key[k], inverse);
       cv::warpAffine(work_masks[k], own, inverse, work, cv::INTER_NEAREST, cv::BORDER_CONSTANT, 0);
     }
-    cv::Mat full;
-    cv::resize(own, full, src, 0, 0, work == src ? cv::INTER_NEAREST : cv::INTER_LINEAR);
-    full = full > 127;
-    if (cv::countNonZero(full) == 0) continue;
+    cv::Rect box;
+    cv::Mat full = upscale_mask(own, src, &box);
+    if (full.empty()) continue;
     out.masks[k] = full;
-    out.boxes[k] = cv::boundingRect(full);
+    out.boxes[k] = box;
     out.union_box = out.found_frames == 0 ? out.boxes[k] : (out.union_box | out.boxes[k]);
     ++out.found_frames;
   }

@@ -45,6 +45,11 @@ struct MovingRegion {
 MovingRegion segment_moving_region(const std::vector<cv::Mat>& frames_bgr, size_t key_frame,
                                    const MovingRegionOptions& options = {});
 
+// A working-size mask (CV_8UC1) at the source size, exactly as a bilinear
+// cv::resize thresholded at 127 gives it, but computed only around the
+// mask; `box` gets the result's bounding box. Empty when nothing is set.
+cv::Mat upscale_mask(const cv::Mat& work_mask, cv::Size src, cv::Rect* box);
+
 // Intersection over union of two binary masks (non-zero = set); 1 when both are empty.
 double mask_iou(const cv::Mat& a, const cv::Mat& b);
 
