@@ -11,6 +11,14 @@ endif()
 
 option(FBD_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FBD_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# AddressSanitizer and UndefinedBehaviorSanitizer over our code (the Debian
+# libraries stay as they are): scripts/test.sh --sanitize, docs/reliability.md.
+option(FBD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(FBD_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Link only the shared libraries a binary really uses: PCL and OpenCV bring
 # hundreds, and loading them dominates the start-up time of every test.
