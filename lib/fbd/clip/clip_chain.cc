@@ -1,16 +1,12 @@
 #include "fbd/clip/clip_chain.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
+
+#include "fbd/core/stopwatch.h"
 
 namespace fbd::clip {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 std::string seconds(double t) {
   char buf[32];
@@ -51,7 +47,7 @@ ClipChainResult run_clip_chain(
     out.onsets = std::move(found.onsets);
     groups = std::move(found.groups);
   }
-  out.seconds.impacts = since(t);
+  out.seconds.impacts = seconds_since(t);
   const std::vector<int> rates = o.fps.empty() ? std::vector<int>{0} : o.fps;
   out.groups = static_cast<int>(groups.size());
   const double side_s = (o.timing.side_frames + 0.5) * source_period_s(reader);
@@ -67,7 +63,7 @@ ClipChainResult run_clip_chain(
     w.span = window_around(w.prior, before_s, after_s);
     t = Clock::now();
     w.frames = decode_window(reader, w.span.t0_s, w.span.t1_s);
-    out.seconds.decode += since(t);
+    out.seconds.decode += seconds_since(t);
     if (static_cast<int>(w.frames.size()) < o.min_window_frames) {
       out.warnings.push_back("window at " + seconds(g.t_onset_s()) + " has only " +
                              std::to_string(w.frames.size()) + " frames");
@@ -75,7 +71,7 @@ ClipChainResult run_clip_chain(
     }
     t = Clock::now();
     w.masks = masks.masks(w.frames, w.prior);
-    out.seconds.masks += since(t);
+    out.seconds.masks += seconds_since(t);
     t = Clock::now();
     for (int fps : rates) {
       RateTiming r =
@@ -86,7 +82,7 @@ ClipChainResult run_clip_chain(
                                std::to_string(r.fps) + " fps: " + r.choice.reason);
       w.rates.push_back(std::move(r));
     }
-    out.seconds.timing += since(t);
+    out.seconds.timing += seconds_since(t);
     w.impact = std::move(g);
     if (on_window)
       on_window(std::move(w), out);

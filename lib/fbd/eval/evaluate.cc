@@ -1,7 +1,6 @@
 #include "fbd/eval/evaluate.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -15,6 +14,7 @@
 #include "fbd/core/log.h"
 #include "fbd/core/progress.h"
 #include "fbd/core/stats.h"
+#include "fbd/core/stopwatch.h"
 #include "fbd/dataset/chain_settings.h"
 #include "fbd/eval/correspondence_eval.h"
 #include "fbd/eval/experiment.h"
@@ -32,11 +32,6 @@
 namespace fbd::eval {
 namespace fs = std::filesystem;
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 double median_or_zero(const std::vector<double>& v) { return v.empty() ? 0 : median(v); }
 
@@ -285,7 +280,7 @@ EvalOutcome evaluate(const EvalConfig& config) {
       if (!reader.has_audio())
         throw_input_error(video.string(), "has no audio stream (the collision sound is needed)");
       const io::AudioTrack track = reader.read_audio(store.build.audio_rate_hz);
-      stages.audio += since(t_audio);
+      stages.audio += seconds_since(t_audio);
       const io::CameraIntrinsics camera =
           rig && !rig->cameras.empty()
               ? rig->camera_for(first.clip_id)
@@ -373,7 +368,7 @@ EvalOutcome evaluate(const EvalConfig& config) {
   progress.finish();
 
   outcome.rows = static_cast<int>(rows.size());
-  outcome.seconds = since(start);
+  outcome.seconds = seconds_since(start);
   const double pipeline_s = stages.audio + stages.chain + stages.depth;
   auto share = [&](double s) { return pipeline_s > 0 ? fmt(100 * s / pipeline_s, "%.0f %%") : "—"; };
   const std::string speed_line =

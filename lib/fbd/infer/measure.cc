@@ -1,7 +1,6 @@
 #include "fbd/infer/measure.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -11,6 +10,7 @@
 #include "fbd/core/acoustics.h"
 #include "fbd/core/atomic_file.h"
 #include "fbd/core/error.h"
+#include "fbd/core/stopwatch.h"
 #include "fbd/infer/flash_measure.h"
 #include "fbd/infer/model_folder.h"
 #include "fbd/infer/pipeline.h"
@@ -21,11 +21,6 @@
 namespace fbd::infer {
 namespace fs = std::filesystem;
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 std::string fmt(double v, const char* f) {
   char buf[64];
@@ -180,7 +175,7 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
   const int rate_hz = depth ? depth->audio_rate_hz() : 48000;
   const io::AudioTrack track = reader.read_audio(rate_hz);
   if (track.samples.empty()) throw_input_error(m.clip, "has an empty audio stream");
-  const double audio_s = since(t);
+  const double audio_s = seconds_since(t);
 
   io::CameraIntrinsics camera =
       io::default_intrinsics(info.video->width, info.video->height, rig ? rig->hfov_deg : 67.0);

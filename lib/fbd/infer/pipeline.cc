@@ -1,18 +1,13 @@
 #include "fbd/infer/pipeline.h"
 
-#include <chrono>
 #include <set>
 
 #include "fbd/core/enum_names.h"
 #include "fbd/core/error.h"
+#include "fbd/core/stopwatch.h"
 
 namespace fbd::infer {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 // The object's box nearest the contact: where a reader looks for it.
 cv::Rect box_near(const vision::MovingRegion& masks, const clip::FrameWindow& frames, double t_s) {
@@ -138,7 +133,7 @@ RecordingEstimate Pipeline::run(io::MediaReader& reader, const io::AudioTrack& t
                              (e.arrival.t_arrival_s - ev->t_video_s - options_.av_offset_s);
         const auto t = Clock::now();
         for (const auto& d : depth_) re.learned_depth_m[d->variant()] = d->depth_m(track, ev->t_video_s);
-        depth_s += since(t);
+        depth_s += seconds_since(t);
       } else {
         re.reason = r.result.found() ? r.choice.reason : r.result.reason;
         if (re.reason.empty()) re.reason = "no contact found";
@@ -152,7 +147,7 @@ RecordingEstimate Pipeline::run(io::MediaReader& reader, const io::AudioTrack& t
   out.onsets = chain.onsets;
   out.groups = chain.groups;
   out.warnings = chain.warnings;
-  out.seconds.chain = since(chain_start) - depth_s;
+  out.seconds.chain = seconds_since(chain_start) - depth_s;
   out.seconds.depth = depth_s;
   out.seconds.impacts = chain.seconds.impacts;
   out.seconds.decode = chain.seconds.decode;
