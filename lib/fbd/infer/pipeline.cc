@@ -53,8 +53,8 @@ Pipeline::Pipeline(PipelineOptions options, std::shared_ptr<const Correspondence
                           : "is missing");
   if (options_.chain.distance_m)
     throw_internal_error("inference", "the pipeline must not be given a distance");
-  if (options_.arrival.highpass_hz == audio::FirstArrivalOptions{}.highpass_hz)
-    options_.arrival.highpass_hz = options_.chain.impacts.onset.highpass_hz;
+  // The arrival is picked in the band the onset was detected in.
+  options_.arrival.highpass_hz = options_.chain.impacts.onset.highpass_hz;
   if (options_.masks == MaskMethod::kMavnet && !net_)
     throw_input_error("--masks", "mavnet masks need a MAVNet model");
 }

@@ -32,8 +32,8 @@ struct PipelineOptions {
   MaskMethod masks = MaskMethod::kMavnet;
   MavnetMaskOptions mavnet;
   double av_offset_s = 0;  // physics: the audio track runs late by this
-  // Physics: the group's onset refined to its first arrival (the band is the
-  // onset detector's unless set here).
+  // Physics: the group's onset refined to its first arrival; its
+  // highpass_hz is always the onset detector's (chain.impacts.onset).
   audio::FirstArrivalOptions arrival;
 };
 
