@@ -6,14 +6,18 @@
 // to the true contacts.
 //   clip_chain_accuracy <dataset> <out_dir> [prior=max|known] [camera=none|truth]
 //                       [refine=0|1] [sides=3,6,12] [window_s=S] [work_width=PX]
-//                       [close_px=PX] [noise_sigmas=K] [dump=DIR] [match_ms=5]
+//                       [close_px=PX] [noise_sigmas=K] [rest_aware=0|1]
+//                       [shadows=keep|drop] [dump=DIR] [match_ms=5]
 // refine=0 times on the masks' centroids instead of the registered object
 // (VideoEventOptions::refine_positions).
 // camera=truth gives the stage the clip's true readout and exposure, as a rig
 // file would (default none: an unknown camera, taken as global shutter).
 // sides= sets the coarse stage's line lengths, window_s= the span decoded on
 // each side of the prior, work_width=, close_px= and noise_sigmas= the
-// segmentation's options (vision/moving_region.h). dump=DIR writes, per
+// segmentation's options (vision/moving_region.h); rest_aware=1 also decodes
+// 0.6 s before each window and compares the frames with that scene
+// (default 0: the window's median alone)
+// and shadows=drop leaves cast shadows out of the masks (default keep). dump=DIR writes, per
 // window, a strip of frames around the key frame with our mask in red and the
 // truth's body in green.
 // A window belongs to the audible contact whose sound arrival lies within
@@ -138,7 +142,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "usage: %s <dataset> <out_dir> [prior=max|known] [camera=none|truth] "
                  "[refine=0|1] [sides=3,6,12] [window_s=S] [work_width=PX] [close_px=PX] "
-                 "[noise_sigmas=K] [dump=DIR] [match_ms=5]\n",
+                 "[noise_sigmas=K] [rest_aware=0|1] [shadows=keep|drop] [dump=DIR] "
+                 "[match_ms=5]\n",
                  argv[0]);
     return 2;
   }
@@ -148,6 +153,7 @@ int main(int argc, char** argv) {
   fs::path dump;
   std::vector<int> sides = vision::CoarseOptions{}.sides;
   vision::MovingRegionOptions region;
+  region.rest_aware = false;  // the chain decodes no earlier frames unless asked
   double window_s = clip::ClipChainOptions{}.window_before_s;
   double match_s = 0.005;
   for (int i = 3; i < argc; ++i) {
@@ -171,6 +177,10 @@ int main(int argc, char** argv) {
       region.close_px = std::stoi(a.substr(9));
     } else if (a.rfind("window_s=", 0) == 0) {  // decoded before and after the prior's span
       window_s = std::stod(a.substr(9));
+    } else if (a == "rest_aware=0" || a == "rest_aware=1") {  // the scene before the contact
+      region.rest_aware = a == "rest_aware=1";
+    } else if (a == "shadows=keep" || a == "shadows=drop") {
+      region.drop_shadows = a == "shadows=drop";
     } else if (a.rfind("noise_sigmas=", 0) == 0) {
       region.noise_sigmas = std::stod(a.substr(13));
     } else if (a.rfind("match_ms=", 0) == 0) {
@@ -204,6 +214,7 @@ int main(int argc, char** argv) {
       if (known) o.distance_m = truth.distance_m;
       o.timing.events.coarse.sides = sides;
       o.window_before_s = o.window_after_s = window_s;
+      if (region.rest_aware) o.earlier_span_s = 0.6;  // the scene before each window
       o.timing.events.refine_positions = refine;
       if (camera) {
         o.timing.events.fine.readout_s = truth.readout_s;

@@ -45,6 +45,76 @@ TEST(MovingRegion, FollowsAMovingDiscNotTheStaticScene) {
   EXPECT_EQ(segment_moving_region(still, 5).found_frames, 0);
 }
 
+// A block that falls slowly, stops dead at the key frame and rests for the
+// rest of the window: the window's median holds it where it rests. Frames
+// from before the window show that place empty.
+TEST(MovingRegion, KeepsABodyThatStopsDeadWhenGivenTheSceneBefore) {
+  const cv::Mat bg = textured_background(180, 320);
+  const cv::Scalar colour(40, 140, 230);
+  auto frame_with_block = [&](double top) {
+    cv::Mat f = bg.clone();
+    cv::rectangle(f, cv::Rect(150, static_cast<int>(std::lround(top)), 24, 14), colour, cv::FILLED);
+    return f;
+  };
+  const double rest_top = 130;
+  std::vector<cv::Mat> before, frames, truth;
+  for (int k = 0; k < 12; ++k) before.push_back(frame_with_block(40 + 3 * k));  // high up
+  const int key = 10;
+  for (int k = 0; k < 40; ++k) {
+    // 1.2 px per frame until the stop: less than the block's height over the
+    // window's first part, so the resting place is covered there already.
+    const double top = k < key ? rest_top - 1.2 * (key - k) : rest_top;
+    frames.push_back(frame_with_block(top));
+    cv::Mat t = cv::Mat::zeros(bg.size(), CV_8UC1);
+    cv::rectangle(t, cv::Rect(150, static_cast<int>(std::lround(top)), 24, 14), 255, cv::FILLED);
+    truth.push_back(t);
+  }
+  auto rest_iou = [&](const MovingRegion& r) {
+    double sum = 0;
+    for (int k = key; k < 40; ++k) sum += r.masks[k].empty() ? 0.0 : mask_iou(r.masks[k], truth[k]);
+    return sum / (40 - key);
+  };
+  MovingRegionOptions off;
+  off.rest_aware = false;
+  const double without = rest_iou(segment_moving_region(frames, key, off));
+  const double with = rest_iou(segment_moving_region(frames, key, {}, before));
+  EXPECT_LT(without, 0.3) << "the window's median alone holds the resting block";
+  EXPECT_GT(with, 0.8);
+}
+
+// A ball whose cast shadow moves with it on the ground: the shadow darkens
+// the ground by one factor in every channel and is left out of the mask.
+TEST(MovingRegion, LeavesOutACastShadow) {
+  const cv::Mat bg = textured_background(180, 320);
+  std::vector<cv::Mat> frames, truth;
+  for (int k = 0; k < 30; ++k) {
+    const cv::Point c(60 + 6 * k, 100);
+    cv::Mat f = bg.clone();
+    cv::Mat shade = cv::Mat::zeros(bg.size(), CV_8UC1);
+    cv::ellipse(shade, c + cv::Point(4, 12), {18, 6}, 0, 0, 360, 255, cv::FILLED);
+    cv::Mat darker;
+    f.convertTo(darker, -1, 0.55);
+    darker.copyTo(f, shade);
+    cv::circle(f, c, 9, cv::Scalar(30, 200, 240), cv::FILLED);
+    frames.push_back(f);
+    cv::Mat t = cv::Mat::zeros(bg.size(), CV_8UC1);
+    cv::circle(t, c, 9, 255, cv::FILLED);
+    truth.push_back(t);
+  }
+  auto mean_iou = [&](const MovingRegion& r) {
+    double sum = 0;
+    for (size_t k = 0; k < frames.size(); ++k)
+      sum += r.masks[k].empty() ? 0.0 : mask_iou(r.masks[k], truth[k]);
+    return sum / static_cast<double>(frames.size());
+  };
+  MovingRegionOptions drop;
+  drop.drop_shadows = true;
+  const double kept = mean_iou(segment_moving_region(frames, 15));
+  const double dropped = mean_iou(segment_moving_region(frames, 15, drop));
+  EXPECT_LT(kept, 0.6) << "the shadow joins the ball's mask";
+  EXPECT_GT(dropped, 0.75);
+}
+
 // Frames of a textured scene with discs drawn at given centres; the truth
 // mask is the first disc's.
 void draw_discs(const cv::Mat& bg, const std::vector<std::pair<cv::Point, cv::Scalar>>& discs,

@@ -63,6 +63,7 @@ ClipChainResult run_clip_chain(
     w.span = window_around(w.prior, before_s, after_s);
     t = Clock::now();
     w.frames = decode_window(reader, w.span.t0_s, w.span.t1_s);
+    decode_earlier(reader, o.earlier_span_s, o.earlier_spacing_s, w.frames);
     out.seconds.decode += seconds_since(t);
     if (static_cast<int>(w.frames.size()) < o.min_window_frames) {
       out.warnings.push_back("window at " + seconds(g.t_onset_s()) + " has only " +

@@ -32,6 +32,11 @@ struct ClipChainOptions {
 
   double window_before_s = 0.15;  // decoded before the prior's earliest contact
   double window_after_s = 0.15;   // and after its latest
+  // Before the window, one frame per spacing over this span, for the
+  // segmentation's scene before the contact (vision/moving_region.h). Off
+  // (0) by default until it helps on both sources (docs/roadmap.md).
+  double earlier_span_s = 0;
+  double earlier_spacing_s = 0.025;
   // A slow source (15 fps holds 4 frames in 0.3 s) widens each side to hold
   // timing.side_frames of its frames, so the contact has lines on both sides.
   int min_window_frames = 8;  // a window with fewer (a clip too short) is skipped, with a warning

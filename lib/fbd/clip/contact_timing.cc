@@ -31,11 +31,18 @@ SearchFrames frames_of(const FrameWindow& w, const vision::MovingRegion& region,
 // A wider window [t0_s, t1_s] decoded again, thinned to `fps` in step with
 // the rate's frames (`period_s` apart, so the frames both hold are the same
 // frames), and segmented on its own.
-SearchFrames widened_frames(io::MediaReader& reader, double t0_s, double t1_s, double fps,
+SearchFrames widened_frames(io::MediaReader& reader, const FrameWindow& window, double t0_s,
+                            double t1_s, double fps,
                             double period_s, const std::vector<double>& kept_t,
                             const ContactPrior& prior, const MaskSource& mask_source) {
-  const FrameWindow all = decode_window(reader, t0_s, t1_s);
+  FrameWindow all = decode_window(reader, t0_s, t1_s);
   if (all.empty()) return {};
+  for (size_t i = 0; i < window.earlier_t_s.size(); ++i) {
+    if (window.earlier_t_s[i] >= all.t_s.front()) break;
+    all.earlier_t_s.push_back(window.earlier_t_s[i]);
+    all.earlier_bgr.push_back(window.earlier_bgr[i]);
+  }
+  all.earlier_spacing_s = window.earlier_spacing_s;
   const FrameWindow wide = all.select(thin_on_grid(all, fps, period_s, kept_t.front()));
   const vision::MovingRegion region = mask_source.masks(wide, prior);
   std::vector<size_t> every(wide.size());
@@ -91,7 +98,7 @@ RateTiming time_contact_at_rate(io::MediaReader& reader, const FrameWindow& wind
     const double side_s = (options.side_frames + 0.5) * period;
     std::vector<double> kept_t;
     for (const auto& f : fr) kept_t.push_back(f.t_s);
-    sf = widened_frames(reader, prior.t_earliest_s - side_s, prior.t_latest_s + side_s, fps, period,
+    sf = widened_frames(reader, window, prior.t_earliest_s - side_s, prior.t_latest_s + side_s, fps, period,
                         kept_t, prior, mask_source);
     out.widened = true;
   }

@@ -4,8 +4,14 @@
 
 namespace fbd::clip {
 
-vision::MovingRegion AutomaticMasks::masks(const FrameWindow& window, const ContactPrior& prior) const {
-  return vision::segment_moving_region(window.bgr, window.nearest_frame(prior.t_key_s()), options_);
+vision::MovingRegion AutomaticMasks::masks(const FrameWindow& window,
+                                           const ContactPrior& prior) const {
+  const size_t key = window.nearest_frame(prior.t_key_s());
+  // The scene up to two frames before the key frame (the body may already
+  // cover its resting place in the frame just before the contact).
+  std::vector<cv::Mat> before;
+  if (key >= 2 && !window.earlier_t_s.empty()) before = window.frames_before(window.t_s[key - 1]);
+  return vision::segment_moving_region(window.bgr, key, options_, before);
 }
 
 BoxedMasks::BoxedMasks(std::shared_ptr<const MaskSource> inner,

@@ -140,13 +140,14 @@ std::vector<cv::Point2f> spread_corners(const cv::Mat& gray) {
 
 // Working-resolution, stabilised copies of the sequence.
 struct Stabilised {
-  std::vector<cv::Mat> bgr, gray;  // in the key frame's coordinates
-  std::vector<cv::Mat> to_key;     // 2×3, frame → key frame
-  std::vector<cv::Mat> valid;      // pixels that came from inside the frame
+  std::vector<cv::Mat> bgr, gray;                // in the key frame's coordinates
+  std::vector<cv::Mat> to_key;                   // 2×3, frame → key frame
+  std::vector<cv::Mat> valid;                    // pixels that came from inside the frame
+  std::vector<cv::Mat> before_bgr, before_gray;  // the scene before the contact, likewise
 };
 
 Stabilised stabilise(const std::vector<cv::Mat>& frames, size_t key, cv::Size work,
-                     const MovingRegionOptions& o) {
+                     const MovingRegionOptions& o, const std::vector<cv::Mat>& before) {
   const size_t n = frames.size();
   Stabilised s;
   std::vector<cv::Mat> small(n), gray(n);
@@ -177,7 +178,61 @@ Stabilised stabilise(const std::vector<cv::Mat>& frames, size_t key, cv::Size wo
     cv::cvtColor(s.bgr[k], g, cv::COLOR_BGR2GRAY);
     cv::GaussianBlur(g, s.gray[k], {3, 3}, 0.8);
   }
+  for (const cv::Mat& frame : before) {
+    if (frame.size() != frames[key].size()) continue;  // another view
+    cv::Mat small_bgr, g, warped;
+    cv::resize(frame, small_bgr, work, 0, 0, cv::INTER_AREA);
+    cv::cvtColor(small_bgr, g, cv::COLOR_BGR2GRAY);
+    const cv::Mat a = background_motion(gray[key], corners, g, o.stabilize_ransac_px);
+    if (cv::norm(a, cv::Mat::eye(2, 3, CV_64F), cv::NORM_INF) > 0)
+      cv::warpAffine(small_bgr, warped, a, work, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    else
+      warped = small_bgr;
+    s.before_bgr.push_back(warped);
+    cv::cvtColor(warped, g, cv::COLOR_BGR2GRAY);
+    cv::GaussianBlur(g, g, {3, 3}, 0.8);
+    s.before_gray.push_back(g);
+  }
   return s;
+}
+
+// Clears the pixels of `fg` where `frame` (BGR) is the background of
+// `references` (their per-channel median there) darkened by one factor in
+// every channel: a cast shadow (or brightened alike: the references held
+// one that has moved on). A body has a colour of its own; a grey body
+// on a grey ground at the same hue passes for shadow and is lost, which the
+// hole filling of the walk partly mends.
+void drop_shadows(cv::Mat& fg, const cv::Mat& frame, const std::vector<const cv::Mat*>& references,
+                  const MovingRegionOptions& o) {
+  if (!o.drop_shadows || references.empty()) return;
+  std::vector<uint8_t> v(references.size());
+  const size_t mid = v.size() / 2;
+  for (int y = 0; y < fg.rows; ++y) {
+    uint8_t* row = fg.ptr<uint8_t>(y);
+    for (int x = 0; x < fg.cols; ++x) {
+      if (!row[x]) continue;
+      const cv::Vec3b pixel = frame.at<cv::Vec3b>(y, x);
+      double lo = std::numeric_limits<double>::infinity(), hi = 0, darkest_bg = 255;
+      for (int c = 0; c < 3; ++c) {
+        for (size_t k = 0; k < references.size(); ++k) v[k] = references[k]->at<cv::Vec3b>(y, x)[c];
+        std::nth_element(v.begin(), v.begin() + static_cast<long>(mid), v.end());
+        const double b = v[mid];
+        darkest_bg = std::min(darkest_bg, b);
+        const double r = (pixel[c] + 0.5) / (b + 0.5);
+        lo = std::min(lo, r);
+        hi = std::max(hi, r);
+      }
+      if (darkest_bg < o.shadow_min_level) continue;  // too dark for ratios to mean much
+      if (lo > 1.0) {  // brighter: the references held a shadow that has moved on
+        const double l = lo;
+        lo = 1.0 / hi;
+        hi = 1.0 / l;
+      }
+      // Quantisation and encoder noise of a few levels widen the spread on darker grounds.
+      const double spread = o.shadow_ratio_spread + 4.0 / darkest_bg;
+      if (hi <= o.shadow_max_ratio && lo >= o.shadow_min_ratio && hi - lo <= spread) row[x] = 0;
+    }
+  }
 }
 
 // Per frame: pixels that differ from the median background by more than the
@@ -191,9 +246,37 @@ struct Foreground {
 Foreground foreground(const Stabilised& s, cv::Size work, const MovingRegionOptions& o) {
   const size_t n = s.gray.size();
   const cv::Mat bg = median_background(s.gray);
+  // A body that stops dead at the contact (a block, a hammer head) rests for
+  // most of the window after it, so the window's median holds it there. The
+  // frames well before the contact saw that place empty: their median is a
+  // second reference.
+  // They come from a longer span than the window (the window's own first
+  // frames already hold a slow body near its resting place), so every frame
+  // is compared with them.
+  cv::Mat bg_before;
+  const size_t min_frames = static_cast<size_t>(std::max(3, o.min_before_frames));
+  if (o.rest_aware && s.before_gray.size() >= min_frames)
+    bg_before = median_background(s.before_gray);
   const double min_area = std::max(3.0, o.min_area_fraction * work.area());
   const cv::Mat kernel =
       cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * o.close_px + 1, 2 * o.close_px + 1});
+  // Where the scene before differs but nothing changes within the window,
+  // something left before the window began (a raised arm, a ball let go):
+  // the pixel differs from the scene before the contact only as a ghost.
+  cv::Mat changed;
+  if (!bg_before.empty()) {
+    cv::Mat lo = s.gray[0].clone(), hi = s.gray[0].clone();
+    for (const cv::Mat& g : s.gray) {
+      cv::min(lo, g, lo);
+      cv::max(hi, g, hi);
+    }
+    const cv::Mat range = hi - lo;
+    changed = range > std::max(o.min_threshold, 3.0 * median_of(range));
+    cv::dilate(changed, changed, kernel);
+  }
+  std::vector<const cv::Mat*> window_refs, before_refs;
+  for (const cv::Mat& m : s.bgr) window_refs.push_back(&m);
+  for (const cv::Mat& m : s.before_bgr) before_refs.push_back(&m);
   Foreground f;
   f.mask.resize(n);
   f.labels.resize(n);
@@ -204,6 +287,16 @@ Foreground foreground(const Stabilised& s, cv::Size work, const MovingRegionOpti
     const double sigma = 1.4826 * median_of(diff);
     const double thr = std::max(o.min_threshold, o.noise_sigmas * sigma);
     cv::Mat fg = (diff > thr) & s.valid[k];
+    drop_shadows(fg, s.bgr[k], window_refs, o);
+    if (!bg_before.empty()) {
+      cv::absdiff(s.gray[k], bg_before, diff);
+      const double sigma_before = 1.4826 * median_of(diff);
+      cv::Mat more = (diff > std::max(o.min_threshold, o.noise_sigmas * sigma_before)) & s.valid[k];
+      more &= ~fg;
+      more &= changed;
+      drop_shadows(more, s.bgr[k], before_refs, o);
+      fg |= more;
+    }
     cv::morphologyEx(fg, fg, cv::MORPH_CLOSE, kernel);
     f.blobs[k] = blobs_of(fg, &f.labels[k], min_area);
     f.mask[k] = fg;
@@ -425,7 +518,8 @@ cv::Mat upscale_mask(const cv::Mat& work_mask, cv::Size src, cv::Rect* box) {
 }
 
 MovingRegion segment_moving_region(const std::vector<cv::Mat>& frames, size_t key_frame,
-                                   const MovingRegionOptions& o) {
+                                   const MovingRegionOptions& o,
+                                   const std::vector<cv::Mat>& before) {
   MovingRegion out;
   const size_t n = frames.size();
   out.masks.assign(n, cv::Mat());
@@ -436,7 +530,7 @@ MovingRegion segment_moving_region(const std::vector<cv::Mat>& frames, size_t ke
   const cv::Size work(std::max(1, static_cast<int>(std::lround(src.width * scale))),
                       std::max(1, static_cast<int>(std::lround(src.height * scale))));
 
-  const Stabilised s = stabilise(frames, key_frame, work, o);
+  const Stabilised s = stabilise(frames, key_frame, work, o, before);
   const Foreground f = foreground(s, work, o);
 
   // The colliding object moves fastest just before contact: rank the blobs of

@@ -5,6 +5,10 @@
 //     phone's shake is removed before anything is compared.
 //  2. Foreground: difference of each stabilised frame to the per-pixel median
 //     background, above a multiple of the noise σ measured in that frame.
+//     Also the difference to the scene before the contact, where the caller
+//     has frames of it (and the pixel changes within the window): a body that
+//     stops dead rests in most of the window's frames, so their median holds
+//     it where it rests.
 //  3. Pick the object: the foreground blob moving fastest (dense optical flow
 //     relative to the background) just before the collision frame — the
 //     colliding object, not a walking person, a car or a swaying branch.
@@ -26,10 +30,21 @@ struct MovingRegionOptions {
   int close_px = 2;                  // morphological closing radius (working pixels)
   bool stabilize = true;             // remove the camera's own motion first
   double stabilize_ransac_px = 1.0;  // background corners agree with the fit to this
-  int speed_frames = 3;              // frames before the collision that rank the blobs' speeds
-  bool track = true;                 // CSRT where the blob-to-blob walk is unsure (else never)
-  int max_track_stride = 4;          // CSRT on every n-th frame (boxes interpolated) while the
-                                     // object moves less than half its size in n frames
+  bool rest_aware = true;            // frames also differ from the scene before the contact
+  int min_before_frames = 6;         // frames that picture it; with fewer, only the window's median
+  // Leave out cast shadows: the background darkened by one factor (between
+  // these ratios) in every channel, to within the spread. Off by default: a
+  // grey body on a grey ground passes the same test (docs/roadmap.md).
+  // Grounds darker than shadow_min_level are not tested.
+  bool drop_shadows = false;
+  double shadow_min_ratio = 0.25;
+  double shadow_max_ratio = 0.9;
+  double shadow_ratio_spread = 0.06;
+  double shadow_min_level = 24;
+  int speed_frames = 3;      // frames before the collision that rank the blobs' speeds
+  bool track = true;         // CSRT where the blob-to-blob walk is unsure (else never)
+  int max_track_stride = 4;  // CSRT on every n-th frame (boxes interpolated) while the
+                             // object moves less than half its size in n frames
 };
 
 struct MovingRegion {
@@ -42,8 +57,11 @@ struct MovingRegion {
 };
 
 // `key_frame` is the frame nearest the collision (from the sound onset).
+// `before_bgr`: frames of the same view from before the collision, spread
+// over a longer span than the window (empty: the window's median alone).
 MovingRegion segment_moving_region(const std::vector<cv::Mat>& frames_bgr, size_t key_frame,
-                                   const MovingRegionOptions& options = {});
+                                   const MovingRegionOptions& options = {},
+                                   const std::vector<cv::Mat>& before_bgr = {});
 
 // A working-size mask (CV_8UC1) at the source size, exactly as a bilinear
 // cv::resize thresholded at 127 gives it, but computed only around the
