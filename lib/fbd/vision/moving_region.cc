@@ -235,6 +235,12 @@ void drop_shadows(cv::Mat& fg, const cv::Mat& frame, const std::vector<const cv:
   }
 }
 
+// A difference image's foreground threshold: the noise σ from its median
+// absolute value (most pixels are background), times the options' factor.
+double noise_threshold(const cv::Mat& diff, const MovingRegionOptions& o) {
+  return std::max(o.min_threshold, o.noise_sigmas * 1.4826 * median_of(diff));
+}
+
 // Per frame: pixels that differ from the median background by more than the
 // frame's noise (σ from the median absolute difference: most pixels are
 // background), closed, as labelled blobs.
@@ -249,10 +255,9 @@ Foreground foreground(const Stabilised& s, cv::Size work, const MovingRegionOpti
   // A body that stops dead at the contact (a block, a hammer head) rests for
   // most of the window after it, so the window's median holds it there. The
   // frames well before the contact saw that place empty: their median is a
-  // second reference.
-  // They come from a longer span than the window (the window's own first
-  // frames already hold a slow body near its resting place), so every frame
-  // is compared with them.
+  // second reference. They come from a longer span than the window (its own
+  // first frames already hold a slow body near its resting place), so every
+  // frame is compared with them.
   cv::Mat bg_before;
   const size_t min_frames = static_cast<size_t>(std::max(3, o.min_before_frames));
   if (o.rest_aware && s.before_gray.size() >= min_frames)
@@ -284,14 +289,11 @@ Foreground foreground(const Stabilised& s, cv::Size work, const MovingRegionOpti
   for (size_t k = 0; k < n; ++k) {
     cv::Mat diff;
     cv::absdiff(s.gray[k], bg, diff);
-    const double sigma = 1.4826 * median_of(diff);
-    const double thr = std::max(o.min_threshold, o.noise_sigmas * sigma);
-    cv::Mat fg = (diff > thr) & s.valid[k];
+    cv::Mat fg = (diff > noise_threshold(diff, o)) & s.valid[k];
     drop_shadows(fg, s.bgr[k], window_refs, o);
     if (!bg_before.empty()) {
       cv::absdiff(s.gray[k], bg_before, diff);
-      const double sigma_before = 1.4826 * median_of(diff);
-      cv::Mat more = (diff > std::max(o.min_threshold, o.noise_sigmas * sigma_before)) & s.valid[k];
+      cv::Mat more = (diff > noise_threshold(diff, o)) & s.valid[k];
       more &= ~fg;
       more &= changed;
       drop_shadows(more, s.bgr[k], before_refs, o);
