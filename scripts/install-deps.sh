@@ -16,6 +16,7 @@ PACKAGES=(
   libcli11-dev nlohmann-json3-dev libtoml11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-matplotlib python3-h5py
+  python3-torch  # the Monodepth2 weight converter and the TorchScript fixtures of the tests
   hydrogen-data  # real drum recordings the audio tests place in noise
 )
 
