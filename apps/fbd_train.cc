@@ -11,15 +11,16 @@ int main(int argc, char** argv) {
       "fbd-train",
       "Train a network of the study on a store from fbd-build-dataset: 'audio' (the audio "
       "encoder, as a material classifier), 'mavnet' (audio-visual correspondence and "
-      "masks) or 'depth' (the depth regressor). Rerunning the same command resumes.");
+      "masks), 'depth' (the depth regressor) or 'monodepth' (the monocular baseline, fine-tuned "
+      "on the LiDAR depth maps). Rerunning the same command resumes.");
   fbd::train::TrainConfig shown;
   fbd::tool::FieldOptions<fbd::train::TrainConfig> fields(
       cmd.app(), shown, [](auto v) { fbd::train::visit_train_fields(v); });
   std::string task;
   cmd.app()
-      .add_option("task", task, "audio, mavnet or depth")
+      .add_option("task", task, "audio, mavnet, depth or monodepth")
       ->required()
-      ->check(CLI::IsMember({"audio", "mavnet", "depth"}));
+      ->check(CLI::IsMember({"audio", "mavnet", "depth", "monodepth"}));
   cmd.app().get_option("--data")->required();
   cmd.app().get_option("--out")->required();
   bool interrupted = false;

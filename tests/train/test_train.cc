@@ -22,10 +22,12 @@
 #include "fbd/core/error.h"
 #include "fbd/core/threads.h"
 #include "fbd/models/audio_encoder.h"
+#include "fbd/models/monodepth.h"
 #include "fbd/train/batch_loader.h"
 #include "fbd/train/depth_model.h"
 #include "fbd/train/epoch_plan.h"
 #include "fbd/train/model_file.h"
+#include "fbd/train/model_options.h"
 #include "fbd/train/pair_tensor.h"
 #include "fbd/train/train_task.h"
 #include "fbd/train/trainer.h"
@@ -332,6 +334,70 @@ TEST(Train, DepthLossFallsAndTheModelFileSaysWhatItSaw) {
             std::string::npos);
 }
 
+TEST(Train, MonodepthFineTuningReducesTheMaskedLoss) {
+  const fs::path out = fresh_dir("monodepth");
+  TrainConfig c = small_config("monodepth", out);
+  c.epochs = 6;
+  c.batch_size = 4;
+  c.learning_rate = 1e-3;
+  c.patience = 0;
+  const TrainResult r = train(c);
+  EXPECT_EQ(r.epochs_done, 6);
+  const auto csv = read_csv(metrics_path(out));
+  ASSERT_EQ(csv.size(), 7u);
+  // A fresh network says about 0.2 m everywhere (sigmoid 0.5); the scene's
+  // 3 to 28 m are learnable from its colours.
+  EXPECT_LT(column(csv, 6, "train_loss"), 0.5 * column(csv, 1, "train_loss"));
+  EXPECT_LT(column(csv, 6, "val_abs_rel"), column(csv, 1, "val_abs_rel"));
+  EXPECT_GT(column(csv, 6, "val_delta3"), column(csv, 1, "val_delta3"));
+  const ModelInfo info = read_model_info(model_path(out));
+  EXPECT_EQ(info.task, Task::kMonodepth);
+  const models::MonodepthOptions options = monodepth_options_from_json(info.options_json);
+  EXPECT_EQ(options.scales, 4);
+  models::Monodepth net(options);
+  EXPECT_NO_THROW(load_model_weights(model_path(out), *net, Task::kMonodepth));
+}
+
+TEST(Train, MonodepthStartsFromImportedWeightsAndNeedsDepthMaps) {
+  // Weights in the converter's format, written here with LibTorch's pickler
+  // (which Python's torch.load also reads): a network of a known seed.
+  const fs::path dir = fresh_dir("monodepth_init");
+  torch::manual_seed(123);
+  models::Monodepth source;
+  c10::Dict<std::string, at::Tensor> tensors;
+  for (const auto& p : source->named_parameters(true)) tensors.insert(p.key(), p.value());
+  for (const auto& b : source->named_buffers(true)) tensors.insert(b.key(), b.value());
+  c10::impl::GenericDict record(c10::StringType::get(), c10::AnyType::get());
+  record.insert(std::string("format"), std::string("fbd-monodepth2-weights"));
+  record.insert(std::string("version"), int64_t{1});
+  record.insert(std::string("weights"), tensors);
+  const std::vector<char> bytes = torch::pickle_save(record);
+  std::ofstream(dir / "init.pt", std::ios::binary).write(bytes.data(), bytes.size());
+
+  TrainConfig c = small_config("monodepth", dir / "run");
+  c.epochs = 1;
+  c.learning_rate = 1e-12;  // the first epoch leaves the weights where they started
+  c.init = dir / "init.pt";
+  train(c);
+  models::Monodepth trained;
+  load_model_weights(model_path(dir / "run"), *trained, Task::kMonodepth);
+  const std::string name = "decoder.dispconv_0.conv.weight";
+  EXPECT_TRUE(torch::allclose(trained->named_parameters()[name], source->named_parameters()[name],
+                              0, 1e-6));
+
+  // An init file of the wrong kind, and a store without depth maps.
+  c.out = dir / "run2";
+  c.init = tiny_store();
+  EXPECT_NE(message_of([&] { train(c); }).find(tiny_store().string()), std::string::npos);
+  testing::TinyStoreOptions no_maps;
+  no_maps.depth_maps = false;
+  write_tiny_store(dir / "no_maps.h5", no_maps);
+  c.init.clear();
+  c.data = dir / "no_maps.h5";
+  c.out = dir / "run3";
+  EXPECT_NE(message_of([&] { train(c); }).find("LiDAR depth map"), std::string::npos);
+}
+
 TEST(Train, DepthVariantsTrain) {
   for (const auto& variant : {"no_highlight", "indirect", "object_features"}) {
     const fs::path out = fresh_dir(std::string("depth_") + variant);
@@ -635,7 +701,7 @@ TEST(TrainConfig, TheDocumentedConfigListsEveryKeyAndReadsBack) {
 }
 
 TEST(TrainConfig, ProfilesAreValidAndOthersRefused) {
-  for (const char* task : {"audio", "mavnet", "depth"}) {
+  for (const char* task : {"audio", "mavnet", "depth", "monodepth"}) {
     TrainConfig quick = train_profile("quick", task);
     quick.data = "x";
     quick.out = "y";
@@ -643,6 +709,7 @@ TEST(TrainConfig, ProfilesAreValidAndOthersRefused) {
     EXPECT_LE(quick.epochs, 20);
   }
   EXPECT_EQ(train_profile("study", "depth").epochs, TrainConfig{}.epochs);
+  EXPECT_EQ(train_profile("study", "monodepth").learning_rate, 1e-4);  // as the study fine-tuned
   EXPECT_NE(message_of([] { train_profile("fast", "depth"); }).find("--profile"),
             std::string::npos);
 }

@@ -26,6 +26,10 @@ struct TinyStoreOptions {
   int video_sample = 480;  // of the depth clip
   int pairs_per_sequence = 4;
   bool multi = true;
+  // frame_full and a sparse depth_map per sequence (task monodepth); 60
+  // rows, so that the task must pad them to 64.
+  bool depth_maps = true;
+  int full_height = 60, full_width = 96;
   int schema_version = dataset::schema::kSchemaVersion;
   uint64_t seed = 7;
 };
@@ -100,6 +104,24 @@ inline void write_tiny_store(const std::filesystem::path& path, const TinyStoreO
     std::vector<float> impact(static_cast<size_t>(o.impact_samples), 0.0f);
     add_ring(impact, 0, 480 + static_cast<int>(draw.index(40)), wood ? 2400 : 600, 0.5);
     s.write(g + "/" + schema::kImpactAudio, impact, {impact.size()});
+    if (o.depth_maps) {
+      // A ground plane under a sky: depth grows towards the horizon, and
+      // the image's brightness and colour say how far (a learnable scene).
+      const size_t h = static_cast<size_t>(o.full_height), w = static_cast<size_t>(o.full_width);
+      std::vector<uint8_t> full(h * w * 3);
+      std::vector<float> depth(h * w, 0.0f);
+      for (size_t y = 0; y < h; ++y)
+        for (size_t x = 0; x < w; ++x) {
+          const double v = static_cast<double>(y) / static_cast<double>(h);  // 0 top, 1 bottom
+          const double d = 3.0 + 25.0 * (1 - v) * (1 - v);
+          full[(y * w + x) * 3] = static_cast<uint8_t>(40 + 200 * v);
+          full[(y * w + x) * 3 + 1] = static_cast<uint8_t>(120 + 60 * std::sin(0.3 * x));
+          full[(y * w + x) * 3 + 2] = static_cast<uint8_t>(220 - 180 * v);
+          if ((x + y + static_cast<size_t>(q)) % 3 == 0) depth[y * w + x] = static_cast<float>(d);
+        }
+      s.write(g + "/" + schema::kFrameFull, full, {h, w, 3});
+      s.write(g + "/" + schema::kDepthMap, depth, {h, w});
+    }
     const double t_video = t[4];
     s.write(g + "/" + schema::kVideoTimeFps, std::vector<int32_t>{240, 60}, {2});
     s.write(g + "/" + schema::kVideoTime, std::vector<double>{t_video, t_video}, {2});

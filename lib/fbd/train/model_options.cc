@@ -141,4 +141,25 @@ models::DepthRegressorOptions depth_regressor_options_from_json(const std::strin
   });
 }
 
+std::string to_json(const models::MonodepthOptions& o) {
+  return json{{"encoder_base_width", o.encoder_base_width},
+              {"decoder_channels", o.decoder_channels},
+              {"scales", o.scales},
+              {"min_depth_m", o.min_depth_m},
+              {"max_depth_m", o.max_depth_m}}
+      .dump();
+}
+
+models::MonodepthOptions monodepth_options_from_json(const std::string& text) {
+  return parse(text, "Monodepth2", [](const json& j) {
+    models::MonodepthOptions o;
+    o.encoder_base_width = j.at("encoder_base_width");
+    o.decoder_channels = j.at("decoder_channels").get<std::vector<int64_t>>();
+    o.scales = j.at("scales");
+    o.min_depth_m = j.at("min_depth_m");
+    o.max_depth_m = j.at("max_depth_m");
+    return o;
+  });
+}
+
 }  // namespace fbd::train

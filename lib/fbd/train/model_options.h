@@ -7,6 +7,7 @@
 #include "fbd/models/audio_encoder.h"
 #include "fbd/models/depth_regressor.h"
 #include "fbd/models/mavnet.h"
+#include "fbd/models/monodepth.h"
 #include "fbd/models/object_encoder.h"
 #include "fbd/train/train_config.h"
 
@@ -22,5 +23,7 @@ std::string to_json(const models::MavNetOptions& options);
 models::MavNetOptions mavnet_options_from_json(const std::string& json);
 std::string to_json(const models::DepthRegressorOptions& options);
 models::DepthRegressorOptions depth_regressor_options_from_json(const std::string& json);
+std::string to_json(const models::MonodepthOptions& options);
+models::MonodepthOptions monodepth_options_from_json(const std::string& json);
 
 }  // namespace fbd::train

@@ -8,7 +8,8 @@ Task parse_task(const std::string& name) {
   if (name == "audio") return Task::kAudio;
   if (name == "mavnet") return Task::kMavNet;
   if (name == "depth") return Task::kDepth;
-  throw_input_error("task", "'" + name + "' is not one of audio, mavnet, depth");
+  if (name == "monodepth") return Task::kMonodepth;
+  throw_input_error("task", "'" + name + "' is not one of audio, mavnet, depth, monodepth");
 }
 
 std::string to_string(Task task) {
@@ -19,6 +20,8 @@ std::string to_string(Task task) {
       return "mavnet";
     case Task::kDepth:
       return "depth";
+    case Task::kMonodepth:
+      return "monodepth";
   }
   return "?";
 }

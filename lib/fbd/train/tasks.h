@@ -9,6 +9,8 @@ namespace fbd::train {
 std::unique_ptr<TrainTask> make_audio_task(const TrainConfig& config, const TrainingStore& store);
 std::unique_ptr<TrainTask> make_mavnet_task(const TrainConfig& config, const TrainingStore& store);
 std::unique_ptr<TrainTask> make_depth_task(const TrainConfig& config, const TrainingStore& store);
+std::unique_ptr<TrainTask> make_monodepth_task(const TrainConfig& config,
+                                               const TrainingStore& store);
 
 // Reads [first, end) rows of a dataset of the store as a CPU tensor of `dtype`.
 template <typename T>

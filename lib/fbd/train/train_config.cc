@@ -34,6 +34,14 @@ TrainConfig train_profile(const std::string& name, const std::string& task) {
   TrainConfig c;
   c.profile = name;
   c.task = task;
+  // The study fine-tuned Monodepth2 with Adam at 1e-4 (Monodepth2's own
+  // batch is 12).
+  if (parse_task(task) == Task::kMonodepth) {
+    c.learning_rate = 1e-4;
+    c.min_learning_rate = 1e-6;
+    c.batch_size = 12;
+    c.epochs = 20;
+  }
   if (name == "study") return c;
   if (name != "quick") throw_input_error("--profile", "'" + name + "' is not study or quick");
   c.patience = 5;
@@ -50,6 +58,10 @@ TrainConfig train_profile(const std::string& name, const std::string& task) {
       // A sequence's 40 pairs lie together: small blocks spread an epoch's
       // 1024 pairs over many sequences instead of a few.
       c.read_block_rows = 32;
+      break;
+    case Task::kMonodepth:  // ~2 GFLOP a 256x160 frame for a step; ~200 frames an epoch
+      c.epochs = 8;
+      c.batch_size = 8;
       break;
     case Task::kDepth:  // the 2-D blocks over [64 x 1000] maps dominate
       c.epochs = 15;
@@ -112,6 +124,15 @@ void validate(const TrainConfig& config) {
   require(config.residual_blocks >= 0, "--residual-blocks", "must not be negative");
   require(config.temperature_c > -60 && config.temperature_c < 60, "--temperature-c",
           "must be an air temperature in (-60, 60) °C");
+  require(config.map_loss == "silog" || config.map_loss == "l1", "--map-loss",
+          "must be silog or l1");
+  require(config.silog_lambda >= 0 && config.silog_lambda <= 1, "--silog-lambda",
+          "must be in [0, 1]");
+  require(config.smoothness_weight >= 0, "--smoothness-weight", "must not be negative");
+  require(config.monodepth_scales >= 1 && config.monodepth_scales <= 4, "--monodepth-scales",
+          "must be 1 to 4");
+  require(config.min_depth_m > 0 && config.max_depth_m > config.min_depth_m, "--min-depth-m",
+          "needs 0 < --min-depth-m < --max-depth-m");
   require(config.augment_shift_samples >= 0, "--augment-shift-samples", "must not be negative");
   require(config.augment_gain_db >= 0, "--augment-gain-db", "must not be negative");
   require(config.augment_noise_snr_db >= 0, "--augment-noise-snr-db", "must not be negative");

@@ -11,7 +11,7 @@
 namespace fbd::train {
 
 struct TrainConfig {
-  std::string task;  // audio, mavnet or depth (the positional argument)
+  std::string task;  // audio, mavnet, depth or monodepth (the positional argument)
   // study: the study's network sizes and 30 epochs; quick: networks and
   // epochs sized for a 2-core machine (train_profile() says which).
   std::string profile = "study";
@@ -98,6 +98,17 @@ struct TrainConfig {
   std::string pooling = "time";
   double temperature_c = 20;  // speed of sound for the indirect target and the no-highlight variant
 
+  // Monodepth2 (task monodepth): fine-tuned on the store's sparse LiDAR
+  // depth maps, on the valid pixels only.
+  std::filesystem::path init;  // weights from scripts/convert_monodepth2.py; empty: from scratch
+  std::string map_loss = "silog";   // silog (scale-invariant log) or l1 (metres)
+  double silog_lambda = 0.85;       // 1: fully scale-invariant; 0: plain log-depth error
+  double smoothness_weight = 1e-3;  // edge-aware disparity smoothness, halved per scale
+  int monodepth_scales = 4;         // disparity scales the loss sees (1 … 4)
+  double min_depth_m = 0.1;         // the disparity's range
+  double max_depth_m = 100;
+  bool augment_color = true;  // brightness, contrast and saturation jitter of ±20 %
+
   // Augmentation (training rows only).
   int augment_shift_samples = 240;  // the clip's start moves; the highlight moves with it
   double augment_gain_db = 6;       // uniform in ±this
@@ -169,6 +180,17 @@ void visit_train_fields(Visitor&& v) {
     "Depth: stride of the 2-D stem (2: four times cheaper blocks)");
   v("pooling", &TrainConfig::pooling, "Depth: mean (global) or time (keep the time axis)");
   v("temperature_c", &TrainConfig::temperature_c, "Depth: air temperature for the speed of sound");
+  v("init", &TrainConfig::init,
+    "Monodepth: start from weights made by scripts/convert_monodepth2.py (empty: scratch)");
+  v("map_loss", &TrainConfig::map_loss, "Monodepth: silog (scale-invariant log) or l1 (metres)");
+  v("silog_lambda", &TrainConfig::silog_lambda, "Monodepth: variance weight of the silog loss");
+  v("smoothness_weight", &TrainConfig::smoothness_weight,
+    "Monodepth: edge-aware smoothness weight (halved per scale)");
+  v("monodepth_scales", &TrainConfig::monodepth_scales, "Monodepth: disparity scales in the loss");
+  v("min_depth_m", &TrainConfig::min_depth_m, "Monodepth: nearest depth the network can say");
+  v("max_depth_m", &TrainConfig::max_depth_m, "Monodepth: farthest depth the network can say");
+  v("augment_color", &TrainConfig::augment_color,
+    "Monodepth: jitter brightness, contrast and saturation");
   v("augment_shift_samples", &TrainConfig::augment_shift_samples,
     "Random shift of the clip's start");
   v("augment_gain_db", &TrainConfig::augment_gain_db, "Random gain in ± dB");

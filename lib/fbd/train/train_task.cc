@@ -63,6 +63,8 @@ std::unique_ptr<TrainTask> make_task(const TrainConfig& config, const TrainingSt
       return make_mavnet_task(config, store);
     case Task::kDepth:
       return make_depth_task(config, store);
+    case Task::kMonodepth:
+      return make_monodepth_task(config, store);
   }
   return nullptr;
 }
