@@ -19,6 +19,7 @@
 #include "fbd/eval/correspondence_eval.h"
 #include "fbd/eval/experiment.h"
 #include "fbd/eval/methods.h"
+#include "fbd/eval/monocular_eval.h"
 #include "fbd/eval/provenance.h"
 #include "fbd/eval/summary.h"
 #include "fbd/eval/test_set.h"
@@ -33,7 +34,9 @@ namespace fbd::eval {
 namespace fs = std::filesystem;
 namespace {
 
-double median_or_zero(const std::vector<double>& v) { return v.empty() ? 0 : median(v); }
+double median_or_zero(const std::vector<double>& v) {
+  return v.empty() ? 0 : median(v);
+}
 
 // The truth event whose sound is the one heard at `t_onset_s`.
 const io::TruthEvent* heard_event(const io::ClipTruth& truth, double t_onset_s) {
@@ -173,8 +176,8 @@ EvalOutcome evaluate(const EvalConfig& config) {
     const fs::path p(file);
     experiments.push_back(read_experiment(p, method_names()));
     if (!names.insert(experiments.back().name).second)
-      throw_input_error(p.string(), "another experiment is also named '" +
-                                        experiments.back().name + "'");
+      throw_input_error(p.string(),
+                        "another experiment is also named '" + experiments.back().name + "'");
   }
   // Correspondence experiments score the store's test pairs with MAVNet;
   // the others read the recordings' rows of their methods.
@@ -193,7 +196,7 @@ EvalOutcome evaluate(const EvalConfig& config) {
     const MethodInfo& m = method_info(name);
     need_mavnet |= m.needs_mavnet;
     if (*m.depth_variant) depth_variants.emplace(m.depth_variant, m.name);
-    if (m.method != Method::kOracle) runs.insert(m.masks);
+    if (m.method != Method::kOracle && !m.monocular) runs.insert(m.masks);
   }
 
   const StoreRecordings store = read_store_recordings(config.data);
@@ -202,14 +205,19 @@ EvalOutcome evaluate(const EvalConfig& config) {
     if (s.split == "test") test_ids.insert(s.id);
   const infer::ModelSet models = infer::find_models(config.models);
   if (need_mavnet && models.mavnet.empty())
-    throw_input_error(config.models.string(), "holds no MAVNet model (fbd-train mavnet), which "
-                                              "the method 'fbdepth' needs");
+    throw_input_error(config.models.string(),
+                      "holds no MAVNet model (fbd-train mavnet), which "
+                      "the method 'fbdepth' needs");
   for (const auto& [variant, method] : depth_variants)
     if (!models.depth.count(variant))
       throw_input_error(config.models.string(),
                         "holds no depth model of the variant '" + variant +
-                            "' (fbd-train depth; docs/evaluation.md), which the method '" +
-                            method + "' needs");
+                            "' (fbd-train depth; docs/evaluation.md), which the method '" + method +
+                            "' needs");
+  if (wanted.count(method_info("monodepth2").name) && models.monodepth.empty())
+    throw_input_error(config.models.string(),
+                      "holds no Monodepth2 model (fbd-train monodepth), "
+                      "which the method 'monodepth2' needs");
   for (const fs::path& m : models.all) check_provenance(m, test_ids);
 
   const fs::path manifest_path = config.manifest.empty() ? store.build.manifest : config.manifest;
@@ -233,6 +241,12 @@ EvalOutcome evaluate(const EvalConfig& config) {
                             " Hz, the store holds " + std::to_string(store.build.audio_rate_hz) +
                             " Hz");
   }
+  // Monocular networks, by the method that runs them.
+  std::map<std::string, std::unique_ptr<infer::MonocularDepth>> monocular;
+  if (wanted.count("monodepth2")) monocular["monodepth2"] = infer::load_monodepth(models.monodepth);
+  std::optional<io::H5Store> store_h5;
+  if (!monocular.empty()) store_h5 = io::H5Store::open_read(store.store_file);
+  std::vector<MapRow> map_rows;
   const Offsets offsets = calibrate(store, manifest, speed);
   log::info("eval: physics offset calibrated on ", offsets.physics_sequences,
             " training sequences; oracle offset on ", offsets.oracle_events, " truth events");
@@ -244,8 +258,8 @@ EvalOutcome evaluate(const EvalConfig& config) {
   const double tolerance_s = 0.5 * store.build.min_window_gap_s;
   bool simulated = false;
   for (const auto& sequences : clips)
-    simulated |= fs::exists(manifest.path.parent_path() / "truth" /
-                            (sequences.front()->clip_id + ".json"));
+    simulated |=
+        fs::exists(manifest.path.parent_path() / "truth" / (sequences.front()->clip_id + ".json"));
 
   std::vector<PairRow> pair_rows;
   if (need_pairs) pair_rows = score_test_pairs(store.store_file, *net);
@@ -315,6 +329,29 @@ EvalOutcome evaluate(const EvalConfig& config) {
 
     for (const StoreSequence* s : sequences) {
       const io::TruthEvent* heard = truth ? heard_event(*truth, s->t_onset_s) : nullptr;
+      // The monocular networks see one frame of the sequence, not the video:
+      // a recording that cannot be decoded still has its stored frame.
+      std::map<std::string, MonocularEstimate> mono;
+      if (!monocular.empty()) {
+        std::string why;
+        const std::optional<MonocularFrame> frame = read_monocular_frame(*store_h5, s->id, &why);
+        for (const auto& [name, net] : monocular) {
+          MonocularEstimate e;
+          if (!frame) {
+            e.reason = why;
+          } else {
+            const io::CameraIntrinsics camera =
+                rig && !rig->cameras.empty()
+                    ? rig->camera_for(s->clip_id)
+                    : io::default_intrinsics(frame->source_width, frame->source_height,
+                                             store.build.hfov_deg);
+            e = estimate_monocular(*net, *frame, camera);
+            if (e.map)
+              map_rows.push_back({name, s->id, s->clip_id, s->distance_m, e.alignment, *e.map});
+          }
+          mono[name] = std::move(e);
+        }
+      }
       for (int fps : rates)
         for (const std::string& name : wanted) {
           const MethodInfo& m = method_info(name);
@@ -333,10 +370,18 @@ EvalOutcome evaluate(const EvalConfig& config) {
               r.no_onset = true;
               r.reason = "no truth file: the oracle needs simulated data";
             }
+          } else if (m.monocular) {
+            r = base_row(*s, fps, m.name);
+            const MonocularEstimate& e = mono.at(m.name);
+            r.est_m = e.range_m;
+            if (!e.range_m) {
+              r.no_mask = e.reason.find("mask") != std::string::npos;
+              r.reason = e.reason;
+            }
           } else {
             const auto it = estimates.find(m.masks);
-            r = physics_offset(pipeline_row(*s, fps, m, it == estimates.end() ? nullptr : &it->second,
-                                            failure, tolerance_s));
+            r = physics_offset(pipeline_row(
+                *s, fps, m, it == estimates.end() ? nullptr : &it->second, failure, tolerance_s));
           }
           if (heard) r.t_video_true_s = heard->t_contact_s;
           rows.push_back(std::move(r));
@@ -357,7 +402,7 @@ EvalOutcome evaluate(const EvalConfig& config) {
         for (int fps : rates)
           for (const std::string& name : wanted) {
             const MethodInfo& m = method_info(name);
-            if (m.method == Method::kOracle || m.masks != masks) continue;
+            if (m.method == Method::kOracle || m.monocular || m.masks != masks) continue;
             EventRow r = physics_offset(pipeline_row(unstored, fps, m, &est, failure, tolerance_s));
             if (heard) r.t_video_true_s = heard->t_contact_s;
             rows.push_back(std::move(r));
@@ -370,12 +415,14 @@ EvalOutcome evaluate(const EvalConfig& config) {
   outcome.rows = static_cast<int>(rows.size());
   outcome.seconds = seconds_since(start);
   const double pipeline_s = stages.audio + stages.chain + stages.depth;
-  auto share = [&](double s) { return pipeline_s > 0 ? fmt(100 * s / pipeline_s, "%.0f %%") : "—"; };
+  auto share = [&](double s) {
+    return pipeline_s > 0 ? fmt(100 * s / pipeline_s, "%.0f %%") : "—";
+  };
   const std::string speed_line =
       std::to_string(events) + " events in " + fmt(pipeline_s, "%.1f") + " s of pipeline time (" +
       (pipeline_s > 0 ? fmt(events / pipeline_s, "%.2f") : std::string("—")) +
-      " events/s over every mask method run); shares: audio " + share(stages.audio) +
-      ", chain " + share(stages.chain) + " (impacts " + share(stages.impacts) + ", decode " +
+      " events/s over every mask method run); shares: audio " + share(stages.audio) + ", chain " +
+      share(stages.chain) + " (impacts " + share(stages.impacts) + ", decode " +
       share(stages.decode) + ", masks " + share(stages.masks) + ", contact timing " +
       share(stages.timing) + "), depth regressor " + share(stages.depth);
   const std::string provenance = "store " + store.store_file.string() + " (" +
@@ -401,6 +448,14 @@ EvalOutcome evaluate(const EvalConfig& config) {
     write_summary_csv(dir / "summary.csv", e, summary);
     std::string md = summary_table_markdown(e, summary, simulated, provenance);
     md += "\nSpeed: " + speed_line + ".\n";
+    std::vector<MapRow> my_maps;
+    for (const MapRow& r : map_rows)
+      if (std::find(e.methods.begin(), e.methods.end(), r.method) != e.methods.end())
+        my_maps.push_back(r);
+    if (!my_maps.empty()) {
+      write_map_rows(dir / "maps.csv", my_maps);
+      md += "\n" + map_table_markdown(my_maps);
+    }
     write_text_file_atomic(dir / "table.md", md);
     log::info("eval: ", e.name, " → ", dir.string());
   }

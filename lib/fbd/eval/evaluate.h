@@ -10,14 +10,14 @@
 namespace fbd::eval {
 
 struct EvalConfig {
-  std::filesystem::path data;      // store.h5 or its folder
-  std::filesystem::path models;    // a runs folder (fbd-train outputs)
+  std::filesystem::path data;           // store.h5 or its folder
+  std::filesystem::path models;         // a runs folder (fbd-train outputs)
   std::vector<std::string> experiment;  // experiment files
-  std::filesystem::path out;       // one experiment: its files; several: a folder each
-  std::filesystem::path manifest;  // where the recordings are; empty: the store's
-  double max_distance_m = 80;      // the contact prior's bound: no distance is known
-  double pair_threshold = 0.5;     // MAVNet: a frame pairs with the sound above this
-  int max_clips = 0;               // evaluate only the first N test recordings (0: all)
+  std::filesystem::path out;            // one experiment: its files; several: a folder each
+  std::filesystem::path manifest;       // where the recordings are; empty: the store's
+  double max_distance_m = 80;           // the contact prior's bound: no distance is known
+  double pair_threshold = 0.5;          // MAVNet: a frame pairs with the sound above this
+  int max_clips = 0;                    // evaluate only the first N test recordings (0: all)
 };
 
 template <typename Visitor>
@@ -27,7 +27,8 @@ void visit_eval_fields(Visitor&& v) {
     "Folder of trained runs (fbd-train outputs: mavnet/, depth/, audio/)");
   v("experiment", &EvalConfig::experiment, "Experiment files (experiments/*.toml); repeatable");
   v("out", &EvalConfig::out,
-    "Output folder (per_event.csv, summary.csv, table.md; a subfolder per experiment when several)");
+    "Output folder (per_event.csv, summary.csv, table.md; a subfolder per experiment when "
+    "several)");
   v("manifest", &EvalConfig::manifest,
     "Manifest of the recordings when they moved since the store was built (default: the store's)");
   v("max_distance_m", &EvalConfig::max_distance_m,

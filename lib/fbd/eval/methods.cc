@@ -28,6 +28,11 @@ const std::vector<MethodInfo>& all_methods() {
        "the labels-free masks, the regressor without the highlight channel (fbd-train depth "
        "--highlight=false)",
        false, "no-highlight", infer::MaskMethod::kAutomatic},
+      {Method::kMonodepth, "monodepth2",
+       "the monocular baseline: Monodepth2 fine-tuned on the LiDAR depth maps (fbd-train "
+       "monodepth), its median depth inside the object's mask at the collision frame as a range "
+       "from the camera",
+       false, "", infer::MaskMethod::kAutomatic, true},
   };
   return m;
 }
@@ -42,7 +47,8 @@ const MethodInfo& method_info(const std::string& name) {
   for (const MethodInfo& m : all_methods())
     if (name == m.name) return m;
   std::string valid;
-  for (const MethodInfo& m : all_methods()) valid += (valid.empty() ? "" : ", ") + std::string(m.name);
+  for (const MethodInfo& m : all_methods())
+    valid += (valid.empty() ? "" : ", ") + std::string(m.name);
   throw_input_error("method", "'" + name + "' is not one of " + valid);
 }
 

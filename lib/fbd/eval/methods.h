@@ -14,6 +14,7 @@ enum class Method {
   kOracle,                 // true contact and arrival times, only the offset estimated
   kIndirect,               // automatic masks, the regressor trained on onset labels
   kNoHighlight,            // automatic masks, the regressor without the highlight channel
+  kMonodepth,              // the monocular baseline: Monodepth2's depth at the object
 };
 
 struct MethodInfo {
@@ -23,6 +24,8 @@ struct MethodInfo {
   bool needs_mavnet;
   const char* depth_variant;  // the depth model it reads (train::variant_name); "" for none
   infer::MaskMethod masks;    // which pipeline run it reads (not for the oracle)
+  // A monocular network on the collision frame: no pipeline run, no audio.
+  bool monocular = false;
 };
 
 const std::vector<MethodInfo>& all_methods();

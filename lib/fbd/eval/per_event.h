@@ -27,8 +27,8 @@ struct EventRow {
   bool no_video_event = false;  // no contact time at this rate
   std::string reason;           // the failing stage's words
 
-  std::optional<double> abs_err_m() const;  // |est − distance|
-  std::optional<double> abs_rel() const;    // |est − distance| / distance
+  std::optional<double> abs_err_m() const;    // |est − distance|
+  std::optional<double> abs_rel() const;      // |est − distance| / distance
   std::optional<double> video_err_s() const;  // t_video_est − t_video_true
 };
 

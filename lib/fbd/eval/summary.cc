@@ -1,10 +1,10 @@
 #include "fbd/eval/summary.h"
 
 #include <algorithm>
-#include <cstdlib>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <tuple>
 
@@ -235,8 +235,7 @@ std::string summary_table_markdown(const Experiment& e, const std::vector<Summar
     const auto& c = s.video_vs_240_ms;
     std::string ratio = kDash;
     const int fps = e.group_by == GroupBy::kFps ? std::atoi(s.group.c_str()) : 0;
-    if (fps > 0 && c.n > 0 && c.median > 0)
-      ratio = fmt("%.1f", 1000.0 / fps / c.median) + "\u00d7";
+    if (fps > 0 && c.n > 0 && c.median > 0) ratio = fmt("%.1f", 1000.0 / fps / c.median) + "\u00d7";
     out += table_row({s.group, s.method, counts(s), millis(median_of(s.video_err_ms)),
                       range(s.video_err_ms, "%.1f"), millis(median_of(c)), ratio,
                       st ? millis(st->median_ms) : kDash});

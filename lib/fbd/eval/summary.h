@@ -22,8 +22,8 @@ Spread spread_of(std::vector<double> values);
 
 struct SummaryRow {
   std::string method, group;
-  int events = 0;  // rows of this method and group
-  int failed = 0;  // rows without an estimate
+  int events = 0;             // rows of this method and group
+  int failed = 0;             // rows without an estimate
   Spread abs_err_m, abs_rel;  // metric depth
   Spread video_err_ms;        // metric video_time: |est − truth|
   Spread video_vs_240_ms;     // metric video_time: |est − the same event's 240 fps estimate|

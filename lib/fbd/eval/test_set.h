@@ -18,8 +18,8 @@ struct StoreSequence {
   std::string id, clip_id, split;
   std::string object, material, motion, environment;
   double distance_m = 0;
-  std::string source_video;  // as the manifest names it
-  double t_onset_s = 0;      // the impact the sequence was built around
+  std::string source_video;            // as the manifest names it
+  double t_onset_s = 0;                // the impact the sequence was built around
   std::map<int, double> video_time_s;  // per frame rate (training split only)
 };
 

@@ -42,6 +42,7 @@ ModelSet find_models(const fs::path& dir) {
   ModelSet m;
   m.all = files;
   m.mavnet = pick("mavnet", {"mavnet"});
+  m.monodepth = pick("monodepth", {"monodepth"});
   for (const auto& [role, found] : by_role) {
     if (role.rfind("depth:", 0) != 0) continue;
     const std::string variant = role.substr(6);

@@ -9,8 +9,9 @@
 namespace fbd::infer {
 
 struct ModelSet {
-  std::filesystem::path mavnet;  // empty when the folder holds none
+  std::filesystem::path mavnet;                        // empty when the folder holds none
   std::map<std::string, std::filesystem::path> depth;  // by variant (train::variant_name)
+  std::filesystem::path monodepth;  // fbd-train monodepth; empty when the folder holds none
   // Every model found (the audio encoder MAVNet started from too).
   std::vector<std::filesystem::path> all;
 };

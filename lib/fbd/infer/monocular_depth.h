@@ -1,0 +1,29 @@
+#pragma once
+// A monocular depth network at inference: one frame in, a map out in the
+// network's own space (metric, relative or inverse depth; the caller
+// aligns the latter two). fbd-eval scores it at the colliding object and on
+// the LiDAR pixels; the scene anchoring turns its map into metric depth.
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "fbd/vision/scene_anchor.h"
+
+namespace fbd::infer {
+
+class MonocularDepth {
+ public:
+  virtual ~MonocularDepth() = default;
+  // rgb: CV_8UC3 in RGB order, any size → CV_32FC1 of the same size.
+  virtual cv::Mat predict(const cv::Mat& rgb) const = 0;
+  virtual vision::MonocularOutput output() const = 0;
+  virtual const std::filesystem::path& path() const = 0;
+};
+
+// A model file of `fbd-train monodepth`: metric depth in metres. Throws
+// fbd::Error (input) naming the file when it is another task's.
+std::unique_ptr<MonocularDepth> load_monodepth(const std::filesystem::path& model_file);
+
+}  // namespace fbd::infer
