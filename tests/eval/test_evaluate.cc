@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -71,7 +72,8 @@ class EvaluateTest : public ::testing::Test {
     b.train_share = 0.5;
     b.keep_going = true;
     dataset::build_dataset(b);
-    for (const std::string run : {"mavnet", "depth", "depth-indirect", "depth-no-highlight"}) {
+    for (const std::string run :
+         {"mavnet", "depth", "depth-indirect", "depth-no-highlight", "monodepth"}) {
       train::TrainConfig c;
       c.task = run.substr(0, run.find('-'));
       if (run == "depth-indirect") c.target = "indirect";
@@ -79,7 +81,7 @@ class EvaluateTest : public ::testing::Test {
       c.data = *root_ / "store";
       c.out = *root_ / "runs" / run;
       c.epochs = 1;
-      c.batch_size = 4;
+      c.batch_size = run == "monodepth" ? 1 : 4;  // one frame per sequence: a handful in all
       c.val_share = 0.2;
       train::testing::use_tiny_networks(c);
       c.mavnet_input_size = 32;
@@ -99,6 +101,22 @@ median_rel = 0.047
 group_by = "distance"
 distance_bands_m = [5, 10]
 fps = [240]
+)");
+    // A TorchScript "monocular network" whose relative depth is a known
+    // function of the image, for the method `monocular`.
+    write_text(*root_ / "relative.py",
+               "import sys, torch\n"
+               "class M(torch.nn.Module):\n"
+               "    def forward(self, x):\n"
+               "        return 1.0 + x.mean(1, keepdim=True).abs()\n"
+               "torch.jit.script(M()).save(sys.argv[1])\n");
+    ASSERT_EQ(std::system(("/usr/bin/python3 " + (*root_ / "relative.py").string() + " " +
+                           (*root_ / "relative.pt").string())
+                              .c_str()),
+              0)
+        << "/usr/bin/python3 cannot script a module: run scripts/install-deps.sh";
+    write_text(experiment("monocular"), R"(methods = ["physics", "monodepth2", "monocular"]
+fps = [240, 60]
 )");
     write_text(experiment("pairs"), R"(methods = ["fbdepth"]
 metric = "correspondence"
@@ -148,7 +166,8 @@ TEST_F(EvaluateTest, EveryTestSequenceHasARowPerRateAndMethod) {
   // Both regressors answer wherever the automatic masks gave a contact.
   std::map<std::tuple<std::string, int>, int> learned;
   for (const EventRow& r : rows)
-    if (r.est_m && (r.method == "fbdepth-automatic-masks" || r.method == "indirect-automatic-masks"))
+    if (r.est_m &&
+        (r.method == "fbdepth-automatic-masks" || r.method == "indirect-automatic-masks"))
       ++learned[{r.sequence, r.fps}];
   for (const auto& [key, n] : learned) EXPECT_EQ(n, 2) << std::get<0>(key);
   for (const EventRow& r : rows) {
@@ -182,6 +201,50 @@ TEST_F(EvaluateTest, EveryShippedExperimentRuns) {
     EXPECT_TRUE(fs::exists(tmp / "out" / name / "table.md")) << name;
     EXPECT_TRUE(fs::exists(tmp / "out" / name / "summary.csv")) << name;
   }
+}
+
+TEST_F(EvaluateTest, MonocularBaselinesHaveRowsAndMapMetrics) {
+  testing::TempDir tmp;
+  EvalConfig c = config(tmp / "out");
+  c.experiment = {experiment("monocular").string()};
+  c.baseline_model = *root_ / "relative.pt";
+  c.baseline_output = "relative";
+  EXPECT_EQ(evaluate(c).failed, 0);
+  const auto sequences = test_sequences();
+  std::map<std::string, int> with_depth, rows;
+  for (const EventRow& r : read_event_rows(tmp / "out" / "per_event.csv")) {
+    if (r.sequence.empty()) continue;
+    ++rows[r.method];
+    if (r.method == "physics") continue;
+    if (r.est_m) {
+      ++with_depth[r.method];
+      EXPECT_GT(*r.est_m, 0.0);
+      EXPECT_FALSE(r.t_video_est_s.has_value()) << "a monocular network has no contact time";
+    } else {
+      EXPECT_FALSE(r.reason.empty()) << r.sequence << " " << r.method;
+    }
+  }
+  for (const char* m : {"physics", "monodepth2", "monocular"})
+    EXPECT_EQ(rows[m], static_cast<int>(sequences.size()) * 2) << m;  // two rates
+  EXPECT_GT(with_depth["monodepth2"], 0);
+  EXPECT_EQ(with_depth["monodepth2"], with_depth["monocular"]);  // the same masks
+  // One frame per test sequence and network on the LiDAR pixels; the
+  // relative network is aligned and says so.
+  const io::CsvTable maps = io::CsvTable::read(tmp / "out" / "maps.csv");
+  EXPECT_EQ(maps.rows(), 2 * sequences.size());
+  const std::string table = read_text_file(tmp / "out" / "table.md");
+  EXPECT_NE(table.find("median ratio to the LiDAR map"), std::string::npos) << table;
+  EXPECT_NE(table.find("| monodepth2 | all |"), std::string::npos) << table;
+
+  // Without its network a baseline is left out, and the table says why.
+  c.baseline_model.clear();
+  c.out = tmp / "out2";
+  evaluate(c);
+  EXPECT_NE(read_text_file(tmp / "out2" / "table.md").find("Not run: monocular"),
+            std::string::npos);
+  // A file that is not TorchScript is refused before any work starts.
+  c.baseline_model = *root_ / "store" / "report.md";
+  EXPECT_NE(message_of([&] { evaluate(c); }).find("report.md"), std::string::npos);
 }
 
 TEST_F(EvaluateTest, CorrespondenceExperimentScoresEveryTestPair) {

@@ -329,18 +329,5 @@ TEST_F(ScriptedDepth, BadImagesAndOptionsAreClearErrors) {
   EXPECT_EQ(error_from([&] { ScriptedDepthNet n(path, zero_std); }).field(), "std");
 }
 
-TEST(ScriptedDepthOutput, NamesRoundTripAndAnUnknownOneListsTheChoices) {
-  for (ScriptedOutput o : {ScriptedOutput::kMetricDepth, ScriptedOutput::kRelativeDepth,
-                           ScriptedOutput::kInverseDepth})
-    EXPECT_EQ(parse_scripted_output(to_string(o)), o);
-  EXPECT_EQ(to_string(ScriptedOutput::kInverseDepth), "inverse");
-  EXPECT_EQ(parse_scripted_output("metric"), ScriptedOutput::kMetricDepth);
-  const fbd::Error e = error_from([] { parse_scripted_output("disparity"); });
-  EXPECT_EQ(e.kind(), ErrorKind::kInput);
-  EXPECT_EQ(e.subject(), "disparity");
-  for (const char* name : {"metric", "relative", "inverse"})
-    EXPECT_NE(e.reason().find(name), std::string::npos) << e.what();
-}
-
 }  // namespace
 }  // namespace fbd::models

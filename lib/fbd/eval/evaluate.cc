@@ -214,10 +214,33 @@ EvalOutcome evaluate(const EvalConfig& config) {
                         "holds no depth model of the variant '" + variant +
                             "' (fbd-train depth; docs/evaluation.md), which the method '" + method +
                             "' needs");
-  if (wanted.count(method_info("monodepth2").name) && models.monodepth.empty())
-    throw_input_error(config.models.string(),
-                      "holds no Monodepth2 model (fbd-train monodepth), "
-                      "which the method 'monodepth2' needs");
+  // The monocular baselines run where their network is given and are left
+  // out, with a note, where it is not: experiments list them for whoever
+  // trained or exported one.
+  std::map<std::string, std::string> skipped;  // method → why
+  if (wanted.count("monodepth2") && models.monodepth.empty())
+    skipped["monodepth2"] =
+        "no Monodepth2 model in " + config.models.string() + " (fbd-train monodepth)";
+  if (wanted.count("monocular") && config.baseline_model.empty())
+    skipped["monocular"] = "no --baseline-model (a TorchScript depth network) given";
+  for (const auto& [name, why] : skipped) {
+    log::warn("eval: method '", name, "' left out: ", why);
+    wanted.erase(name);
+  }
+  models::ScriptedDepthOptions scripted;
+  vision::MonocularOutput scripted_output = vision::MonocularOutput::kMetricDepth;
+  if (wanted.count("monocular")) {
+    scripted_output = vision::parse_monocular_output(config.baseline_output);
+    if (config.baseline_mean.size() != 3 || config.baseline_std.size() != 3)
+      throw_input_error("--baseline-mean", "--baseline-mean and --baseline-std take R, G, B");
+    scripted.input_width = config.baseline_input_width;
+    scripted.input_height = config.baseline_input_height;
+    scripted.multiple_of = config.baseline_multiple_of;
+    for (size_t c = 0; c < 3; ++c) {
+      scripted.mean[c] = config.baseline_mean[c];
+      scripted.std[c] = config.baseline_std[c];
+    }
+  }
   for (const fs::path& m : models.all) check_provenance(m, test_ids);
 
   const fs::path manifest_path = config.manifest.empty() ? store.build.manifest : config.manifest;
@@ -244,6 +267,9 @@ EvalOutcome evaluate(const EvalConfig& config) {
   // Monocular networks, by the method that runs them.
   std::map<std::string, std::unique_ptr<infer::MonocularDepth>> monocular;
   if (wanted.count("monodepth2")) monocular["monodepth2"] = infer::load_monodepth(models.monodepth);
+  if (wanted.count("monocular"))
+    monocular["monocular"] =
+        infer::load_scripted_depth(config.baseline_model, scripted, scripted_output);
   std::optional<io::H5Store> store_h5;
   if (!monocular.empty()) store_h5 = io::H5Store::open_read(store.store_file);
   std::vector<MapRow> map_rows;
@@ -456,6 +482,9 @@ EvalOutcome evaluate(const EvalConfig& config) {
       write_map_rows(dir / "maps.csv", my_maps);
       md += "\n" + map_table_markdown(my_maps);
     }
+    for (const auto& [name, why] : skipped)
+      if (std::find(e.methods.begin(), e.methods.end(), name) != e.methods.end())
+        md += "\nNot run: " + name + " (" + why + ").\n";
     write_text_file_atomic(dir / "table.md", md);
     log::info("eval: ", e.name, " → ", dir.string());
   }

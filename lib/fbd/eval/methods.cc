@@ -33,6 +33,11 @@ const std::vector<MethodInfo>& all_methods() {
        "monodepth), its median depth inside the object's mask at the collision frame as a range "
        "from the camera",
        false, "", infer::MaskMethod::kAutomatic, true},
+      {Method::kMonocular, "monocular",
+       "any monocular depth network exported to TorchScript (--baseline-model), read like "
+       "monodepth2; relative and inverse outputs are aligned per frame to the LiDAR map (an "
+       "oracle the table names)",
+       false, "", infer::MaskMethod::kAutomatic, true},
   };
   return m;
 }

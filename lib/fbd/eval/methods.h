@@ -15,6 +15,7 @@ enum class Method {
   kIndirect,               // automatic masks, the regressor trained on onset labels
   kNoHighlight,            // automatic masks, the regressor without the highlight channel
   kMonodepth,              // the monocular baseline: Monodepth2's depth at the object
+  kMonocular,              // any TorchScript depth network (--baseline-model), the same way
 };
 
 struct MethodInfo {

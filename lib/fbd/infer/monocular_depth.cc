@@ -11,6 +11,19 @@ namespace fbd::infer {
 
 namespace {
 
+torch::Tensor rgb_tensor(const cv::Mat& frame) {  // [3, H, W] uint8
+  return torch::from_blob(const_cast<uint8_t*>(frame.ptr<uint8_t>()), {frame.rows, frame.cols, 3},
+                          torch::kByte)
+      .permute({2, 0, 1});
+}
+
+cv::Mat to_mat(const torch::Tensor& map) {  // [H, W] float → CV_32FC1 (a copy)
+  const torch::Tensor c = map.to(torch::kCPU, torch::kFloat).contiguous();
+  cv::Mat out(static_cast<int>(c.size(0)), static_cast<int>(c.size(1)), CV_32FC1);
+  std::memcpy(out.ptr<float>(), c.data_ptr<float>(), out.total() * sizeof(float));
+  return out;
+}
+
 class MonodepthDepth : public MonocularDepth {
  public:
   explicit MonodepthDepth(const std::filesystem::path& file) : path_(file) {
@@ -28,15 +41,8 @@ class MonodepthDepth : public MonocularDepth {
       throw_input_error(path_.string(), "needs an 8-bit RGB frame");
     torch::NoGradGuard no_grad;
     const cv::Mat frame = rgb.isContinuous() ? rgb : rgb.clone();
-    const torch::Tensor image = torch::from_blob(const_cast<uint8_t*>(frame.ptr<uint8_t>()),
-                                                 {1, frame.rows, frame.cols, 3}, torch::kByte)
-                                    .permute({0, 3, 1, 2})
-                                    .to(torch::kFloat)
-                                    .div(255.0);
-    const torch::Tensor depth = net_->predict_depth(image)[0][0].contiguous();
-    cv::Mat out(frame.rows, frame.cols, CV_32FC1);
-    std::memcpy(out.ptr<float>(), depth.data_ptr<float>(), out.total() * sizeof(float));
-    return out;
+    const torch::Tensor image = rgb_tensor(frame).unsqueeze(0).to(torch::kFloat).div(255.0);
+    return to_mat(net_->predict_depth(image)[0][0]);
   }
 
   vision::MonocularOutput output() const override { return vision::MonocularOutput::kMetricDepth; }
@@ -47,7 +53,34 @@ class MonodepthDepth : public MonocularDepth {
   mutable models::Monodepth net_{nullptr};
 };
 
+class ScriptedDepth : public MonocularDepth {
+ public:
+  ScriptedDepth(const std::filesystem::path& file, const models::ScriptedDepthOptions& options,
+                vision::MonocularOutput output)
+      : path_(file), net_(file.string(), options), output_(output) {}
+
+  cv::Mat predict(const cv::Mat& rgb) const override {
+    if (rgb.type() != CV_8UC3 || rgb.empty())
+      throw_input_error(path_.string(), "needs an 8-bit RGB frame");
+    const cv::Mat frame = rgb.isContinuous() ? rgb : rgb.clone();
+    return to_mat(net_.predict(rgb_tensor(frame)));
+  }
+  vision::MonocularOutput output() const override { return output_; }
+  const std::filesystem::path& path() const override { return path_; }
+
+ private:
+  std::filesystem::path path_;
+  mutable models::ScriptedDepthNet net_;
+  vision::MonocularOutput output_;
+};
+
 }  // namespace
+
+std::unique_ptr<MonocularDepth> load_scripted_depth(const std::filesystem::path& file,
+                                                    const models::ScriptedDepthOptions& options,
+                                                    vision::MonocularOutput output) {
+  return std::make_unique<ScriptedDepth>(file, options, output);
+}
 
 std::unique_ptr<MonocularDepth> load_monodepth(const std::filesystem::path& model_file) {
   return std::make_unique<MonodepthDepth>(model_file);

@@ -9,6 +9,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "fbd/models/scripted_depth.h"
 #include "fbd/vision/scene_anchor.h"
 
 namespace fbd::infer {
@@ -25,5 +26,12 @@ class MonocularDepth {
 // A model file of `fbd-train monodepth`: metric depth in metres. Throws
 // fbd::Error (input) naming the file when it is another task's.
 std::unique_ptr<MonocularDepth> load_monodepth(const std::filesystem::path& model_file);
+
+// Any network exported to TorchScript (models/scripted_depth.h), whose map
+// is in the space `output` names. Throws fbd::Error (input) naming the file
+// when it is not TorchScript or gives no depth map.
+std::unique_ptr<MonocularDepth> load_scripted_depth(const std::filesystem::path& file,
+                                                    const models::ScriptedDepthOptions& options,
+                                                    vision::MonocularOutput output);
 
 }  // namespace fbd::infer

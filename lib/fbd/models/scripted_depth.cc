@@ -10,15 +10,10 @@
 #include <sstream>
 #include <vector>
 
-#include "fbd/core/enum_names.h"
 #include "fbd/core/error.h"
 
 namespace fbd::models {
 namespace {
-
-constexpr EnumNames<ScriptedOutput, 3> kOutputNames{{{ScriptedOutput::kMetricDepth, "metric"},
-                                                     {ScriptedOutput::kRelativeDepth, "relative"},
-                                                     {ScriptedOutput::kInverseDepth, "inverse"}}};
 
 // The probe's side where the options leave the size to the frame: ImageNet's
 // 224, which every network of this kind accepts once rounded to its stride.
@@ -139,14 +134,6 @@ void check_options(const std::string& path, const ScriptedDepthOptions& o) {
 }
 
 }  // namespace
-
-std::string to_string(ScriptedOutput output) {
-  return enum_name(kOutputNames, output);
-}
-
-ScriptedOutput parse_scripted_output(const std::string& name) {
-  return parse_enum(kOutputNames, name, "depth network output", "output");
-}
 
 ScriptedDepthNet::ScriptedDepthNet(const std::string& path, const ScriptedDepthOptions& options)
     : path_(path), options_(options) {

@@ -9,7 +9,8 @@
 //
 // The map is returned in the network's own space (metres, relative depth or
 // inverse depth); aligning a relative or inverse map to metres is the caller's
-// job, since it needs a reference the network does not have.
+// job, since it needs a reference the network does not have (which space the
+// map is in is the caller's to say: vision::MonocularOutput).
 #include <torch/csrc/jit/api/module.h>
 #include <torch/types.h>
 
@@ -18,13 +19,6 @@
 #include <string>
 
 namespace fbd::models {
-
-// What the network's map means. kMetricDepth: metres. kRelativeDepth: depth up
-// to an unknown scale and shift. kInverseDepth: disparity-like, large when near
-// (Depth Anything's relative models, MiDaS).
-enum class ScriptedOutput { kMetricDepth, kRelativeDepth, kInverseDepth };
-std::string to_string(ScriptedOutput output);
-ScriptedOutput parse_scripted_output(const std::string& name);  // metric, relative, inverse
 
 struct ScriptedDepthOptions {
   // The size the network is fed. 0: the frame's own size on that axis, rounded
@@ -39,7 +33,6 @@ struct ScriptedDepthOptions {
   // ImageNet's statistics, which all the networks above were trained with.
   std::array<double, 3> mean{0.485, 0.456, 0.406};
   std::array<double, 3> std{0.229, 0.224, 0.225};
-  ScriptedOutput output = ScriptedOutput::kMetricDepth;
   torch::Device device = torch::kCPU;
 };
 
