@@ -12,7 +12,10 @@ Reads RESULTS_DIR/summary.csv (write_summary_csv) and RESULTS_DIR/per_event.csv
               t_video_true| in ms per frame rate.
 For metric correspondence (write_correspondence_experiment: summary.csv and
 pairs.csv) it writes instead
-  precision_recall.png  MAVNet's precision and recall per pair set.
+  precision_recall.png  MAVNet's precision and recall per pair set;
+for metric scene_depth (maps.csv only)
+  maps.png    abs_rel and delta < 1.25 on the LiDAR pixels per network variant
+              (as it is, anchored on the impacts, LiDAR-aligned) and distance band.
 Groups and methods without estimates are left out. Run it with Debian's
 /usr/bin/python3 (python3-numpy, python3-matplotlib), not a virtualenv's.
 """
@@ -198,6 +201,31 @@ def plot_precision_recall(summary, simulated, path):
     plt.close(fig)
 
 
+def plot_maps(rows, simulated, path):
+    bands = [("all", 0, 1e9), ("< 10 m", 0, 10), ("10-30 m", 10, 30), ("> 30 m", 30, 1e9)]
+    variants = in_order(r["method"] for r in rows)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    width = 0.8 / max(1, len(variants))
+    for k, (metric, label) in enumerate((("abs_rel", "abs_rel (lower is better)"),
+                                         ("delta1", "share with \u03b4 < 1.25 (higher is better)"))):
+        ax = axes[k]
+        for i, v in enumerate(variants):
+            means = []
+            for _, lo, hi in bands:
+                vals = [float(r[metric]) for r in rows
+                        if r["method"] == v and lo <= float(r["distance_m"]) < hi]
+                means.append(np.mean(vals) if vals else np.nan)
+            ax.bar(np.arange(len(bands)) + i * width, means, width, label=v)
+        ax.set_xticks(np.arange(len(bands)) + width * (len(variants) - 1) / 2)
+        ax.set_xticklabels([b[0] for b in bands])
+        ax.set_ylabel(label)
+    axes[0].legend(fontsize=7)
+    fig.suptitle("Scene depth on the LiDAR pixels" + (" (simulated data)" if simulated else ""))
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main(argv):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("results_dir", help="folder with summary.csv and per_event.csv")
@@ -213,6 +241,12 @@ def main(argv):
             plot_precision_recall(summary, args.simulated,
                                   os.path.join(args.results_dir, "precision_recall.png"))
             return 0
+    maps_path = os.path.join(args.results_dir, "maps.csv")
+    if not os.path.exists(summary_path) and os.path.exists(maps_path):
+        rows = read_csv(maps_path)
+        if rows:
+            plot_maps(rows, args.simulated, os.path.join(args.results_dir, "maps.png"))
+        return 0
     paths = {n: os.path.join(args.results_dir, n) for n in ("summary.csv", "per_event.csv")}
     for path in paths.values():
         if not os.path.exists(path):

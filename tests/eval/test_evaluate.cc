@@ -194,12 +194,15 @@ TEST_F(EvaluateTest, EveryShippedExperimentRuns) {
       c.experiment.push_back(e.path().string());
       names.push_back(e.path().stem().string());
     }
-  ASSERT_GE(names.size(), 8u);
+  ASSERT_GE(names.size(), 10u);
   const EvalOutcome o = evaluate(c);
   EXPECT_EQ(o.failed, 0);
   for (const std::string& name : names) {
     EXPECT_TRUE(fs::exists(tmp / "out" / name / "table.md")) << name;
-    EXPECT_TRUE(fs::exists(tmp / "out" / name / "summary.csv")) << name;
+    // Scene depth scores maps, the others events or pairs.
+    EXPECT_TRUE(
+        fs::exists(tmp / "out" / name / (name == "scene-depth" ? "maps.csv" : "summary.csv")))
+        << name;
   }
 }
 
@@ -245,6 +248,43 @@ TEST_F(EvaluateTest, MonocularBaselinesHaveRowsAndMapMetrics) {
   // A file that is not TorchScript is refused before any work starts.
   c.baseline_model = *root_ / "store" / "report.md";
   EXPECT_NE(message_of([&] { evaluate(c); }).find("report.md"), std::string::npos);
+}
+
+TEST_F(EvaluateTest, SceneDepthAnchorsTheMapsOnTheImpacts) {
+  testing::TempDir tmp;
+  write_text(tmp / "scene.toml", R"(metric = "scene_depth"
+methods = ["monodepth2", "monocular"]
+anchor = "oracle"
+fps = [240]
+)");
+  EvalConfig c = config(tmp / "out");
+  c.experiment = {(tmp / "scene.toml").string()};
+  c.baseline_model = *root_ / "relative.pt";
+  c.baseline_output = "relative";
+  evaluate(c);
+  const io::CsvTable maps = io::CsvTable::read(tmp / "out" / "maps.csv");
+  std::map<std::string, int> variants;
+  for (size_t i = 0; i < maps.rows(); ++i) ++variants[maps.cell(i, "method")];
+  const int frames = static_cast<int>(test_sequences().size());
+  // As it is only for the metric network; the oracle alignment for both;
+  // anchored wherever a recording has an impact with a mask.
+  EXPECT_EQ(variants["monodepth2"], frames);
+  EXPECT_EQ(variants["monocular"], 0);
+  EXPECT_EQ(variants["monodepth2 LiDAR-aligned (oracle)"], frames);
+  EXPECT_EQ(variants["monocular LiDAR-aligned (oracle)"], frames);
+  EXPECT_GT(variants["monocular anchored (oracle)"], 0);
+  EXPECT_EQ(variants["monocular anchored (oracle)"], variants["monodepth2 anchored (oracle)"]);
+  EXPECT_TRUE(fs::exists(tmp / "out" / "scene-monocular.png"));
+  EXPECT_NE(read_text_file(tmp / "out" / "table.md").find("Anchors: oracle at 240 fps"),
+            std::string::npos);
+
+  // Only monocular networks have maps, and an anchor must not be one.
+  write_text(tmp / "bad.toml", "metric = \"scene_depth\"\nmethods = [\"physics\"]\n");
+  c.experiment = {(tmp / "bad.toml").string()};
+  EXPECT_NE(message_of([&] { evaluate(c); }).find("not one"), std::string::npos);
+  write_text(tmp / "bad.toml",
+             "metric = \"scene_depth\"\nmethods = [\"monodepth2\"]\nanchor = \"monocular\"\n");
+  EXPECT_NE(message_of([&] { evaluate(c); }).find("itself monocular"), std::string::npos);
 }
 
 TEST_F(EvaluateTest, CorrespondenceExperimentScoresEveryTestPair) {

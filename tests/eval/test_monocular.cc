@@ -10,6 +10,7 @@
 #include "../support/temp_dir.h"
 #include "fbd/dataset/store_schema.h"
 #include "fbd/eval/monocular_eval.h"
+#include "fbd/eval/scene_depth_eval.h"
 #include "fbd/io/h5_store.h"
 
 namespace fbd::eval {
@@ -142,6 +143,58 @@ TEST(MonocularEstimate, MetricRelativeAndInverseNetworksAgreeOnceAligned) {
   const MonocularEstimate none = estimate_monocular(metric, *f, camera());
   EXPECT_FALSE(none.range_m);
   EXPECT_NE(none.reason.find("mask"), std::string::npos);
+}
+
+TEST(SceneDepth, TwoImpactsOfOneRecordingFixAnInverseNetworksScaleAndShift) {
+  testing::TempDir tmp;
+  const io::H5Store store = io::H5Store::open_read(write_sequence(tmp.path()));
+  std::string why;
+  const auto f = read_monocular_frame(store, "seq", &why);
+  ASSERT_TRUE(f);
+  auto inverse = [](int x, int y) { return 3.0f / scene_depth_m(x, y) + 0.2f; };
+  // Two impacts of one recording, at two places of the scene.
+  std::vector<SceneFrame> frames;
+  std::map<std::string, double> anchor_range;
+  const cv::Rect objects[] = {cv::Rect(8, 20, 4, 4), cv::Rect(50, 6, 4, 4)};
+  for (int k = 0; k < 2; ++k) {
+    SceneFrame s;
+    s.sequence = "seq" + std::to_string(k);
+    s.clip_id = "clip";
+    s.distance_m = 12;
+    s.frame = *f;
+    // A buffer of its own (assigning zeros() would write into the shared one).
+    s.frame.object_mask = cv::Mat(f->rgb.size(), CV_8UC1, cv::Scalar(0));
+    s.frame.object_mask(objects[k]).setTo(1);
+    s.network = cv::Mat(f->rgb.size(), CV_32FC1);
+    for (int y = 0; y < 36; ++y)
+      for (int x = 0; x < 64; ++x) s.network.at<float>(y, x) = inverse(x, y);
+    s.output = vision::MonocularOutput::kInverseDepth;
+    s.camera = camera();
+    // The anchor says the object's true range.
+    cv::Mat z(36, 64, CV_32FC1);
+    for (int y = 0; y < 36; ++y)
+      for (int x = 0; x < 64; ++x) z.at<float>(y, x) = scene_depth_m(x, y);
+    anchor_range[s.sequence] =
+        vision::median_in_mask(range_from_depth(z, camera(), 640, 360), s.frame.object_mask);
+    frames.push_back(s);
+  }
+  const SceneDepthResult r = evaluate_scene_depth("net", "physics", frames, anchor_range);
+  EXPECT_EQ(r.frames, 2);
+  EXPECT_EQ(r.anchored, 2);
+  EXPECT_TRUE(r.failures.empty());
+  int anchored = 0;
+  for (const MapRow& row : r.rows) {
+    EXPECT_NE(row.method, "net") << "an inverse network has no metric map as it is";
+    if (row.method != "net anchored (physics)") continue;
+    ++anchored;
+    EXPECT_LT(row.metrics.abs_rel, 0.03) << row.alignment;
+    EXPECT_NE(row.alignment.find("scale and shift"), std::string::npos);
+  }
+  EXPECT_EQ(anchored, 2);
+  // Without anchors the recording is named with the reason.
+  const SceneDepthResult none = evaluate_scene_depth("net", "physics", frames, {});
+  ASSERT_EQ(none.failures.size(), 1u);
+  EXPECT_NE(none.failures[0].find("clip"), std::string::npos);
 }
 
 }  // namespace

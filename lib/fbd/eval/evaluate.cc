@@ -21,6 +21,7 @@
 #include "fbd/eval/methods.h"
 #include "fbd/eval/monocular_eval.h"
 #include "fbd/eval/provenance.h"
+#include "fbd/eval/scene_depth_eval.h"
 #include "fbd/eval/summary.h"
 #include "fbd/eval/test_set.h"
 #include "fbd/infer/model_folder.h"
@@ -188,6 +189,16 @@ EvalOutcome evaluate(const EvalConfig& config) {
       need_pairs = true;
     else
       wanted.insert(e.methods.begin(), e.methods.end());
+    if (e.metric != Metric::kSceneDepth) continue;
+    for (const std::string& m : e.methods)
+      if (!method_info(m).monocular)
+        throw_input_error(e.path.string(),
+                          "metric \"scene_depth\" scores monocular networks' "
+                          "maps; '" +
+                              m + "' is not one (monodepth2, monocular)");
+    if (method_info(e.anchor).monocular)
+      throw_input_error(e.path.string(), "anchor: '" + e.anchor + "' is itself monocular");
+    wanted.insert(e.anchor);
   }
   bool need_mavnet = need_pairs;
   std::map<std::string, std::string> depth_variants;  // variant → the first method needing it
@@ -273,6 +284,7 @@ EvalOutcome evaluate(const EvalConfig& config) {
   std::optional<io::H5Store> store_h5;
   if (!monocular.empty()) store_h5 = io::H5Store::open_read(store.store_file);
   std::vector<MapRow> map_rows;
+  std::map<std::string, std::vector<SceneFrame>> scene_frames;  // by monocular method
   const Offsets offsets = calibrate(store, manifest, speed);
   log::info("eval: physics offset calibrated on ", offsets.physics_sequences,
             " training sequences; oracle offset on ", offsets.oracle_events, " truth events");
@@ -372,6 +384,8 @@ EvalOutcome evaluate(const EvalConfig& config) {
                     : io::default_intrinsics(frame->source_width, frame->source_height,
                                              store.build.hfov_deg);
             e = estimate_monocular(*net, *frame, camera);
+            scene_frames[name].push_back(
+                {s->id, s->clip_id, s->distance_m, *frame, e.network, net->output(), camera});
             if (e.map)
               map_rows.push_back({name, s->id, s->clip_id, s->distance_m, e.alignment, *e.map});
           }
@@ -461,6 +475,40 @@ EvalOutcome evaluate(const EvalConfig& config) {
     if (e.metric == Metric::kCorrespondence) {
       write_correspondence_experiment(e, pair_rows, config.pair_threshold, dir, simulated,
                                       provenance);
+      log::info("eval: ", e.name, " → ", dir.string());
+      continue;
+    }
+    if (e.metric == Metric::kSceneDepth) {
+      // The anchor's depths at its rate, per stored sequence.
+      const int anchor_fps =
+          e.fps.empty() ? *std::max_element(rates.begin(), rates.end()) : e.fps.front();
+      std::map<std::string, double> anchor_m;
+      for (const EventRow& r : rows)
+        if (r.method == e.anchor && r.fps == anchor_fps && r.est_m && !r.sequence.empty())
+          anchor_m[r.sequence] = *r.est_m;
+      std::vector<MapRow> scene_rows;
+      std::string md = "## " + e.title + "\n\n" +
+                       (simulated ? "Simulated data (fbd-simulate); " : std::string()) +
+                       provenance + ". Anchors: " + e.anchor + " at " + std::to_string(anchor_fps) +
+                       " fps.\n\n";
+      for (const std::string& m : e.methods) {
+        const auto f = scene_frames.find(m);
+        if (f == scene_frames.end()) continue;
+        const SceneDepthResult result = evaluate_scene_depth(m, e.anchor, f->second, anchor_m);
+        scene_rows.insert(scene_rows.end(), result.rows.begin(), result.rows.end());
+        md += m + ": " + std::to_string(result.anchored) + " of " + std::to_string(result.frames) +
+              " frames with a LiDAR map anchored";
+        md += result.failures.empty() ? ".\n" : "; not anchored:\n";
+        for (const std::string& why : result.failures) md += "- " + why + "\n";
+        md += "\n";
+        write_scene_picture(dir / ("scene-" + m + ".png"), result);
+      }
+      write_map_rows(dir / "maps.csv", scene_rows);
+      md += map_table_markdown(scene_rows, e.distance_bands_m);
+      for (const auto& [name, why] : skipped)
+        if (std::find(e.methods.begin(), e.methods.end(), name) != e.methods.end())
+          md += "\nNot run: " + name + " (" + why + ").\n";
+      write_text_file_atomic(dir / "table.md", md);
       log::info("eval: ", e.name, " → ", dir.string());
       continue;
     }

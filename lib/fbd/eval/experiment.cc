@@ -21,12 +21,13 @@ constexpr EnumNames<GroupBy, 7> kGroupByNames{{{GroupBy::kAll, "all"},
                                                {GroupBy::kEnvironment, "environment"},
                                                {GroupBy::kObject, "object"}}};
 
-constexpr EnumNames<Metric, 3> kMetricNames{{{Metric::kDepth, "depth"},
+constexpr EnumNames<Metric, 4> kMetricNames{{{Metric::kDepth, "depth"},
                                              {Metric::kVideoTime, "video_time"},
-                                             {Metric::kCorrespondence, "correspondence"}}};
+                                             {Metric::kCorrespondence, "correspondence"},
+                                             {Metric::kSceneDepth, "scene_depth"}}};
 
-const std::set<std::string> kTopKeys{"name",   "title", "methods",          "group_by",
-                                     "metric", "fps",   "distance_bands_m", "study"};
+const std::set<std::string> kTopKeys{
+    "name", "title", "methods", "group_by", "metric", "fps", "distance_bands_m", "study", "anchor"};
 
 std::string format_g(double v) {
   char buf[32];
@@ -240,6 +241,14 @@ Experiment read_experiment(const std::filesystem::path& path,
       e.fps.push_back(f);
     }
   }
+  if (data.contains("anchor")) {
+    e.anchor = in.string(data.at("anchor"), "anchor");
+    if (e.metric != Metric::kSceneDepth) in.fail("anchor: only metric \"scene_depth\" has one");
+    if (std::find(known_methods.begin(), known_methods.end(), e.anchor) == known_methods.end())
+      in.fail("anchor: unknown method '" + e.anchor + "' (valid: " + join(known_methods) + ")");
+  }
+  if (e.metric == Metric::kSceneDepth && e.fps.size() > 1)
+    in.fail("fps: metric \"scene_depth\" anchors at one rate; give at most one");
   if (data.contains("distance_bands_m")) {
     e.distance_bands_m.clear();
     for (const auto& v : in.array(data.at("distance_bands_m"), "distance_bands_m")) {

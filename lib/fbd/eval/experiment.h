@@ -23,6 +23,10 @@ enum class Metric {
   // MAVNet's pairing precision and recall on the store's test pairs, by pair
   // set (correspondence_eval.h); the groups are correspondence_groups().
   kCorrespondence,
+  // A monocular network's whole depth map on the LiDAR pixels: as it is,
+  // anchored on the `anchor` method's depths of the scene's impacts, and
+  // aligned to the LiDAR map itself (the oracle). Methods are monocular ones.
+  kSceneDepth,
 };
 std::string to_string(Metric m);
 Metric parse_metric(const std::string& name);
@@ -54,6 +58,9 @@ struct Experiment {
   // Upper edges of the distance bands (m), for GroupBy::kDistance: [10, 30]
   // gives "< 10 m", "10–30 m", "≥ 30 m".
   std::vector<double> distance_bands_m{10, 30};
+  // Metric::kSceneDepth: the method whose depths anchor the maps (at the
+  // experiment's one rate, or the store's highest).
+  std::string anchor = "physics";
   std::vector<StudyValue> study;
 };
 

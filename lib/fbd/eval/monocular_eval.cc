@@ -95,6 +95,7 @@ MonocularEstimate estimate_monocular(const infer::MonocularDepth& net, const Mon
                                      const io::CameraIntrinsics& camera) {
   MonocularEstimate e;
   const cv::Mat raw = net.predict(frame.rgb);
+  e.network = raw;
   const bool scanned = !frame.depth_map_m.empty();
   cv::Mat static_pixels;
   if (scanned) static_pixels = (frame.depth_map_m > 0) & (frame.object_mask == 0);
@@ -170,13 +171,28 @@ void write_map_rows(const std::filesystem::path& path, const std::vector<MapRow>
   write_text_file_atomic(path, csv);
 }
 
-std::string map_table_markdown(const std::vector<MapRow>& rows) {
+std::string map_table_markdown(const std::vector<MapRow>& rows,
+                               const std::vector<double>& bands_m) {
   struct Band {
-    const char* name;
+    std::string name;
     double lo, hi;
   };
-  const Band bands[] = {
-      {"all", 0, 1e9}, {"< 10 m", 0, 10}, {"10–30 m", 10, 30}, {"> 30 m", 30, 1e9}};
+  std::vector<Band> bands{{"all", 0, 1e9}};
+  double lo = 0;
+  for (double edge : bands_m) {
+    char name[64];
+    if (lo == 0)
+      std::snprintf(name, sizeof name, "< %g m", edge);
+    else
+      std::snprintf(name, sizeof name, "%g–%g m", lo, edge);
+    bands.push_back({name, lo, edge});
+    lo = edge;
+  }
+  if (!bands_m.empty()) {
+    char name[64];
+    std::snprintf(name, sizeof name, "≥ %g m", lo);
+    bands.push_back({name, lo, 1e9});
+  }
   std::vector<std::string> methods;
   for (const MapRow& r : rows)
     if (std::find(methods.begin(), methods.end(), r.method) == methods.end())
@@ -200,8 +216,8 @@ std::string map_table_markdown(const std::vector<MapRow>& rows) {
       if (m.images == 0) continue;
       std::snprintf(buf, sizeof buf,
                     "| %s | %s | %zu | %.3f | %.3f | %.2f | %.3f | %.3f | %.3f | %.3f | %s |\n",
-                    method.c_str(), b.name, m.images, m.abs_rel, m.sq_rel, m.rmse_m, m.rmse_log,
-                    m.delta1, m.delta2, m.delta3, alignment.c_str());
+                    method.c_str(), b.name.c_str(), m.images, m.abs_rel, m.sq_rel, m.rmse_m,
+                    m.rmse_log, m.delta1, m.delta2, m.delta3, alignment.c_str());
       md += buf;
     }
   return md;

@@ -40,7 +40,8 @@ cv::Mat range_from_depth(const cv::Mat& depth_m, const io::CameraIntrinsics& cam
 struct MonocularEstimate {
   std::optional<double> range_m;  // at the object; none when there is no mask or no depth there
   std::string reason;             // why there is none
-  cv::Mat depth_m;                // the network's map as metric depth (aligned when it is not)
+  cv::Mat network;                // the network's map in its own space
+  cv::Mat depth_m;                // … as metric depth (aligned when it is not)
   std::string alignment;          // "none", or how a relative / inverse map was aligned
   std::optional<vision::DepthMapMetrics> map;  // on the LiDAR pixels, when there is a scan
 };
@@ -61,8 +62,10 @@ struct MapRow {
 
 // Written under a temporary name and renamed.
 void write_map_rows(const std::filesystem::path& path, const std::vector<MapRow>& rows);
-// Per method, overall and per distance band (< 10 m, 10–30 m, > 30 m): the
-// per-frame metrics averaged over frames, as the depth literature reports them.
-std::string map_table_markdown(const std::vector<MapRow>& rows);
+// Per method, overall and per distance band (upper edges `bands_m`: {10, 30}
+// gives < 10 m, 10–30 m, ≥ 30 m): the per-frame metrics averaged over
+// frames, as the depth literature reports them.
+std::string map_table_markdown(const std::vector<MapRow>& rows,
+                               const std::vector<double>& bands_m = {10, 30});
 
 }  // namespace fbd::eval

@@ -1,0 +1,121 @@
+#include "fbd/eval/scene_depth_eval.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "fbd/core/error.h"
+#include "fbd/vision/depth_map_metrics.h"
+
+namespace fbd::eval {
+
+namespace {
+
+// The network's value and the anchor's depth (camera z) at one impact.
+std::optional<vision::SceneAnchor> anchor_of(const SceneFrame& f, double range_m) {
+  if (cv::countNonZero(f.frame.object_mask) == 0) return std::nullopt;
+  const double value = vision::median_in_mask(f.network, f.frame.object_mask);
+  // The anchor measures a range; the map holds z along the optical axis.
+  const cv::Mat ones(f.network.size(), CV_32FC1, cv::Scalar(1.0f));
+  const double ray = vision::median_in_mask(
+      range_from_depth(ones, f.camera, f.frame.source_width, f.frame.source_height),
+      f.frame.object_mask);
+  if (!std::isfinite(value) || !std::isfinite(ray) || !(range_m > 0)) return std::nullopt;
+  return vision::SceneAnchor{value, range_m / ray, 1.0};
+}
+
+cv::Mat oracle_aligned(const SceneFrame& f) {
+  const cv::Mat static_pixels = (f.frame.depth_map_m > 0) & (f.frame.object_mask == 0);
+  if (f.output != vision::MonocularOutput::kInverseDepth) {
+    const double s = vision::median_ratio_scale(f.network, f.frame.depth_map_m, static_pixels);
+    return std::isfinite(s) ? cv::Mat(f.network * s) : cv::Mat();
+  }
+  std::vector<cv::Point> pixels;
+  cv::findNonZero(static_pixels, pixels);
+  std::vector<vision::SceneAnchor> anchors;
+  const size_t step = std::max<size_t>(1, pixels.size() / 4000);
+  for (size_t i = 0; i < pixels.size(); i += step)
+    anchors.push_back(
+        {f.network.at<float>(pixels[i]), f.frame.depth_map_m.at<float>(pixels[i]), 1});
+  const vision::SceneAnchorFit fit = vision::fit_scene_anchor(f.output, anchors);
+  return fit.ok() ? vision::apply_scene_anchor(fit, f.network) : cv::Mat();
+}
+
+}  // namespace
+
+SceneDepthResult evaluate_scene_depth(const std::string& method, const std::string& anchor,
+                                      const std::vector<SceneFrame>& frames,
+                                      const std::map<std::string, double>& anchor_range_m) {
+  SceneDepthResult out;
+  std::map<std::string, std::vector<const SceneFrame*>> by_clip;
+  for (const SceneFrame& f : frames) by_clip[f.clip_id].push_back(&f);
+  const std::string anchored_name = method + " anchored (" + anchor + ")";
+  const std::string oracle_name = method + " LiDAR-aligned (oracle)";
+  for (const auto& [clip, clip_frames] : by_clip) {
+    std::vector<vision::SceneAnchor> anchors;
+    for (const SceneFrame* f : clip_frames) {
+      const auto it = anchor_range_m.find(f->sequence);
+      if (it == anchor_range_m.end()) continue;
+      if (const auto a = anchor_of(*f, it->second)) anchors.push_back(*a);
+    }
+    const vision::SceneAnchorFit fit =
+        vision::fit_scene_anchor(clip_frames.front()->output, anchors);
+    if (!fit.ok())
+      out.failures.push_back(clip + ": " +
+                             (anchors.empty()
+                                  ? "no impact with a " + anchor + " depth and an object mask"
+                                  : fit.reason));
+    for (const SceneFrame* f : clip_frames) {
+      if (f->frame.depth_map_m.empty()) continue;
+      ++out.frames;
+      auto add = [&](const std::string& name, const std::string& alignment, const cv::Mat& map) {
+        if (map.empty()) return;
+        out.rows.push_back({name, f->sequence, f->clip_id, f->distance_m, alignment,
+                            vision::depth_map_metrics(map, f->frame.depth_map_m)});
+      };
+      if (f->output == vision::MonocularOutput::kMetricDepth) add(method, "none", f->network);
+      if (fit.ok()) {
+        ++out.anchored;
+        const cv::Mat anchored = vision::apply_scene_anchor(fit, f->network);
+        add(anchored_name,
+            std::to_string(fit.anchors_used) + " impact(s) of the recording, " +
+                (fit.shift != 0 ? "scale and shift" : "scale"),
+            anchored);
+        if (out.example_rgb.empty() || f->distance_m > 10) {  // prefer a scene beyond 10 m
+          out.example_rgb = f->frame.rgb;
+          out.example_anchored_m = anchored;
+          out.example_lidar_m = f->frame.depth_map_m;
+        }
+      }
+      add(oracle_name, "the LiDAR map's static pixels", oracle_aligned(*f));
+    }
+  }
+  return out;
+}
+
+void write_scene_picture(const std::filesystem::path& path, const SceneDepthResult& result) {
+  if (result.example_rgb.empty()) return;
+  double far_m = 1;
+  cv::minMaxLoc(result.example_lidar_m, nullptr, &far_m);
+  auto colour = [&](const cv::Mat& depth) {
+    cv::Mat lin, out;
+    cv::Mat(cv::min(depth, far_m) * (255.0 / far_m)).convertTo(lin, CV_8UC1);
+    cv::applyColorMap(255 - lin, out, cv::COLORMAP_TURBO);
+    out.setTo(cv::Scalar(0, 0, 0), depth <= 0);
+    return out;
+  };
+  cv::Mat bgr;
+  cv::cvtColor(result.example_rgb, bgr, cv::COLOR_RGB2BGR);
+  cv::Mat row;
+  cv::hconcat(
+      std::vector<cv::Mat>{bgr, colour(result.example_anchored_m), colour(result.example_lidar_m)},
+      row);
+  cv::resize(row, row, cv::Size(), 2, 2, cv::INTER_NEAREST);
+  const std::filesystem::path tmp = path.string() + ".tmp.png";
+  if (!cv::imwrite(tmp.string(), row)) throw_input_error(path.string(), "cannot be written");
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace fbd::eval
