@@ -38,7 +38,7 @@ cp "$store/report.md" "$results/build-report.md"
 cp "$store/events.csv" "$results/video-events.csv"
 stage_done "summarize"
 
-echo "quickstart: 4/5 training the audio encoder, MAVNet and the depth regressor into $data-runs"
+echo "quickstart: 4/5 training the audio encoder, MAVNet, the depth regressor and Monodepth2 into $data-runs"
 bash "$root/scripts/train-quickstart.sh" "$store" "$data-runs" "$results" >/dev/null
 stage_done "train"
 
@@ -59,6 +59,6 @@ echo "quickstart: done in $(( $(date +%s) - start )) s"
 print_stage_times
 echo "  dataset: $data (manifest.csv, rig.toml, clips/, lidar/, truth/)"
 echo "  store:   $store (store.h5, report.md, report.csv, events.csv)"
-echo "  runs:    $data-runs/{audio,mavnet,depth} (model.pt, metrics.csv, checkpoint.pt, config.toml)"
+echo "  runs:    $data-runs/{audio,mavnet,depth,monodepth} (model.pt, metrics.csv, checkpoint.pt, config.toml)"
 echo "  results: $results (dataset.csv, dataset.md, distances.png, build-report.md, video-events.csv, training.md,"
 echo "           evaluation.md, eval/<experiment>/{per_event.csv,summary.csv,table.md,errors.png,cdf.png})"

@@ -15,6 +15,7 @@ COLUMNS = {
                "accuracy_kind2", "accuracy_multi_similar", "accuracy_multi_different"],
     "depth": ["median_abs_err_m", "p75_abs_err_m", "median_abs_rel", "median_abs_err_m_240fps",
               "median_abs_err_m_120fps", "median_abs_err_m_60fps", "median_abs_err_m_30fps"],
+    "monodepth": ["abs_rel", "sq_rel", "rmse_m", "rmse_log", "delta1", "delta2", "delta3"],
 }
 
 

@@ -26,7 +26,10 @@ echo "train: depth regressor into $runs/depth"
 echo "train: the ablations: depth regressor on onset labels, and without the highlight"
 "$train" depth "${common[@]}" --out "$runs/depth-indirect" --target indirect
 "$train" depth "${common[@]}" --out "$runs/depth-no-highlight" --highlight=false
+echo "train: the monocular baseline (Monodepth2 from scratch on the LiDAR depth maps) into $runs/monodepth"
+"$train" monodepth "${common[@]}" --out "$runs/monodepth"
 
 /usr/bin/python3 "$root/scripts/summarize-training.py" "$runs/audio" "$runs/mavnet" "$runs/depth" \
+  "$runs/monodepth" \
   > "$results/training.md"
 cat "$results/training.md"
