@@ -200,8 +200,8 @@ TEST_F(EvaluateTest, EveryShippedExperimentRuns) {
   for (const std::string& name : names) {
     EXPECT_TRUE(fs::exists(tmp / "out" / name / "table.md")) << name;
     // Scene depth scores maps, the others events or pairs.
-    EXPECT_TRUE(
-        fs::exists(tmp / "out" / name / (name == "scene-depth" ? "maps.csv" : "summary.csv")))
+    EXPECT_TRUE(fs::exists(tmp / "out" / name /
+                           (name.rfind("scene-depth", 0) == 0 ? "maps.csv" : "summary.csv")))
         << name;
   }
 }
@@ -285,6 +285,10 @@ fps = [240]
   write_text(tmp / "bad.toml",
              "metric = \"scene_depth\"\nmethods = [\"monodepth2\"]\nanchor = \"monocular\"\n");
   EXPECT_NE(message_of([&] { evaluate(c); }).find("itself monocular"), std::string::npos);
+  write_text(tmp / "bad.toml",
+             "metric = \"scene_depth\"\nmethods = [\"monodepth2\"]\n"
+             "anchor_region = \"left\"\n");
+  EXPECT_NE(message_of([&] { evaluate(c); }).find("anchor_region"), std::string::npos);
 }
 
 TEST_F(EvaluateTest, CorrespondenceExperimentScoresEveryTestPair) {

@@ -191,6 +191,10 @@ TEST(SceneDepth, TwoImpactsOfOneRecordingFixAnInverseNetworksScaleAndShift) {
     EXPECT_NE(row.alignment.find("scale and shift"), std::string::npos);
   }
   EXPECT_EQ(anchored, 2);
+  // Read on the surface under each object instead: the same scene, the same fit.
+  for (const MapRow& row :
+       evaluate_scene_depth("net", "physics", frames, anchor_range, AnchorRegion::kBelow).rows)
+    if (row.method == "net anchored (physics)") EXPECT_LT(row.metrics.abs_rel, 0.05);
   // Without anchors the recording is named with the reason.
   const SceneDepthResult none = evaluate_scene_depth("net", "physics", frames, {});
   ASSERT_EQ(none.failures.size(), 1u);

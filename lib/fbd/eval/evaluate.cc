@@ -487,14 +487,19 @@ EvalOutcome evaluate(const EvalConfig& config) {
         if (r.method == e.anchor && r.fps == anchor_fps && r.est_m && !r.sequence.empty())
           anchor_m[r.sequence] = *r.est_m;
       std::vector<MapRow> scene_rows;
-      std::string md = "## " + e.title + "\n\n" +
-                       (simulated ? "Simulated data (fbd-simulate); " : std::string()) +
-                       provenance + ". Anchors: " + e.anchor + " at " + std::to_string(anchor_fps) +
-                       " fps.\n\n";
+      std::string md =
+          "## " + e.title + "\n\n" +
+          (simulated ? "Simulated data (fbd-simulate); " : std::string()) + provenance +
+          ". Anchors: " + e.anchor + " at " + std::to_string(anchor_fps) +
+          " fps, the network read " +
+          (e.anchor_region == AnchorRegion::kObject ? "inside the object's mask"
+                                                    : "on the surface just below the object") +
+          ".\n\n";
       for (const std::string& m : e.methods) {
         const auto f = scene_frames.find(m);
         if (f == scene_frames.end()) continue;
-        const SceneDepthResult result = evaluate_scene_depth(m, e.anchor, f->second, anchor_m);
+        const SceneDepthResult result =
+            evaluate_scene_depth(m, e.anchor, f->second, anchor_m, e.anchor_region);
         scene_rows.insert(scene_rows.end(), result.rows.begin(), result.rows.end());
         md += m + ": " + std::to_string(result.anchored) + " of " + std::to_string(result.frames) +
               " frames with a LiDAR map anchored";

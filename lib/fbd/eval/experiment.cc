@@ -26,8 +26,12 @@ constexpr EnumNames<Metric, 4> kMetricNames{{{Metric::kDepth, "depth"},
                                              {Metric::kCorrespondence, "correspondence"},
                                              {Metric::kSceneDepth, "scene_depth"}}};
 
-const std::set<std::string> kTopKeys{
-    "name", "title", "methods", "group_by", "metric", "fps", "distance_bands_m", "study", "anchor"};
+constexpr EnumNames<AnchorRegion, 2> kAnchorRegionNames{
+    {{AnchorRegion::kObject, "object"}, {AnchorRegion::kBelow, "below"}}};
+
+const std::set<std::string> kTopKeys{"name",   "title",        "methods",          "group_by",
+                                     "metric", "fps",          "distance_bands_m", "study",
+                                     "anchor", "anchor_region"};
 
 std::string format_g(double v) {
   char buf[32];
@@ -169,6 +173,12 @@ const std::vector<std::string>& correspondence_groups() {
 std::string to_string(Metric m) {
   return enum_name(kMetricNames, m);
 }
+std::string to_string(AnchorRegion r) {
+  return enum_name(kAnchorRegionNames, r);
+}
+AnchorRegion parse_anchor_region(const std::string& name) {
+  return parse_enum(kAnchorRegionNames, name, "anchor region", "anchor_region");
+}
 Metric parse_metric(const std::string& name) {
   return parse_enum(kMetricNames, name, "metric", "metric");
 }
@@ -246,6 +256,16 @@ Experiment read_experiment(const std::filesystem::path& path,
     if (e.metric != Metric::kSceneDepth) in.fail("anchor: only metric \"scene_depth\" has one");
     if (std::find(known_methods.begin(), known_methods.end(), e.anchor) == known_methods.end())
       in.fail("anchor: unknown method '" + e.anchor + "' (valid: " + join(known_methods) + ")");
+  }
+  if (data.contains("anchor_region")) {
+    const std::string r = in.string(data.at("anchor_region"), "anchor_region");
+    if (e.metric != Metric::kSceneDepth)
+      in.fail("anchor_region: only metric \"scene_depth\" has one");
+    try {
+      e.anchor_region = parse_anchor_region(r);
+    } catch (const Error& err) {
+      in.fail("anchor_region '" + r + "': " + err.reason());
+    }
   }
   if (e.metric == Metric::kSceneDepth && e.fps.size() > 1)
     in.fail("fps: metric \"scene_depth\" anchors at one rate; give at most one");

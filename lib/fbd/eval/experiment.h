@@ -16,6 +16,11 @@ enum class GroupBy { kAll, kFps, kDistance, kMaterial, kMotion, kEnvironment, kO
 std::string to_string(GroupBy g);
 GroupBy parse_group_by(const std::string& name);  // throws fbd::Error (input)
 
+// Metric::kSceneDepth: where a network's map is read at an impact.
+enum class AnchorRegion { kObject, kBelow };
+std::string to_string(AnchorRegion r);
+AnchorRegion parse_anchor_region(const std::string& name);  // object, below
+
 // What is measured per event.
 enum class Metric {
   kDepth,      // |est − distance| (m) and its ratio to the distance
@@ -61,6 +66,9 @@ struct Experiment {
   // Metric::kSceneDepth: the method whose depths anchor the maps (at the
   // experiment's one rate, or the store's highest).
   std::string anchor = "physics";
+  // Where the network is read at an impact: the object's mask, or the band of
+  // surface just below it (what a falling object lands on).
+  AnchorRegion anchor_region = AnchorRegion::kObject;
   std::vector<StudyValue> study;
 };
 

@@ -13,10 +13,28 @@ namespace fbd::eval {
 
 namespace {
 
+// Where the network is read at an impact. kBelow: a band as wide as the
+// object and half its height under it, the surface it lands on at the
+// contact frame, at the object's depth; a network sees a surface better than
+// a body a few pixels across. The object's own mask where the band leaves
+// the frame.
+cv::Mat anchor_pixels(const cv::Mat& object_mask, AnchorRegion region) {
+  if (region == AnchorRegion::kObject) return object_mask;
+  const cv::Rect b = cv::boundingRect(object_mask);
+  const cv::Rect band = cv::Rect(b.x, b.y + b.height, b.width, std::max(2, b.height / 2)) &
+                        cv::Rect(0, 0, object_mask.cols, object_mask.rows);
+  if (band.area() == 0) return object_mask;
+  cv::Mat out(object_mask.size(), CV_8UC1, cv::Scalar(0));
+  out(band).setTo(1);
+  return out;
+}
+
 // The network's value and the anchor's depth (camera z) at one impact.
-std::optional<vision::SceneAnchor> anchor_of(const SceneFrame& f, double range_m) {
+std::optional<vision::SceneAnchor> anchor_of(const SceneFrame& f, double range_m,
+                                             AnchorRegion region) {
   if (cv::countNonZero(f.frame.object_mask) == 0) return std::nullopt;
-  const double value = vision::median_in_mask(f.network, f.frame.object_mask);
+  const double value =
+      vision::median_in_mask(f.network, anchor_pixels(f.frame.object_mask, region));
   // The anchor measures a range; the map holds z along the optical axis.
   const cv::Mat ones(f.network.size(), CV_32FC1, cv::Scalar(1.0f));
   const double ray = vision::median_in_mask(
@@ -47,7 +65,8 @@ cv::Mat oracle_aligned(const SceneFrame& f) {
 
 SceneDepthResult evaluate_scene_depth(const std::string& method, const std::string& anchor,
                                       const std::vector<SceneFrame>& frames,
-                                      const std::map<std::string, double>& anchor_range_m) {
+                                      const std::map<std::string, double>& anchor_range_m,
+                                      AnchorRegion region) {
   SceneDepthResult out;
   std::map<std::string, std::vector<const SceneFrame*>> by_clip;
   for (const SceneFrame& f : frames) by_clip[f.clip_id].push_back(&f);
@@ -58,7 +77,7 @@ SceneDepthResult evaluate_scene_depth(const std::string& method, const std::stri
     for (const SceneFrame* f : clip_frames) {
       const auto it = anchor_range_m.find(f->sequence);
       if (it == anchor_range_m.end()) continue;
-      if (const auto a = anchor_of(*f, it->second)) anchors.push_back(*a);
+      if (const auto a = anchor_of(*f, it->second, region)) anchors.push_back(*a);
     }
     const vision::SceneAnchorFit fit =
         vision::fit_scene_anchor(clip_frames.front()->output, anchors);

@@ -11,6 +11,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "fbd/eval/experiment.h"
 #include "fbd/eval/monocular_eval.h"
 #include "fbd/io/rig.h"
 #include "fbd/vision/scene_anchor.h"
@@ -44,7 +45,8 @@ struct SceneDepthResult {
 // "<method> anchored (<anchor>)", "<method> LiDAR-aligned (oracle)".
 SceneDepthResult evaluate_scene_depth(const std::string& method, const std::string& anchor,
                                       const std::vector<SceneFrame>& frames,
-                                      const std::map<std::string, double>& anchor_range_m);
+                                      const std::map<std::string, double>& anchor_range_m,
+                                      AnchorRegion region = AnchorRegion::kObject);
 
 // frame | anchored map | LiDAR map side by side, the maps in one colour scale
 // (near warm, far cool; no LiDAR depth black), as a PNG.
