@@ -194,7 +194,9 @@ TEST(SceneDepth, TwoImpactsOfOneRecordingFixAnInverseNetworksScaleAndShift) {
   // Read on the surface under each object instead: the same scene, the same fit.
   for (const MapRow& row :
        evaluate_scene_depth("net", "physics", frames, anchor_range, AnchorRegion::kBelow).rows)
-    if (row.method == "net anchored (physics)") EXPECT_LT(row.metrics.abs_rel, 0.05);
+    if (row.method == "net anchored (physics)") {
+      EXPECT_LT(row.metrics.abs_rel, 0.05);
+    }
   // Without anchors the recording is named with the reason.
   const SceneDepthResult none = evaluate_scene_depth("net", "physics", frames, {});
   ASSERT_EQ(none.failures.size(), 1u);

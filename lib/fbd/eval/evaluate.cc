@@ -478,42 +478,17 @@ EvalOutcome evaluate(const EvalConfig& config) {
       log::info("eval: ", e.name, " → ", dir.string());
       continue;
     }
+    // Monocular methods left out for want of their network, under the table.
+    std::string not_run;
+    for (const auto& [name, why] : skipped)
+      if (std::find(e.methods.begin(), e.methods.end(), name) != e.methods.end())
+        not_run += "\nNot run: " + name + " (" + why + ").\n";
     if (e.metric == Metric::kSceneDepth) {
-      // The anchor's depths at its rate, per stored sequence.
       const int anchor_fps =
           e.fps.empty() ? *std::max_element(rates.begin(), rates.end()) : e.fps.front();
-      std::map<std::string, double> anchor_m;
-      for (const EventRow& r : rows)
-        if (r.method == e.anchor && r.fps == anchor_fps && r.est_m && !r.sequence.empty())
-          anchor_m[r.sequence] = *r.est_m;
-      std::vector<MapRow> scene_rows;
-      std::string md =
-          "## " + e.title + "\n\n" +
-          (simulated ? "Simulated data (fbd-simulate); " : std::string()) + provenance +
-          ". Anchors: " + e.anchor + " at " + std::to_string(anchor_fps) +
-          " fps, the network read " +
-          (e.anchor_region == AnchorRegion::kObject ? "inside the object's mask"
-                                                    : "on the surface just below the object") +
-          ".\n\n";
-      for (const std::string& m : e.methods) {
-        const auto f = scene_frames.find(m);
-        if (f == scene_frames.end()) continue;
-        const SceneDepthResult result =
-            evaluate_scene_depth(m, e.anchor, f->second, anchor_m, e.anchor_region);
-        scene_rows.insert(scene_rows.end(), result.rows.begin(), result.rows.end());
-        md += m + ": " + std::to_string(result.anchored) + " of " + std::to_string(result.frames) +
-              " frames with a LiDAR map anchored";
-        md += result.failures.empty() ? ".\n" : "; not anchored:\n";
-        for (const std::string& why : result.failures) md += "- " + why + "\n";
-        md += "\n";
-        write_scene_picture(dir / ("scene-" + m + ".png"), result);
-      }
-      write_map_rows(dir / "maps.csv", scene_rows);
-      md += map_table_markdown(scene_rows, e.distance_bands_m);
-      for (const auto& [name, why] : skipped)
-        if (std::find(e.methods.begin(), e.methods.end(), name) != e.methods.end())
-          md += "\nNot run: " + name + " (" + why + ").\n";
-      write_text_file_atomic(dir / "table.md", md);
+      const std::string header =
+          (simulated ? "Simulated data (fbd-simulate); " : std::string()) + provenance;
+      write_scene_depth_experiment(e, rows, anchor_fps, scene_frames, dir, header, not_run);
       log::info("eval: ", e.name, " → ", dir.string());
       continue;
     }
@@ -535,10 +510,7 @@ EvalOutcome evaluate(const EvalConfig& config) {
       write_map_rows(dir / "maps.csv", my_maps);
       md += "\n" + map_table_markdown(my_maps);
     }
-    for (const auto& [name, why] : skipped)
-      if (std::find(e.methods.begin(), e.methods.end(), name) != e.methods.end())
-        md += "\nNot run: " + name + " (" + why + ").\n";
-    write_text_file_atomic(dir / "table.md", md);
+    write_text_file_atomic(dir / "table.md", md + not_run);
     log::info("eval: ", e.name, " → ", dir.string());
   }
   log::info("eval: ", speed_line);

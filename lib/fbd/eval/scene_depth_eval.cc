@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "fbd/core/atomic_file.h"
 #include "fbd/core/error.h"
 #include "fbd/vision/depth_map_metrics.h"
 
@@ -112,6 +113,41 @@ SceneDepthResult evaluate_scene_depth(const std::string& method, const std::stri
     }
   }
   return out;
+}
+
+void write_scene_depth_experiment(const Experiment& e, const std::vector<EventRow>& rows,
+                                  int anchor_fps,
+                                  const std::map<std::string, std::vector<SceneFrame>>& frames,
+                                  const std::filesystem::path& dir, const std::string& header,
+                                  const std::string& footer) {
+  // The anchor's depths at its rate, per stored sequence.
+  std::map<std::string, double> anchor_m;
+  for (const EventRow& r : rows)
+    if (r.method == e.anchor && r.fps == anchor_fps && r.est_m && !r.sequence.empty())
+      anchor_m[r.sequence] = *r.est_m;
+  std::string md =
+      "## " + e.title + "\n\n" + header + ". Anchors: " + e.anchor + " at " +
+      std::to_string(anchor_fps) + " fps, the network read " +
+      (e.anchor_region == AnchorRegion::kObject ? "inside the object's mask"
+                                                : "on the surface just below the object") +
+      ".\n\n";
+  std::vector<MapRow> scene_rows;
+  for (const std::string& m : e.methods) {
+    const auto f = frames.find(m);
+    if (f == frames.end()) continue;
+    const SceneDepthResult result =
+        evaluate_scene_depth(m, e.anchor, f->second, anchor_m, e.anchor_region);
+    scene_rows.insert(scene_rows.end(), result.rows.begin(), result.rows.end());
+    md += m + ": " + std::to_string(result.anchored) + " of " + std::to_string(result.frames) +
+          " frames with a LiDAR map anchored";
+    md += result.failures.empty() ? ".\n" : "; not anchored:\n";
+    for (const std::string& why : result.failures) md += "- " + why + "\n";
+    md += "\n";
+    write_scene_picture(dir / ("scene-" + m + ".png"), result);
+  }
+  write_map_rows(dir / "maps.csv", scene_rows);
+  md += map_table_markdown(scene_rows, e.distance_bands_m);
+  write_text_file_atomic(dir / "table.md", md + footer);
 }
 
 void write_scene_picture(const std::filesystem::path& path, const SceneDepthResult& result) {

@@ -13,6 +13,7 @@
 
 #include "fbd/eval/experiment.h"
 #include "fbd/eval/monocular_eval.h"
+#include "fbd/eval/per_event.h"
 #include "fbd/io/rig.h"
 #include "fbd/vision/scene_anchor.h"
 
@@ -47,6 +48,15 @@ SceneDepthResult evaluate_scene_depth(const std::string& method, const std::stri
                                       const std::vector<SceneFrame>& frames,
                                       const std::map<std::string, double>& anchor_range_m,
                                       AnchorRegion region = AnchorRegion::kObject);
+
+// A scene_depth experiment's files in `dir`: maps.csv, table.md (`header`
+// first, `footer` last) and scene-<network>.png, from the frames of each of
+// its networks and the anchor method's rows at `anchor_fps`.
+void write_scene_depth_experiment(const Experiment& e, const std::vector<EventRow>& rows,
+                                  int anchor_fps,
+                                  const std::map<std::string, std::vector<SceneFrame>>& frames,
+                                  const std::filesystem::path& dir, const std::string& header,
+                                  const std::string& footer);
 
 // frame | anchored map | LiDAR map side by side, the maps in one colour scale
 // (near warm, far cool; no LiDAR depth black), as a PNG.
