@@ -184,6 +184,9 @@ EvalOutcome evaluate(const EvalConfig& config) {
   // the others read the recordings' rows of their methods.
   std::set<std::string> wanted;
   bool need_pairs = false;
+  const bool need_scene_frames =
+      std::any_of(experiments.begin(), experiments.end(),
+                  [](const Experiment& e) { return e.metric == Metric::kSceneDepth; });
   for (const Experiment& e : experiments) {
     if (e.metric == Metric::kCorrespondence)
       need_pairs = true;
@@ -384,8 +387,10 @@ EvalOutcome evaluate(const EvalConfig& config) {
                     : io::default_intrinsics(frame->source_width, frame->source_height,
                                              store.build.hfov_deg);
             e = estimate_monocular(*net, *frame, camera);
-            scene_frames[name].push_back(
-                {s->id, s->clip_id, s->distance_m, *frame, e.network, net->output(), camera});
+            // Kept (frame, maps) only for the experiments that anchor them.
+            if (need_scene_frames)
+              scene_frames[name].push_back(
+                  {s->id, s->clip_id, s->distance_m, *frame, e.network, net->output(), camera});
             if (e.map)
               map_rows.push_back({name, s->id, s->clip_id, s->distance_m, e.alignment, *e.map});
           }
