@@ -91,54 +91,45 @@ cv::Mat range_from_depth(const cv::Mat& depth_m, const io::CameraIntrinsics& cam
   return out;
 }
 
+cv::Mat align_to_lidar(const cv::Mat& network, vision::MonocularOutput output,
+                       const MonocularFrame& frame, std::string* reason) {
+  auto fail = [&](const std::string& why) {
+    if (reason) *reason = why;
+    return cv::Mat();
+  };
+  if (frame.depth_map_m.empty()) return fail("there is no LiDAR map to align the network's map to");
+  const cv::Mat static_pixels = (frame.depth_map_m > 0) & (frame.object_mask == 0);
+  if (output != vision::MonocularOutput::kInverseDepth) {
+    const double s = vision::median_ratio_scale(network, frame.depth_map_m, static_pixels);
+    if (!std::isfinite(s)) return fail("no LiDAR pixel to align the network's map with");
+    return network * s;
+  }
+  std::vector<cv::Point> pixels;
+  cv::findNonZero(static_pixels, pixels);
+  std::vector<vision::SceneAnchor> anchors;
+  const size_t step = std::max<size_t>(1, pixels.size() / kAlignmentPixels);
+  for (size_t i = 0; i < pixels.size(); i += step)
+    anchors.push_back({network.at<float>(pixels[i]), frame.depth_map_m.at<float>(pixels[i]), 1});
+  const vision::SceneAnchorFit fit = vision::fit_scene_anchor(output, anchors);
+  if (!fit.ok())
+    return fail("the inverse depth map cannot be aligned to the LiDAR map: " + fit.reason);
+  return vision::apply_scene_anchor(fit, network);
+}
+
 MonocularEstimate estimate_monocular(const infer::MonocularDepth& net, const MonocularFrame& frame,
                                      const io::CameraIntrinsics& camera) {
   MonocularEstimate e;
-  const cv::Mat raw = net.predict(frame.rgb);
-  e.network = raw;
+  e.network = net.predict(frame.rgb);
   const bool scanned = !frame.depth_map_m.empty();
-  cv::Mat static_pixels;
-  if (scanned) static_pixels = (frame.depth_map_m > 0) & (frame.object_mask == 0);
-  switch (net.output()) {
-    case vision::MonocularOutput::kMetricDepth:
-      e.depth_m = raw;
-      e.alignment = "none";
-      break;
-    case vision::MonocularOutput::kRelativeDepth: {
-      if (!scanned) {
-        e.reason = "a relative depth map needs the LiDAR map to be aligned";
-        return e;
-      }
-      const double s = vision::median_ratio_scale(raw, frame.depth_map_m, static_pixels);
-      if (!std::isfinite(s)) {
-        e.reason = "no LiDAR pixel to align the relative depth map with";
-        return e;
-      }
-      e.depth_m = raw * s;
-      e.alignment = "median ratio to the LiDAR map";
-      break;
-    }
-    case vision::MonocularOutput::kInverseDepth: {
-      if (!scanned) {
-        e.reason = "an inverse depth map needs the LiDAR map to be aligned";
-        return e;
-      }
-      std::vector<vision::SceneAnchor> anchors;
-      std::vector<cv::Point> pixels;
-      cv::findNonZero(static_pixels, pixels);
-      const size_t step = std::max<size_t>(1, pixels.size() / kAlignmentPixels);
-      for (size_t i = 0; i < pixels.size(); i += step)
-        anchors.push_back({raw.at<float>(pixels[i]), frame.depth_map_m.at<float>(pixels[i]), 1});
-      const vision::SceneAnchorFit fit =
-          vision::fit_scene_anchor(vision::MonocularOutput::kInverseDepth, anchors);
-      if (!fit.ok()) {
-        e.reason = "the inverse depth map cannot be aligned to the LiDAR map: " + fit.reason;
-        return e;
-      }
-      e.depth_m = vision::apply_scene_anchor(fit, raw);
-      e.alignment = "scale and shift of inverse depth to the LiDAR map";
-      break;
-    }
+  if (net.output() == vision::MonocularOutput::kMetricDepth) {
+    e.depth_m = e.network;
+    e.alignment = "none";
+  } else {
+    e.depth_m = align_to_lidar(e.network, net.output(), frame, &e.reason);
+    if (e.depth_m.empty()) return e;
+    e.alignment = net.output() == vision::MonocularOutput::kInverseDepth
+                      ? "scale and shift of inverse depth to the LiDAR map"
+                      : "median ratio to the LiDAR map";
   }
   if (scanned) e.map = vision::depth_map_metrics(e.depth_m, frame.depth_map_m);
   if (cv::countNonZero(frame.object_mask) == 0) {

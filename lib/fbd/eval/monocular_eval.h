@@ -46,6 +46,13 @@ struct MonocularEstimate {
   std::optional<vision::DepthMapMetrics> map;  // on the LiDAR pixels, when there is a scan
 };
 
+// The network's map (in the space `output` names) aligned to the frame's
+// LiDAR map on its static pixels (those off the object): depth outputs by the
+// median ratio, inverse ones by a robust scale-and-shift fit. Empty, with
+// the reason, without a LiDAR map or a fit.
+cv::Mat align_to_lidar(const cv::Mat& network, vision::MonocularOutput output,
+                       const MonocularFrame& frame, std::string* reason = nullptr);
+
 // Relative outputs are scaled by the median ratio to the LiDAR map on its
 // static pixels (those off the object), inverse outputs fitted in scale and
 // shift to them: the evaluation's oracle alignment, which the table names.

@@ -45,23 +45,6 @@ std::optional<vision::SceneAnchor> anchor_of(const SceneFrame& f, double range_m
   return vision::SceneAnchor{value, range_m / ray, 1.0};
 }
 
-cv::Mat oracle_aligned(const SceneFrame& f) {
-  const cv::Mat static_pixels = (f.frame.depth_map_m > 0) & (f.frame.object_mask == 0);
-  if (f.output != vision::MonocularOutput::kInverseDepth) {
-    const double s = vision::median_ratio_scale(f.network, f.frame.depth_map_m, static_pixels);
-    return std::isfinite(s) ? cv::Mat(f.network * s) : cv::Mat();
-  }
-  std::vector<cv::Point> pixels;
-  cv::findNonZero(static_pixels, pixels);
-  std::vector<vision::SceneAnchor> anchors;
-  const size_t step = std::max<size_t>(1, pixels.size() / 4000);
-  for (size_t i = 0; i < pixels.size(); i += step)
-    anchors.push_back(
-        {f.network.at<float>(pixels[i]), f.frame.depth_map_m.at<float>(pixels[i]), 1});
-  const vision::SceneAnchorFit fit = vision::fit_scene_anchor(f.output, anchors);
-  return fit.ok() ? vision::apply_scene_anchor(fit, f.network) : cv::Mat();
-}
-
 }  // namespace
 
 SceneDepthResult evaluate_scene_depth(const std::string& method, const std::string& anchor,
@@ -109,7 +92,8 @@ SceneDepthResult evaluate_scene_depth(const std::string& method, const std::stri
           out.example_lidar_m = f->frame.depth_map_m;
         }
       }
-      add(oracle_name, "the LiDAR map's static pixels", oracle_aligned(*f));
+      add(oracle_name, "the LiDAR map's static pixels",
+          align_to_lidar(f->network, f->output, f->frame));
     }
   }
   return out;

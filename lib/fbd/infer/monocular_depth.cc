@@ -2,6 +2,8 @@
 
 #include <torch/torch.h>
 
+#include <cstring>
+
 #include "fbd/core/error.h"
 #include "fbd/models/monodepth.h"
 #include "fbd/train/model_file.h"
