@@ -10,6 +10,7 @@
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
 #include "fbd/core/seeded_draw.h"
+#include "fbd/core/stats.h"
 #include "fbd/dataset/store_schema.h"
 #include "fbd/models/imported_weights.h"
 #include "fbd/models/monodepth.h"
@@ -41,6 +42,14 @@ at::Tensor edge_aware_smoothness(const at::Tensor& disparity, const at::Tensor& 
   const at::Tensor wx = torch::exp(-dx(image).mean(1, true));
   const at::Tensor wy = torch::exp(-dy(image).mean(1, true));
   return (dx(d) * wx).mean() + (dy(d) * wy).mean();
+}
+
+// x [B, C, h, w] bilinearly to the size of `like`'s last two axes.
+at::Tensor resized(const at::Tensor& x, const at::Tensor& like) {
+  return F::interpolate(x, F::InterpolateFuncOptions()
+                               .size(std::vector<int64_t>{like.size(2), like.size(3)})
+                               .mode(torch::kBilinear)
+                               .align_corners(false));
 }
 
 cv::Mat as_mat(const at::Tensor& map) {  // [H, W] float CPU contiguous
@@ -84,6 +93,7 @@ class MonodepthTask : public TrainTask {
               images_.size(1), " (padded by reflection to ", (images_.size(2) + 31) / 32 * 32, "x",
               (images_.size(1) + 31) / 32 * 32, ")");
 
+    l1_loss_ = config.map_loss == "l1";
     options_.scales = config.monodepth_scales;
     options_.min_depth_m = config.min_depth_m;
     options_.max_depth_m = config.max_depth_m;
@@ -137,40 +147,28 @@ class MonodepthTask : public TrainTask {
     const at::Tensor& image = batch.at("image");
     const at::Tensor& truth = batch.at("depth_m");
     const at::Tensor valid = truth.gt(0);
+    // The batch's LiDAR pixels, once for every scale.
+    const bool scanned = valid.any().item<bool>();
+    const at::Tensor t = scanned ? truth.masked_select(valid) : at::Tensor();
     const std::vector<at::Tensor> disparity = net_->forward(image);
     at::Tensor loss = torch::zeros({}, image.options());
     at::Tensor full_depth;
     for (size_t s = 0; s < disparity.size(); ++s) {
       // Every scale is scored at the full size (Monodepth2's choice: coarse
       // scales then cannot hide holes in the texture-less areas).
-      const at::Tensor up =
-          s == 0 ? disparity[s]
-                 : F::interpolate(disparity[s],
-                                  F::InterpolateFuncOptions()
-                                      .size(std::vector<int64_t>{image.size(2), image.size(3)})
-                                      .mode(torch::kBilinear)
-                                      .align_corners(false));
+      const at::Tensor up = s == 0 ? disparity[s] : resized(disparity[s], image);
       const at::Tensor depth = net_->depth_from_disparity(up);
       if (s == 0) full_depth = depth;
       at::Tensor term;
-      if (valid.any().item<bool>()) {
-        const at::Tensor p = depth.masked_select(valid), t = truth.masked_select(valid);
-        if (config_.map_loss == "l1") {
-          term = (p - t).abs().mean();
-        } else {
-          const at::Tensor g = torch::log(p) - torch::log(t);
-          term = (g.pow(2).mean() - config_.silog_lambda * g.mean().pow(2)).clamp_min(1e-8).sqrt();
-        }
-      } else {
+      if (!scanned) {
         term = depth.sum() * 0;  // no LiDAR pixel in the batch: only the smoothness speaks
+      } else if (l1_loss_) {
+        term = (depth.masked_select(valid) - t).abs().mean();
+      } else {
+        const at::Tensor g = torch::log(depth.masked_select(valid)) - torch::log(t);
+        term = (g.pow(2).mean() - config_.silog_lambda * g.mean().pow(2)).clamp_min(1e-8).sqrt();
       }
-      const at::Tensor scaled_image =
-          s == 0 ? image
-                 : F::interpolate(image, F::InterpolateFuncOptions()
-                                             .size(std::vector<int64_t>{disparity[s].size(2),
-                                                                        disparity[s].size(3)})
-                                             .mode(torch::kBilinear)
-                                             .align_corners(false));
+      const at::Tensor scaled_image = s == 0 ? image : resized(image, disparity[s]);
       loss = loss + term +
              config_.smoothness_weight / static_cast<double>(1 << s) *
                  edge_aware_smoothness(disparity[s], scaled_image);
@@ -183,12 +181,12 @@ class MonodepthTask : public TrainTask {
     sums.add("loss", loss.item<double>() * n);
     const int64_t h = batch.at("height").item<int64_t>(), w = batch.at("width").item<int64_t>();
     const at::Tensor p = full_depth.slice(2, 0, h).slice(3, 0, w).squeeze(1).cpu().contiguous();
-    const at::Tensor t = truth.slice(2, 0, h).slice(3, 0, w).squeeze(1).cpu().contiguous();
+    const at::Tensor tr = truth.slice(2, 0, h).slice(3, 0, w).squeeze(1).cpu().contiguous();
     vision::DepthMapMetricOptions metric_options;
     metric_options.min_depth_m = options_.min_depth_m;
     metric_options.max_depth_m = options_.max_depth_m;
     for (int64_t i = 0; i < p.size(0); ++i) {
-      const at::Tensor pi = p[i].contiguous(), ti = t[i].contiguous();
+      const at::Tensor pi = p[i].contiguous(), ti = tr[i].contiguous();
       const vision::DepthMapMetrics m =
           vision::depth_map_metrics(as_mat(pi), as_mat(ti), {}, metric_options);
       if (m.images == 0) continue;
@@ -210,13 +208,8 @@ class MonodepthTask : public TrainTask {
     std::vector<double> out{s.ratio("loss", "rows")};
     for (const char* m : kMapMetrics) {
       const auto it = s.values.find(m);
-      double sum = 0;
-      if (it == s.values.end() || it->second.empty()) {
-        out.push_back(std::nan(""));
-        continue;
-      }
-      for (double v : it->second) sum += v;
-      out.push_back(sum / static_cast<double>(it->second.size()));  // per frame, then the mean
+      // Per frame, then the mean over frames.
+      out.push_back(it == s.values.end() || it->second.empty() ? std::nan("") : mean(it->second));
     }
     return out;
   }
@@ -225,6 +218,7 @@ class MonodepthTask : public TrainTask {
 
  private:
   TrainConfig config_;
+  bool l1_loss_ = false;  // --map-loss l1; else silog
   at::Tensor images_, maps_;
   std::vector<std::string> recordings_;
   models::MonodepthOptions options_;
