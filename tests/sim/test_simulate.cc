@@ -2,8 +2,11 @@
 // and with FFmpeg's command-line tools, checked against the physics.
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include "../support/temp_dir.h"
@@ -16,6 +19,7 @@
 #include "fbd/io/media_reader.h"
 #include "fbd/io/rig.h"
 #include "fbd/io/truth.h"
+#include "fbd/sim/camera_model.h"
 #include "fbd/sim/dataset_writer.h"
 #include "fbd/sim/propagation.h"
 #include "fbd/sim/scenario.h"
@@ -43,6 +47,7 @@ TEST(Simulate, TinyDatasetReadsBackWithOurReadersAndFfprobe) {
   const io::Manifest m = io::read_manifest(dir / "manifest.csv");
   ASSERT_EQ(m.entries.size(), 4u);
   const io::Rig rig = io::read_rig(dir / "rig.toml");
+  double max_pitch_deg = 0;
   for (const auto& e : m.entries) {
     SCOPED_TRACE(e.clip_id);
     const io::ClipTruth t = io::read_truth(dir.path() / "truth" / (e.clip_id + ".json"));
@@ -76,6 +81,33 @@ TEST(Simulate, TinyDatasetReadsBackWithOurReadersAndFfprobe) {
     EXPECT_EQ(scan.devices.at(0).device_type, 6);
     EXPECT_GT(t.anchor_range_m, 0.0);
     EXPECT_NO_THROW(rig.camera_for(e.clip_id));
+    // The rig's one lidar→camera transform, undone by the camera's own pitch,
+    // puts the scan's ground level: the LiDAR is fixed to the phone and
+    // shares its aim. A scan projected as if the camera looked level would
+    // see the ground tilted by the pitch, spread over metres in height.
+    CameraOptions cam;
+    cam.pitch_deg = t.pitch_deg;
+    const CameraModel camera(cam);
+    std::map<long, int> height_bins;  // 0.1 m bins of the world height
+    int seen = 0;
+    for (const io::LidarFrame& f : scan.frames) {
+      for (const io::LidarPoint& q : f.points) {
+        Eigen::Vector3d c;
+        for (int i = 0; i < 3; ++i)
+          c[i] = rig.lidar_to_camera_rotation[i][0] * q.x_m +
+                 rig.lidar_to_camera_rotation[i][1] * q.y_m +
+                 rig.lidar_to_camera_rotation[i][2] * q.z_m + rig.lidar_to_camera_translation_m[i];
+        const Eigen::Vector3d w = camera.camera_to_world(c);
+        if (!(w.z() > 2.0 && w.z() < 40.0)) continue;
+        ++seen;
+        ++height_bins[std::lround(std::floor(w.y() / 0.1))];
+      }
+    }
+    int mode = 0;
+    for (const auto& [bin, n] : height_bins) mode = std::max(mode, n);
+    ASSERT_GT(seen, 0);
+    EXPECT_GT(static_cast<double>(mode) / seen, 0.25) << "pitch " << t.pitch_deg << " deg";
+    max_pitch_deg = std::max(max_pitch_deg, std::abs(t.pitch_deg));
     // Truth arithmetic: arrival = contact + d / v(T) + AV offset.
     const double v = speed_of_sound_mps(t.temperature_c);
     for (const io::TruthEvent& ev : t.events) {
@@ -86,6 +118,7 @@ TEST(Simulate, TinyDatasetReadsBackWithOurReadersAndFfprobe) {
     }
   }
   EXPECT_TRUE(fs::exists(dir / "truth" / (m.entries[0].clip_id + "_mask.h5")));
+  EXPECT_GT(max_pitch_deg, 2.0);  // else the anchor check above cannot see a misaligned scan
 }
 
 TEST(Simulate, TruthMasksLabelEachBody) {

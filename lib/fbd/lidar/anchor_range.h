@@ -48,7 +48,7 @@ struct AnchorRangeOptions {
   // Ground plane by RANSAC.
   double ground_distance_threshold_m = 0.06;  // 3 sigma of the range noise
   int ground_max_iterations = 500;
-  double ground_max_tilt_deg = 20.0;  // from the camera's down axis: slopes, pitch
+  double ground_max_tilt_deg = 40.0;  // from the camera's up axis: its pitch plus a slope
 
   // Euclidean clustering of what stands above the ground.
   double cluster_tolerance_m = 0.25;

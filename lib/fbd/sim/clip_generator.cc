@@ -291,9 +291,9 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
     const double edge = 0.3 + 0.2 * u(lidar_rng);
     anchor.size_m = {edge, edge, anchor.shape == AnchorShape::kCone ? edge * 1.5 : edge};
     const double height_above_floor = 0.6 + 0.5 * u(lidar_rng);
-    const Eigen::Vector3d centre_cam(first.position_m.x(), plan.ground_y_m - height_above_floor,
-                                     first.position_m.z());
-    const Eigen::Vector3d centre = camera_to_livox(centre_cam);
+    const Eigen::Vector3d centre_world(first.position_m.x(), plan.ground_y_m - height_above_floor,
+                                       first.position_m.z());
+    const Eigen::Vector3d centre = camera_to_livox(centre_world);
     anchor.center_m = {centre.x(), centre.y(), centre.z()};
     anchor.yaw_deg = 90.0 * u(lidar_rng);
     scan.anchor = anchor;
@@ -301,10 +301,14 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
     back.point_m = {scene_params.backdrop_depth_m, 0.0, 0.0};
     back.normal = {-1.0, 0.0, 0.0};
     scan.walls.push_back(back);
+    // The LiDAR is fixed to the phone, as on a real rig: it shares the camera's
+    // pitch, and its offset is in camera axes, so rig.toml's one lidar→camera
+    // transform holds for every clip whatever its aim.
     LidarPose pose;
     const Eigen::Vector3d off(c.lidar_offset_m[0], c.lidar_offset_m[1], c.lidar_offset_m[2]);
-    const Eigen::Vector3d off_l = camera_to_livox(off);
+    const Eigen::Vector3d off_l = camera_to_livox(camera.camera_to_world(off));
     pose.position_m = {off_l.x(), off_l.y(), off_l.z()};
+    pose.pitch_deg = plan.pitch_deg;  // Livox pitch turns x (forward) toward −z (down)
     LivoxScanOptions so;
     so.duration_s = c.lidar_duration_s;
     so.range_noise_m = c.lidar_range_noise_m;
@@ -315,8 +319,9 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
       rec.frames = result.frames;
       io::write_point_cloud_pcd(root / paths.pcd, io::merge_frames(rec));
     }
-    truth.anchor_center_m = {centre_cam.x(), centre_cam.y(), centre_cam.z()};
-    truth.anchor_range_m = centre_cam.norm();
+    const Eigen::Vector3d centre_camera = camera.world_to_camera(centre_world);
+    truth.anchor_center_m = {centre_camera.x(), centre_camera.y(), centre_camera.z()};
+    truth.anchor_range_m = centre_world.norm();
   }
 
   // ---- Manifest row and truth (last: marks the clip complete) ----
