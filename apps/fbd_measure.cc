@@ -35,8 +35,9 @@ int main(int argc, char** argv) {
   calibrate->fallthrough();  // --rig, --temperature-c and the rest belong to the parent
   double known_distance_m = 0;
   std::vector<std::string> clips;
-  calibrate->add_option("--known-distance-m", known_distance_m,
-                        "Distance from the phone to every impact in the clips (m)")
+  calibrate
+      ->add_option("--known-distance-m", known_distance_m,
+                   "Distance from the phone to every impact in the clips (m)")
       ->required();
   calibrate->add_option("clips", clips, "Recordings at that distance")->required();
   return cmd.run(argc, argv, [&] {
@@ -49,10 +50,11 @@ int main(int argc, char** argv) {
           fbd::infer::calibrate_offset(at, config, temperature_given);
       for (const std::string& note : cal.notes) fbd::log::warn(note);
       fbd::infer::write_calibration(config.rig, cal);
-      std::printf("calibrate: %zu impact(s); audio-video offset %.3f ms, spread %.3f ms; written "
-                  "to %s\n",
-                  cal.offsets_s.size(), cal.av_offset_s * 1e3, cal.av_offset_spread_s * 1e3,
-                  config.rig.string().c_str());
+      std::printf(
+          "calibrate: %zu impact(s); audio-video offset %.3f ms, spread %.3f ms; written "
+          "to %s\n",
+          cal.offsets_s.size(), cal.av_offset_s * 1e3, cal.av_offset_spread_s * 1e3,
+          config.rig.string().c_str());
       return;
     }
     if (clip.empty()) fbd::throw_input_error("clip", "give the recording to measure");
@@ -82,6 +84,9 @@ int main(int argc, char** argv) {
     };
     attempt(config.plot, [&](const auto& out) { fbd::infer::write_timeline_plot(out, m); });
     attempt(config.overlay, [&](const auto& out) { fbd::infer::write_overlay(out, m); });
+    if (m.scene && m.scene->ok())
+      attempt(config.scene_depth,
+              [&](const auto& out) { fbd::infer::write_depth_map(out, m.scene->depth_m); });
     if (failed) throw *failed;
   });
 }

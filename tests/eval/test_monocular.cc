@@ -31,6 +31,7 @@ class FakeNet : public infer::MonocularDepth {
   }
   vision::MonocularOutput output() const override { return output_; }
   const std::filesystem::path& path() const override { return path_; }
+  int frame_width_px() const override { return 0; }
 
  private:
   vision::MonocularOutput output_;

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <set>
 
 #include "../support/config_keys.h"
@@ -20,8 +21,10 @@
 #include "fbd/core/log.h"
 #include "fbd/infer/calibrate.h"
 #include "fbd/infer/measure.h"
+#include "fbd/infer/scene_depth.h"
 #include "fbd/io/audio_file.h"
 #include "fbd/io/manifest.h"
+#include "fbd/io/media_reader.h"
 #include "fbd/io/media_writer.h"
 #include "fbd/io/rig.h"
 #include "fbd/io/truth.h"
@@ -164,6 +167,130 @@ TEST_F(MeasureTest, JsonAndCsvHoldOneRecordPerEvent) {
   const std::string text((std::istreambuf_iterator<char>(csv)), {});
   EXPECT_EQ(static_cast<size_t>(std::count(text.begin(), text.end(), '\n')), m.events.size() + 1);
   EXPECT_NE(measurement_table(m).find("physics"), std::string::npos);
+}
+
+// A TorchScript "monocular network" whose relative depth grows down the
+// image, 1 at the top row to 2 at the bottom: anchoring must scale it so
+// that the depth at each impact's object is the measured one.
+fs::path script_ramp_network(const fs::path& dir) {
+  write_text_file_atomic(dir / "ramp.py",
+                         "import sys, torch\n"
+                         "class M(torch.nn.Module):\n"
+                         "    def forward(self, x):\n"
+                         "        h, w = x.shape[2], x.shape[3]\n"
+                         "        ramp = 1.0 + torch.arange(h, dtype=torch.float32) / h\n"
+                         "        return ramp.view(1, 1, h, 1).expand(1, 1, h, w)\n"
+                         "torch.jit.script(M()).save(sys.argv[1])\n");
+  const fs::path out = dir / "ramp.pt";
+  EXPECT_EQ(
+      std::system(("/usr/bin/python3 " + (dir / "ramp.py").string() + " " + out.string()).c_str()),
+      0)
+      << "/usr/bin/python3 cannot script a module: run scripts/install-deps.sh";
+  return out;
+}
+
+TEST_F(MeasureTest, SceneDepthIsAnchoredOnTheImpactsDepths) {
+  testing::TempDir tmp;
+  MeasureConfig c;
+  c.clip = clips().front().first;
+  c.scene_depth = tmp / "scene.png";
+  c.scene_model = script_ramp_network(tmp.path());
+  c.scene_output = "relative";
+  c.scene_frame_width = 320;
+  c.scene_multiple_of = 1;
+  const Measurement m = measure(c, false);
+  ASSERT_FALSE(m.events.empty());
+  ASSERT_TRUE(m.scene);
+  const SceneDepth& s = *m.scene;
+  ASSERT_TRUE(s.ok()) << s.reason;
+  ASSERT_EQ(s.depth_m.cols, 320);
+  const io::MediaInfo info = io::probe_media(c.clip);
+  EXPECT_EQ(s.depth_m.rows, std::lround(320.0 * info.video->height / info.video->width));
+  // The first anchored impact: the map's depth at its box equals its
+  // measured range brought onto the optical axis.
+  const MeasuredEvent* e = nullptr;
+  for (const MeasuredEvent& x : m.events)
+    if (x.index == s.impacts.front() && x.method == "physics" && (!e || x.fps > e->fps)) e = &x;
+  ASSERT_TRUE(e);
+  const io::CameraIntrinsics k =
+      io::default_intrinsics(info.video->width, info.video->height, 67.0);
+  const double u = e->box[0] + 0.5 * e->box[2], v = e->box[1] + 0.5 * e->box[3];
+  const double a = (u - k.cx_px) / k.fx_px, b = (v - k.cy_px) / k.fy_px;
+  const double z = *e->depth_m / std::sqrt(1 + a * a + b * b);
+  const double scale = 320.0 / info.video->width;
+  const int row = static_cast<int>(v * scale), col = static_cast<int>(u * scale);
+  EXPECT_NEAR(s.depth_m.at<float>(row, col), z, 0.03 * z);
+  // The network's shape is kept: the bottom row twice as far as the top.
+  EXPECT_NEAR(s.depth_m.at<float>(s.depth_m.rows - 1, 0) / s.depth_m.at<float>(0, 0),
+              2.0 - 1.0 / s.depth_m.rows, 1e-3);
+  // JSON says how it was made; the PNG holds depth × 256.
+  write_measurement_json(tmp / "m.json", m);
+  std::ifstream in(tmp / "m.json");
+  const nlohmann::json j = nlohmann::json::parse(in).at("scene_depth");
+  EXPECT_EQ(j.at("output").get<std::string>(), "relative");
+  EXPECT_GE(j.at("anchors_used").get<int>(), 1);
+  EXPECT_EQ(j.at("file").get<std::string>(), c.scene_depth.string());
+  EXPECT_NE(measurement_table(m).find("scene depth"), std::string::npos);
+  write_depth_map(c.scene_depth, s.depth_m);
+  const cv::Mat png = cv::imread(c.scene_depth.string(), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(png.type(), CV_16UC1);
+  EXPECT_NEAR(png.at<uint16_t>(row, col) / 256.0, s.depth_m.at<float>(row, col), 1.0 / 256);
+}
+
+TEST_F(MeasureTest, SceneDepthRefusesBadOptionsBeforeAnyWork) {
+  testing::TempDir tmp;
+  MeasureConfig c;
+  c.clip = tmp / "never-opened.mov";  // the options are refused before the clip is read
+  c.scene_depth = tmp / "scene.jpg";
+  c.scene_model = tmp / "none.pt";
+  EXPECT_NE(message_of([&] { measure(c, false); }).find("scene.jpg"), std::string::npos);
+  c.scene_depth = tmp / "scene.png";
+  EXPECT_NE(message_of([&] { measure(c, false); }).find("none.pt: no such model file"),
+            std::string::npos);
+  c.scene_model.clear();
+  EXPECT_NE(message_of([&] { measure(c, false); }).find("needs a monocular network"),
+            std::string::npos);
+  c.scene_anchor = "learned";
+  EXPECT_NE(message_of([&] { measure(c, false); }).find("--scene-anchor"), std::string::npos);
+  c.scene_anchor = "physics";
+  c.scene_region = "above";
+  c.scene_model = tmp / "none.pt";
+  EXPECT_NE(message_of([&] { measure(c, false); }).find("anchor_region"), std::string::npos);
+  write_text_file_atomic(tmp / "not-a-model.pt", "hello");
+  c.scene_region = "object";
+  c.scene_model = tmp / "not-a-model.pt";
+  EXPECT_NE(message_of([&] { measure(c, false); }).find("not-a-model.pt"), std::string::npos);
+  EXPECT_FALSE(fs::exists(c.scene_depth));
+}
+
+TEST(DepthMapFile, PngHoldsDepthTimes256AndTiffFloatMetres) {
+  testing::TempDir tmp;
+  cv::Mat d(2, 3, CV_32FC1, cv::Scalar(0));
+  d.at<float>(0, 1) = 1.5f;
+  d.at<float>(0, 2) = 12.3456f;
+  d.at<float>(1, 0) = 300.0f;  // beyond 16 bits at 1/256 m: saturates
+  d.at<float>(1, 1) = -2.0f;   // no depth
+  write_depth_map(tmp / "d.png", d);
+  const cv::Mat png = cv::imread((tmp / "d.png").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(png.type(), CV_16UC1);
+  EXPECT_EQ(png.at<uint16_t>(0, 0), 0);
+  EXPECT_EQ(png.at<uint16_t>(0, 1), 384);
+  EXPECT_EQ(png.at<uint16_t>(0, 2), std::lround(12.3456 * 256));
+  EXPECT_EQ(png.at<uint16_t>(1, 0), 65535);
+  EXPECT_EQ(png.at<uint16_t>(1, 1), 0);
+  write_depth_map(tmp / "d.tiff", d);
+  const cv::Mat tif = cv::imread((tmp / "d.tiff").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(tif.type(), CV_32FC1);
+  EXPECT_FLOAT_EQ(tif.at<float>(0, 2), 12.3456f);
+  EXPECT_NE(message_of([&] { write_depth_map(tmp / "d.exr", d); }).find("d.exr"),
+            std::string::npos);
+  write_depth_map(tmp / "new-folder" / "d.png", d);  // a missing folder is made
+  EXPECT_TRUE(fs::exists(tmp / "new-folder" / "d.png"));
+  EXPECT_NE(
+      message_of([&] { write_depth_map(tmp / "d.png" / "d.png", d); }).find("cannot be written"),
+      std::string::npos);
+  for (const auto& f : fs::recursive_directory_iterator(tmp.path()))
+    EXPECT_EQ(f.path().filename().string().rfind(".tmp.", 0), std::string::npos) << f.path();
 }
 
 TEST_F(MeasureTest, AWindowWithoutImpactsGivesNoEventsAndSaysWhy) {

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/imgproc.hpp>
+
 #include "fbd/core/error.h"
 #include "fbd/vision/depth_map_metrics.h"
 #include "fbd/vision/scene_anchor.h"
@@ -222,6 +224,23 @@ TEST(SceneAnchor, ApplyGivesNoDepthWhereInverseDepthIsNotPositive) {
   cv::Mat doubles;
   network.convertTo(doubles, CV_64FC1);
   EXPECT_THROW(apply_scene_anchor(fit, doubles), Error);
+}
+
+// The band under a body: as wide as its box, half as tall, right below it;
+// the body's own mask where the band would leave the frame.
+TEST(AnchorRegion, TheBandBelowTheObjectOrItsMaskAtTheFramesEdge) {
+  cv::Mat mask(20, 30, CV_8UC1, cv::Scalar(0));
+  mask(cv::Rect(10, 4, 6, 8)).setTo(1);
+  EXPECT_EQ(cv::countNonZero(anchor_region_pixels(mask, AnchorRegion::kObject) != mask), 0);
+  const cv::Mat below = anchor_region_pixels(mask, AnchorRegion::kBelow);
+  EXPECT_EQ(cv::boundingRect(below), cv::Rect(10, 12, 6, 4));
+  EXPECT_EQ(cv::countNonZero(below), 24);
+  cv::Mat low(20, 30, CV_8UC1, cv::Scalar(0));
+  low(cv::Rect(3, 14, 4, 6)).setTo(1);  // touches the bottom row
+  EXPECT_EQ(cv::countNonZero(anchor_region_pixels(low, AnchorRegion::kBelow) != low), 0);
+  EXPECT_EQ(parse_anchor_region("below"), AnchorRegion::kBelow);
+  EXPECT_EQ(to_string(AnchorRegion::kObject), "object");
+  EXPECT_THROW(parse_anchor_region("above"), Error);
 }
 
 }  // namespace

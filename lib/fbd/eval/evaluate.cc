@@ -245,15 +245,9 @@ EvalOutcome evaluate(const EvalConfig& config) {
   vision::MonocularOutput scripted_output = vision::MonocularOutput::kMetricDepth;
   if (wanted.count("monocular")) {
     scripted_output = vision::parse_monocular_output(config.baseline_output);
-    if (config.baseline_mean.size() != 3 || config.baseline_std.size() != 3)
-      throw_input_error("--baseline-mean", "--baseline-mean and --baseline-std take R, G, B");
-    scripted.input_width = config.baseline_input_width;
-    scripted.input_height = config.baseline_input_height;
-    scripted.multiple_of = config.baseline_multiple_of;
-    for (size_t c = 0; c < 3; ++c) {
-      scripted.mean[c] = config.baseline_mean[c];
-      scripted.std[c] = config.baseline_std[c];
-    }
+    scripted = models::scripted_depth_options(
+        config.baseline_input_width, config.baseline_input_height, config.baseline_multiple_of,
+        config.baseline_mean, config.baseline_std, "--baseline-mean");
   }
   for (const fs::path& m : models.all) check_provenance(m, test_ids);
 

@@ -26,9 +26,6 @@ constexpr EnumNames<Metric, 4> kMetricNames{{{Metric::kDepth, "depth"},
                                              {Metric::kCorrespondence, "correspondence"},
                                              {Metric::kSceneDepth, "scene_depth"}}};
 
-constexpr EnumNames<AnchorRegion, 2> kAnchorRegionNames{
-    {{AnchorRegion::kObject, "object"}, {AnchorRegion::kBelow, "below"}}};
-
 const std::set<std::string> kTopKeys{"name",   "title",        "methods",          "group_by",
                                      "metric", "fps",          "distance_bands_m", "study",
                                      "anchor", "anchor_region"};
@@ -173,12 +170,6 @@ const std::vector<std::string>& correspondence_groups() {
 std::string to_string(Metric m) {
   return enum_name(kMetricNames, m);
 }
-std::string to_string(AnchorRegion r) {
-  return enum_name(kAnchorRegionNames, r);
-}
-AnchorRegion parse_anchor_region(const std::string& name) {
-  return parse_enum(kAnchorRegionNames, name, "anchor region", "anchor_region");
-}
 Metric parse_metric(const std::string& name) {
   return parse_enum(kMetricNames, name, "metric", "metric");
 }
@@ -262,7 +253,7 @@ Experiment read_experiment(const std::filesystem::path& path,
     if (e.metric != Metric::kSceneDepth)
       in.fail("anchor_region: only metric \"scene_depth\" has one");
     try {
-      e.anchor_region = parse_anchor_region(r);
+      e.anchor_region = vision::parse_anchor_region(r);
     } catch (const Error& err) {
       in.fail("anchor_region '" + r + "': " + err.reason());
     }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fbd/eval/per_event.h"
+#include "fbd/vision/scene_anchor.h"
 
 namespace fbd::eval {
 
@@ -17,9 +18,7 @@ std::string to_string(GroupBy g);
 GroupBy parse_group_by(const std::string& name);  // throws fbd::Error (input)
 
 // Metric::kSceneDepth: where a network's map is read at an impact.
-enum class AnchorRegion { kObject, kBelow };
-std::string to_string(AnchorRegion r);
-AnchorRegion parse_anchor_region(const std::string& name);  // object, below
+using vision::AnchorRegion;
 
 // What is measured per event.
 enum class Metric {

@@ -14,28 +14,12 @@ namespace fbd::eval {
 
 namespace {
 
-// Where the network is read at an impact. kBelow: a band as wide as the
-// object and half its height under it, the surface it lands on at the
-// contact frame, at the object's depth; a network sees a surface better than
-// a body a few pixels across. The object's own mask where the band leaves
-// the frame.
-cv::Mat anchor_pixels(const cv::Mat& object_mask, AnchorRegion region) {
-  if (region == AnchorRegion::kObject) return object_mask;
-  const cv::Rect b = cv::boundingRect(object_mask);
-  const cv::Rect band = cv::Rect(b.x, b.y + b.height, b.width, std::max(2, b.height / 2)) &
-                        cv::Rect(0, 0, object_mask.cols, object_mask.rows);
-  if (band.area() == 0) return object_mask;
-  cv::Mat out(object_mask.size(), CV_8UC1, cv::Scalar(0));
-  out(band).setTo(1);
-  return out;
-}
-
 // The network's value and the anchor's depth (camera z) at one impact.
 std::optional<vision::SceneAnchor> anchor_of(const SceneFrame& f, double range_m,
                                              AnchorRegion region) {
   if (cv::countNonZero(f.frame.object_mask) == 0) return std::nullopt;
   const double value =
-      vision::median_in_mask(f.network, anchor_pixels(f.frame.object_mask, region));
+      vision::median_in_mask(f.network, vision::anchor_region_pixels(f.frame.object_mask, region));
   // The anchor measures a range; the map holds z along the optical axis.
   const cv::Mat ones(f.network.size(), CV_32FC1, cv::Scalar(1.0f));
   const double ray = vision::median_in_mask(

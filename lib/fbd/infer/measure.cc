@@ -13,6 +13,7 @@
 #include "fbd/core/stopwatch.h"
 #include "fbd/infer/flash_measure.h"
 #include "fbd/infer/model_folder.h"
+#include "fbd/infer/monocular_depth.h"
 #include "fbd/infer/pipeline.h"
 #include "fbd/io/csv.h"
 #include "fbd/io/media_reader.h"
@@ -108,8 +109,8 @@ void keep_one_sound_per_contact(Measurement& m) {
     char t[32];
     std::snprintf(t, sizeof t, "%.4f", *e.t_video_s);
     m.notes.push_back("impact " + std::to_string(e.index) + " at " + std::to_string(e.fps) +
-                      " fps, " + e.method + ": no depth (its contact at " + t +
-                      " s is impact " + std::to_string(same->index) + "'s, an earlier sound)");
+                      " fps, " + e.method + ": no depth (its contact at " + t + " s is impact " +
+                      std::to_string(same->index) + "'s, an earlier sound)");
   }
   m.events = std::move(kept);
 }
@@ -165,6 +166,37 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
     net = std::make_shared<CorrespondenceNet>(models.mavnet);
     depth = std::make_shared<DepthEstimator>(models.depth.at("direct"));
   }
+  std::unique_ptr<MonocularDepth> scene_net;
+  SceneDepthOptions scene_options;
+  if (!config.scene_depth.empty()) {
+    if (config.scene_anchor != "physics" && config.scene_anchor != "learned")
+      throw_input_error("--scene-anchor",
+                        "'" + config.scene_anchor + "' is not physics or learned");
+    if ((config.scene_anchor == "physics" && !physics) ||
+        (config.scene_anchor == "learned" && !learned))
+      throw_input_error("--scene-anchor", "the " + config.scene_anchor +
+                                              " method does not run here, so it cannot anchor "
+                                              "the scene's map");
+    check_depth_map_path(config.scene_depth);
+    scene_options.region = vision::parse_anchor_region(config.scene_region);
+    if (config.scene_frame_width < 0)
+      throw_input_error("--scene-frame-width", "must not be negative");
+    fs::path model = config.scene_model;
+    if (model.empty() && !config.models.empty()) model = find_models(config.models).monodepth;
+    if (model.empty())
+      throw_input_error("--scene-depth",
+                        "needs a monocular network: --scene-model, or --models "
+                        "with a monodepth run (fbd-train monodepth)");
+    scene_net = load_monocular_model(
+        model, config.scene_output,
+        models::scripted_depth_options(config.scene_input_width, config.scene_input_height,
+                                       config.scene_multiple_of, config.scene_mean,
+                                       config.scene_std, "--scene-mean"));
+    scene_options.frame_width_px =
+        config.scene_frame_width > 0 ? config.scene_frame_width : scene_net->frame_width_px();
+    m.scene_model = model.string();
+    m.scene_file = config.scene_depth.string();
+  }
 
   auto t = Clock::now();
   io::MediaReader reader(config.clip);
@@ -207,6 +239,7 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
   }
 
   StageSeconds stages;
+  double stages_scene_s = 0;
   auto add_events = [&](const RecordingEstimate& est, const std::string& method) {
     stages += est.seconds;
     m.impacts = std::max(m.impacts, est.groups);
@@ -237,9 +270,10 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
           ev.reason = r.reason;
         } else if (method == "physics") {
           ev.depth_m = r.depth_physics_m;
-          ev.uncertainty_m = m.speed_of_sound_mps * std::sqrt(r.uncertainty_s * r.uncertainty_s +
-                                                              e.arrival.uncertainty_s * e.arrival.uncertainty_s +
-                                                              m.av_offset_spread_s * m.av_offset_spread_s);
+          ev.uncertainty_m =
+              m.speed_of_sound_mps * std::sqrt(r.uncertainty_s * r.uncertainty_s +
+                                               e.arrival.uncertainty_s * e.arrival.uncertainty_s +
+                                               m.av_offset_spread_s * m.av_offset_spread_s);
         } else {
           const auto d = r.learned_depth_m.find("direct");
           if (d != r.learned_depth_m.end()) ev.depth_m = d->second;
@@ -248,9 +282,8 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
         if (ev.depth_m)
           m.events.push_back(ev);
         else
-          m.notes.push_back("impact " + std::to_string(ev.index) + " at " +
-                            std::to_string(ev.fps) + " fps, " + method + ": no depth (" +
-                            ev.reason + ")");
+          m.notes.push_back("impact " + std::to_string(ev.index) + " at " + std::to_string(ev.fps) +
+                            " fps, " + method + ": no depth (" + ev.reason + ")");
       }
   };
   auto segmentations = std::make_shared<SegmentationCache>(po.mavnet.proposal);
@@ -262,16 +295,32 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
     po.masks = MaskMethod::kAutomatic;
     add_events(Pipeline(po, nullptr, {}).run(reader, track, segmentations), "physics");
   }
-  std::stable_sort(m.events.begin(), m.events.end(), [](const MeasuredEvent& a, const MeasuredEvent& b) {
-    return a.index != b.index ? a.index < b.index : a.fps > b.fps;
-  });
+  std::stable_sort(m.events.begin(), m.events.end(),
+                   [](const MeasuredEvent& a, const MeasuredEvent& b) {
+                     return a.index != b.index ? a.index < b.index : a.fps > b.fps;
+                   });
   keep_one_sound_per_contact(m);
-  m.stage_seconds = {{"open and audio", audio_s},    {"impacts", stages.impacts},
-                     {"decode", stages.decode},        {"masks", stages.masks},
-                     {"contact timing", stages.timing}, {"depth regressor", stages.depth}};
+  if (scene_net) {
+    // Each impact once, at its highest rate (events are sorted so).
+    std::vector<SceneImpact> anchors;
+    for (const MeasuredEvent& e : m.events)
+      if (e.method == config.scene_anchor && e.depth_m && e.t_video_s && e.box[2] > 0 &&
+          (anchors.empty() || anchors.back().index != e.index))
+        anchors.push_back(
+            {e.index, *e.t_video_s, cv::Rect(e.box[0], e.box[1], e.box[2], e.box[3]), *e.depth_m});
+    t = Clock::now();
+    m.scene = anchor_scene_depth(*scene_net, reader, camera, anchors, scene_options);
+    stages_scene_s = seconds_since(t);
+    if (!m.scene->ok()) m.notes.push_back("scene depth: " + m.scene->reason);
+  }
+  m.stage_seconds = {{"open and audio", audio_s},       {"impacts", stages.impacts},
+                     {"decode", stages.decode},         {"masks", stages.masks},
+                     {"contact timing", stages.timing}, {"depth regressor", stages.depth},
+                     {"scene depth", stages_scene_s}};
   if (impacts && m.impacts == 0)
-    m.notes.push_back(config.window.empty() ? "no impact sound found in the audio"
-                                            : "no impact sound found in the window " + config.window);
+    m.notes.push_back(config.window.empty()
+                          ? "no impact sound found in the audio"
+                          : "no impact sound found in the window " + config.window);
   if (config.event == "flash" || (config.event == "auto" && m.events.empty())) {
     if (config.event == "auto")
       m.notes.push_back("event auto: no impact gave a depth, so flash events were searched");
@@ -298,16 +347,38 @@ void write_measurement_json(const fs::path& path, const Measurement& m) {
     if (!e.reason.empty()) j["reason"] = e.reason;
     events.push_back(j);
   }
-  const nlohmann::json root{{"clip", m.clip},
-                            {"temperature_c", m.temperature_c},
-                            {"temperature_source", m.temperature_source},
-                            {"speed_of_sound_mps", m.speed_of_sound_mps},
-                            {"av_offset_s", m.av_offset_s},
-                            {"av_offset_spread_s", m.av_offset_spread_s},
-                            {"offset_source", m.offset_source},
-                            {"impacts", m.impacts},
-                            {"flashes", m.flashes},
-                            {"events", events}};
+  nlohmann::json root{{"clip", m.clip},
+                      {"temperature_c", m.temperature_c},
+                      {"temperature_source", m.temperature_source},
+                      {"speed_of_sound_mps", m.speed_of_sound_mps},
+                      {"av_offset_s", m.av_offset_s},
+                      {"av_offset_spread_s", m.av_offset_spread_s},
+                      {"offset_source", m.offset_source},
+                      {"impacts", m.impacts},
+                      {"flashes", m.flashes},
+                      {"events", events}};
+  if (m.scene) {
+    const SceneDepth& s = *m.scene;
+    nlohmann::json j{{"model", m.scene_model}, {"file", s.ok() ? m.scene_file : ""}};
+    if (s.ok()) {
+      j["output"] = vision::to_string(s.fit.output);
+      j["t_frame_s"] = s.t_frame_s;
+      j["frame_impact"] = s.frame_index;
+      j["width"] = s.depth_m.cols;
+      j["height"] = s.depth_m.rows;
+      j["scale"] = s.fit.scale;
+      j["shift_inv_m"] = s.fit.shift;
+      j["impacts"] = s.impacts;
+      j["anchors_used"] = s.fit.anchors_used;
+      j["outliers"] = s.fit.outliers;
+      j["median_rel_residual"] = std::isfinite(s.fit.median_rel_residual)
+                                     ? nlohmann::json(s.fit.median_rel_residual)
+                                     : nlohmann::json();
+    } else {
+      j["reason"] = s.reason;
+    }
+    root["scene_depth"] = j;
+  }
   write_text_file_atomic(path, root.dump(2) + "\n");
 }
 
@@ -327,21 +398,31 @@ std::string measurement_table(const Measurement& m) {
   std::ostringstream o;
   o << m.clip << ": " << m.impacts << " impact(s)";
   if (m.flashes > 0) o << ", " << m.flashes << " flash(es)";
-  o << "; temperature " << fmt(m.temperature_c, "%.1f")
-    << " °C (" << m.temperature_source << "), speed of sound " << fmt(m.speed_of_sound_mps, "%.1f")
-    << " m/s; audio-video offset " << fmt(m.av_offset_s * 1e3, "%.2f") << " ms (" << m.offset_source
-    << ")\n";
+  o << "; temperature " << fmt(m.temperature_c, "%.1f") << " °C (" << m.temperature_source
+    << "), speed of sound " << fmt(m.speed_of_sound_mps, "%.1f") << " m/s; audio-video offset "
+    << fmt(m.av_offset_s * 1e3, "%.2f") << " ms (" << m.offset_source << ")\n";
+  if (m.scene && m.scene->ok()) {
+    const SceneDepth& s = *m.scene;
+    o << "scene depth: " << s.depth_m.cols << "x" << s.depth_m.rows << " map of the frame at "
+      << fmt(s.t_frame_s, "%.4f") << " s, anchored on " << s.fit.anchors_used << " impact(s)"
+      << (s.fit.outliers ? " (" + std::to_string(s.fit.outliers) + " outlier(s))" : "")
+      << (s.fit.anchors_used > 1
+              ? ", median misfit " + fmt(100 * s.fit.median_rel_residual, "%.1f") + " %"
+              : "")
+      << "\n";
+  }
   if (m.events.empty()) return o.str();
-  o << "event   index  fps  method   t_video_s  t_audio_s  depth_m   ±m     quality  box / reason\n";
+  o << "event   index  fps  method   t_video_s  t_audio_s  depth_m   ±m     quality  box / "
+       "reason\n";
   auto cell = [](const std::optional<double>& v, const char* f) {
     return v ? fmt(*v, f) : std::string("—");
   };
   for (const MeasuredEvent& e : m.events) {
     char line[256];
     std::snprintf(line, sizeof line, "%-7s %-6d %-4d %-8s %-10s %-10s %-9s %-6s %-8s ",
-                  e.event.c_str(), e.index, e.fps,
-                  e.method.c_str(), cell(e.t_video_s, "%.4f").c_str(),
-                  cell(e.t_audio_s, "%.4f").c_str(), cell(e.depth_m, "%.2f").c_str(),
+                  e.event.c_str(), e.index, e.fps, e.method.c_str(),
+                  cell(e.t_video_s, "%.4f").c_str(), cell(e.t_audio_s, "%.4f").c_str(),
+                  cell(e.depth_m, "%.2f").c_str(),
                   e.depth_m ? fmt(e.uncertainty_m, "%.2f").c_str() : "—",
                   e.quality.empty() ? "—" : e.quality.c_str());
     o << line;

@@ -49,6 +49,9 @@ class MonodepthDepth : public MonocularDepth {
 
   vision::MonocularOutput output() const override { return vision::MonocularOutput::kMetricDepth; }
   const std::filesystem::path& path() const override { return path_; }
+  // It learnt on the store's frame_full, which fbd-build-dataset downscales
+  // to 256 px wide by default: objects keep the size in pixels it knows.
+  int frame_width_px() const override { return 256; }
 
  private:
   std::filesystem::path path_;
@@ -69,6 +72,7 @@ class ScriptedDepth : public MonocularDepth {
   }
   vision::MonocularOutput output() const override { return output_; }
   const std::filesystem::path& path() const override { return path_; }
+  int frame_width_px() const override { return 0; }
 
  private:
   std::filesystem::path path_;
@@ -86,6 +90,21 @@ std::unique_ptr<MonocularDepth> load_scripted_depth(const std::filesystem::path&
 
 std::unique_ptr<MonocularDepth> load_monodepth(const std::filesystem::path& model_file) {
   return std::make_unique<MonodepthDepth>(model_file);
+}
+
+std::unique_ptr<MonocularDepth> load_monocular_model(const std::filesystem::path& file,
+                                                     const std::string& output,
+                                                     const models::ScriptedDepthOptions& scripted) {
+  if (!std::filesystem::is_regular_file(file))
+    throw_input_error(file.string(), "no such model file");
+  bool trained_here = true;
+  try {
+    train::read_model_info(file);
+  } catch (const Error&) {
+    trained_here = false;  // not one of fbd-train's files: TorchScript, or nothing
+  }
+  if (trained_here) return load_monodepth(file);
+  return load_scripted_depth(file, scripted, vision::parse_monocular_output(output));
 }
 
 }  // namespace fbd::infer

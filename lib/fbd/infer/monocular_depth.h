@@ -21,6 +21,8 @@ class MonocularDepth {
   virtual cv::Mat predict(const cv::Mat& rgb) const = 0;
   virtual vision::MonocularOutput output() const = 0;
   virtual const std::filesystem::path& path() const = 0;
+  // The frame width it expects on a new recording; 0: any (it resizes itself).
+  virtual int frame_width_px() const = 0;
 };
 
 // A model file of `fbd-train monodepth`: metric depth in metres. Throws
@@ -33,5 +35,13 @@ std::unique_ptr<MonocularDepth> load_monodepth(const std::filesystem::path& mode
 std::unique_ptr<MonocularDepth> load_scripted_depth(const std::filesystem::path& file,
                                                     const models::ScriptedDepthOptions& options,
                                                     vision::MonocularOutput output);
+
+// A monocular network from a file: a model of `fbd-train monodepth` (metric
+// depth), or else any TorchScript network with `scripted` and its `output`
+// ("metric", "relative" or "inverse"). Throws fbd::Error (input) naming the
+// file when it is neither.
+std::unique_ptr<MonocularDepth> load_monocular_model(const std::filesystem::path& file,
+                                                     const std::string& output,
+                                                     const models::ScriptedDepthOptions& scripted);
 
 }  // namespace fbd::infer

@@ -230,4 +230,21 @@ torch::Tensor ScriptedDepthNet::run(const torch::Tensor& input) {
   return torch::where(finite, depth, torch::zeros_like(depth));
 }
 
+ScriptedDepthOptions scripted_depth_options(int64_t input_width, int64_t input_height,
+                                            int64_t multiple_of, const std::vector<double>& mean,
+                                            const std::vector<double>& std,
+                                            const std::string& mean_flag) {
+  if (mean.size() != 3 || std.size() != 3)
+    throw_input_error(mean_flag, "the input's mean and std take three numbers each: R, G, B");
+  ScriptedDepthOptions o;
+  o.input_width = input_width;
+  o.input_height = input_height;
+  o.multiple_of = multiple_of;
+  for (size_t c = 0; c < 3; ++c) {
+    o.mean[c] = mean[c];
+    o.std[c] = std[c];
+  }
+  return o;
+}
+
 }  // namespace fbd::models

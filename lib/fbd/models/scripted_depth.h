@@ -17,6 +17,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace fbd::models {
 
@@ -35,6 +36,14 @@ struct ScriptedDepthOptions {
   std::array<double, 3> std{0.229, 0.224, 0.225};
   torch::Device device = torch::kCPU;
 };
+
+// The options from a command's flags: the mean and std as lists of R, G, B.
+// Throws fbd::Error (input) naming `mean_flag` when either list is not three
+// numbers (the sizes are checked when the network loads).
+ScriptedDepthOptions scripted_depth_options(int64_t input_width, int64_t input_height,
+                                            int64_t multiple_of, const std::vector<double>& mean,
+                                            const std::vector<double>& std,
+                                            const std::string& mean_flag);
 
 // Not a trainable torch::nn::Module: the weights are frozen in the file, and
 // the class only feeds the network and reads its answer.

@@ -5,6 +5,8 @@
 #include <optional>
 #include <utility>
 
+#include <opencv2/imgproc.hpp>
+
 #include "fbd/core/enum_names.h"
 #include "fbd/core/error.h"
 #include "fbd/core/stats.h"
@@ -22,6 +24,28 @@ std::string to_string(MonocularOutput output) {
 
 MonocularOutput parse_monocular_output(const std::string& name) {
   return parse_enum(kMonocularOutputNames, name, "monocular output", "output");
+}
+
+constexpr EnumNames<AnchorRegion, 2> kAnchorRegionNames{
+    {{AnchorRegion::kObject, "object"}, {AnchorRegion::kBelow, "below"}}};
+
+std::string to_string(AnchorRegion region) {
+  return enum_name(kAnchorRegionNames, region);
+}
+
+AnchorRegion parse_anchor_region(const std::string& name) {
+  return parse_enum(kAnchorRegionNames, name, "anchor region", "anchor_region");
+}
+
+cv::Mat anchor_region_pixels(const cv::Mat& object_mask, AnchorRegion region) {
+  if (region == AnchorRegion::kObject) return object_mask;
+  const cv::Rect b = cv::boundingRect(object_mask);
+  const cv::Rect band = cv::Rect(b.x, b.y + b.height, b.width, std::max(2, b.height / 2)) &
+                        cv::Rect(0, 0, object_mask.cols, object_mask.rows);
+  if (b.area() == 0 || band.area() == 0) return object_mask;
+  cv::Mat out(object_mask.size(), CV_8UC1, cv::Scalar(0));
+  out(band).setTo(1);
+  return out;
 }
 
 namespace {

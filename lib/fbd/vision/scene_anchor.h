@@ -21,6 +21,20 @@ enum class MonocularOutput { kMetricDepth, kRelativeDepth, kInverseDepth };
 std::string to_string(MonocularOutput output);
 MonocularOutput parse_monocular_output(const std::string& name);  // metric, relative, inverse
 
+// Where the network is read at an impact: inside the object, or on the band
+// of surface just below it, what a falling body lands on at the contact
+// frame, at the body's depth (a network sees a surface better than a body a
+// few pixels across).
+enum class AnchorRegion { kObject, kBelow };
+std::string to_string(AnchorRegion region);
+AnchorRegion parse_anchor_region(const std::string& name);  // object, below
+
+// The pixels (CV_8UC1, nonzero) to read at an impact whose body covers
+// `object_mask` (CV_8UC1): the mask itself, or a band as wide as the body's
+// box and half its height (at least 2 px) under it. The mask where the band
+// leaves the frame.
+cv::Mat anchor_region_pixels(const cv::Mat& object_mask, AnchorRegion region);
+
 // One impact: what the network says at the object and what FBDepth says.
 struct SceneAnchor {
   double network_value = 0;  // the network's output at the object (e.g. median_in_mask over the
