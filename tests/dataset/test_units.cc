@@ -39,6 +39,26 @@ TEST(Splits, ByRecordingDeterministicAndManifestWins) {
   }
 }
 
+// The recordings of one named scene land on one side, so a test scene's
+// appearance is never learnt; the manifest's split still wins.
+TEST(Splits, TheRecordingsOfOneSceneShareASide) {
+  std::vector<io::ManifestEntry> e(120);
+  for (size_t i = 0; i < e.size(); ++i) {
+    e[i].clip_id = "c" + std::to_string(i);
+    e[i].scene = "s" + std::to_string(i / 6);  // 20 scenes of 6 recordings
+  }
+  const auto a = assign_splits(e, 0.5, 3);
+  int test_scenes = 0;
+  for (size_t i = 0; i < e.size(); i += 6) {
+    for (size_t k = 1; k < 6; ++k) EXPECT_EQ(a[i + k], a[i]) << e[i].scene;
+    test_scenes += a[i] == Split::kTest;
+  }
+  EXPECT_GT(test_scenes, 2);  // not all on one side
+  EXPECT_LT(test_scenes, 18);
+  e[0].split = a[0] == Split::kTest ? "train" : "test";
+  EXPECT_NE(assign_splits(e, 0.5, 3)[0], a[0]);
+}
+
 TEST(Pairs, FramesNearTheCollision) {
   const auto f = sample_pair_frames(72, 36, 12, 20, 7);
   ASSERT_EQ(f.size(), 20u);

@@ -202,6 +202,29 @@ TEST(SceneDepth, TwoImpactsOfOneRecordingFixAnInverseNetworksScaleAndShift) {
   const SceneDepthResult none = evaluate_scene_depth("net", "physics", frames, {});
   ASSERT_EQ(none.failures.size(), 1u);
   EXPECT_NE(none.failures[0].find("clip"), std::string::npos);
+
+  // The same impacts as two recordings: each alone has one anchor, which
+  // fixes a scale but not the shift; naming their one scene pools them.
+  frames[0].clip_id = "a";
+  frames[1].clip_id = "b";
+  auto worst_anchored = [&](const SceneDepthResult& result, std::string* alignment) {
+    double worst = 0;
+    for (const MapRow& row : result.rows)
+      if (row.method == "net anchored (physics)") {
+        worst = std::max(worst, row.metrics.abs_rel);
+        *alignment = row.alignment;
+      }
+    return worst;
+  };
+  std::string alignment;
+  EXPECT_GT(worst_anchored(evaluate_scene_depth("net", "physics", frames, anchor_range), &alignment),
+            0.1);
+  EXPECT_EQ(alignment.find("shift"), std::string::npos) << alignment;
+  frames[0].scene = frames[1].scene = "court";
+  EXPECT_LT(worst_anchored(evaluate_scene_depth("net", "physics", frames, anchor_range), &alignment),
+            0.03);
+  EXPECT_NE(alignment.find("2 impact(s) of the scene, scale and shift"), std::string::npos)
+      << alignment;
 }
 
 }  // namespace

@@ -57,6 +57,7 @@ TEST(Manifest, RoundTripAndResolution) {
   entries[1].distance_m = 12.25;
   entries[1].split = "test";
   entries[1].anchor_azimuth_deg = -3.5;
+  entries[1].scene = "court 2";
   const auto path = dir / "manifest.csv";
   write_manifest(path, entries);
   const Manifest m = read_manifest(path);
@@ -65,6 +66,8 @@ TEST(Manifest, RoundTripAndResolution) {
   EXPECT_DOUBLE_EQ(*m.entries[1].distance_m, 12.25);
   EXPECT_DOUBLE_EQ(*m.entries[1].anchor_azimuth_deg, -3.5);
   EXPECT_EQ(m.entries[1].split, "test");
+  EXPECT_EQ(m.entries[0].scene, "");
+  EXPECT_EQ(m.entries[1].scene, "court 2");
   EXPECT_EQ(m.resolve(m.entries[0].video), dir.path() / "clips/c0.mov");
   EXPECT_EQ(m.entries[1].line, 3u);
 }

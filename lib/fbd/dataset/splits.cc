@@ -18,8 +18,10 @@ std::vector<Split> assign_splits(const std::vector<io::ManifestEntry>& entries, 
       }
       continue;
     }
+    // A scene's recordings draw together, so a test scene is never learnt.
+    const std::string key = e.scene.empty() ? e.clip_id : "scene:" + e.scene;
     const double u =
-        static_cast<double>(hash_text(e.clip_id, seed) >> 11) / static_cast<double>(1ull << 53);
+        static_cast<double>(hash_text(key, seed) >> 11) / static_cast<double>(1ull << 53);
     out.push_back(u < train_share ? Split::kTrain : Split::kTest);
   }
   return out;

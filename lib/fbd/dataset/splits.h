@@ -11,7 +11,9 @@
 namespace fbd::dataset {
 
 // One split per manifest entry. Entries without a split are assigned by a
-// hash of (seed, clip_id), so adding clips never moves existing ones. Throws
+// hash of (seed, clip_id), or of (seed, scene) for the recordings of a named
+// scene, which therefore share a side, so adding clips never moves existing
+// ones. Throws
 // fbd::Error (input) naming the clip for a split other than train or test.
 std::vector<Split> assign_splits(const std::vector<io::ManifestEntry>& entries, double train_share,
                                  uint64_t seed);

@@ -76,6 +76,7 @@ void write_sequence(H5Store& s, const std::string& g, const Sequence& q,
   s.set_attr(g, "material", e.material);
   s.set_attr(g, "motion", e.motion);
   s.set_attr(g, "environment", e.environment);
+  s.set_attr(g, "scene", e.scene);
   s.set_attr(g, "distance_m", q.distance_m);
   s.set_attr(g, "distance_source", q.distance_source);
   s.set_attr(g, "anchor_range_m", q.anchor_range_m);
@@ -234,6 +235,8 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
     for (const char* a : {"clip_id", "split", "object", "material", "motion", "environment",
                           "distance_source", "time_mapping", "source_video", "crop_box"})
       store.set_attr(dst, a, p.attr_string(src, a));
+    // Part files of an older build have no scene: the recording is its own.
+    store.set_attr(dst, "scene", p.has_attr(src, "scene") ? p.attr_string(src, "scene") : "");
     for (const char* a : {"distance_m", "anchor_range_m", "anchor_spread_m", "device_fps",
                           "audio_t0_s", "a_impact_t0_s", "t_collision_est_s", "mask_iou"})
       store.set_attr(dst, a, p.attr_double(src, a));

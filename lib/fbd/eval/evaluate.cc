@@ -384,7 +384,8 @@ EvalOutcome evaluate(const EvalConfig& config) {
             // Kept (frame, maps) only for the experiments that anchor them.
             if (need_scene_frames)
               scene_frames[name].push_back(
-                  {s->id, s->clip_id, s->distance_m, *frame, e.network, net->output(), camera});
+                  {s->id, s->clip_id, s->scene, s->distance_m, *frame, e.network, net->output(),
+                   camera});
             if (e.map)
               map_rows.push_back({name, s->id, s->clip_id, s->distance_m, e.alignment, *e.map});
           }

@@ -36,8 +36,9 @@ SceneDepthResult evaluate_scene_depth(const std::string& method, const std::stri
                                       const std::map<std::string, double>& anchor_range_m,
                                       AnchorRegion region) {
   SceneDepthResult out;
-  std::map<std::string, std::vector<const SceneFrame*>> by_clip;
-  for (const SceneFrame& f : frames) by_clip[f.clip_id].push_back(&f);
+  std::map<std::string, std::vector<const SceneFrame*>> by_clip;  // by scene
+  for (const SceneFrame& f : frames)
+    by_clip[f.scene.empty() ? f.clip_id : "scene " + f.scene].push_back(&f);
   const std::string anchored_name = method + " anchored (" + anchor + ")";
   const std::string oracle_name = method + " LiDAR-aligned (oracle)";
   for (const auto& [clip, clip_frames] : by_clip) {
@@ -67,7 +68,8 @@ SceneDepthResult evaluate_scene_depth(const std::string& method, const std::stri
         ++out.anchored;
         const cv::Mat anchored = vision::apply_scene_anchor(fit, f->network);
         add(anchored_name,
-            std::to_string(fit.anchors_used) + " impact(s) of the recording, " +
+            std::to_string(fit.anchors_used) + " impact(s) of the " +
+                (f->scene.empty() ? "recording" : "scene") + ", " +
                 (fit.shift != 0 ? "scale and shift" : "scale"),
             anchored);
         if (out.example_rgb.empty() || f->distance_m > 10) {  // prefer a scene beyond 10 m

@@ -22,6 +22,7 @@ namespace fbd::eval {
 // One sequence's collision frame as a network saw it.
 struct SceneFrame {
   std::string sequence, clip_id;
+  std::string scene;  // recordings of one static scene share it; empty: the recording's own
   double distance_m = 0;
   MonocularFrame frame;
   cv::Mat network;  // the network's map in its own space
@@ -40,9 +41,9 @@ struct SceneDepthResult {
 
 // The frames of one network, and the anchor method's depth (a range from the
 // camera) per sequence where it has one. The impacts of one recording share
-// its static scene and camera, so each recording's anchors are fitted
-// together (robustly, when there are several) and the fit scales every one
-// of its frames. Variants: "<method>" (metric networks only, as they are),
+// its static scene and camera, and so do those of recordings that name one
+// scene: each scene's anchors are fitted together (robustly, when there are
+// several) and the fit scales every one of its frames. Variants: "<method>" (metric networks only, as they are),
 // "<method> anchored (<anchor>)", "<method> LiDAR-aligned (oracle)".
 SceneDepthResult evaluate_scene_depth(const std::string& method, const std::string& anchor,
                                       const std::vector<SceneFrame>& frames,

@@ -42,6 +42,7 @@ StoreRecordings read_store_recordings(const std::filesystem::path& store) {
     s.motion = q.motion;
     s.distance_m = q.distance_m;
     s.environment = text(g, "environment");
+    s.scene = text(g, "scene");
     s.source_video = text(g, "source_video");
     if (s.source_video.empty() || !h5.has_attr(g, "a_impact_t0_s"))
       throw_input_error(subject, "sequence " + q.id + " lacks source_video or a_impact_t0_s");

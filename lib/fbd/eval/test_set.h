@@ -17,6 +17,7 @@ namespace fbd::eval {
 struct StoreSequence {
   std::string id, clip_id, split;
   std::string object, material, motion, environment;
+  std::string scene;  // the manifest's scene id; empty: the recording is its own
   double distance_m = 0;
   std::string source_video;            // as the manifest names it
   double t_onset_s = 0;                // the impact the sequence was built around

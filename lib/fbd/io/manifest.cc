@@ -13,7 +13,7 @@ namespace fs = std::filesystem;
 const std::vector<std::string>& manifest_columns() {
   static const std::vector<std::string> kColumns = {
       "clip_id", "video",  "lidar", "distance_m", "object", "material", "motion",
-      "environment", "split", "anchor_azimuth_deg", "anchor_elevation_deg"};
+      "environment", "split", "anchor_azimuth_deg", "anchor_elevation_deg", "scene"};
   return kColumns;
 }
 
@@ -33,7 +33,7 @@ Manifest read_manifest(const fs::path& path) {
     for (const auto& u : unknown) list += (list.empty() ? "" : ", ") + u;
     throw_input_error(path.string(), "unknown column(s): " + list + " (known: clip_id, video, lidar, "
                                      "distance_m, object, material, motion, environment, split, "
-                                     "anchor_azimuth_deg, anchor_elevation_deg)");
+                                     "anchor_azimuth_deg, anchor_elevation_deg, scene)");
   }
   for (const char* required : {"clip_id", "video"})
     if (!t.has_column(required)) throw_input_error(path.string(), std::string("missing column '") + required + "'");
@@ -68,6 +68,7 @@ Manifest read_manifest(const fs::path& path) {
       t.fail(r, "split", "split must be empty, 'train' or 'test', got '" + e.split + "'");
     e.anchor_azimuth_deg = number(r, "anchor_azimuth_deg");
     e.anchor_elevation_deg = number(r, "anchor_elevation_deg");
+    e.scene = text(r, "scene");
     m.entries.push_back(std::move(e));
   }
   return m;
@@ -87,7 +88,8 @@ void write_manifest(const fs::path& path, const std::vector<ManifestEntry>& entr
   for (const auto& e : entries)
     w.add_row({e.clip_id, e.video.generic_string(), e.lidar.generic_string(), format_number(e.distance_m),
                e.object, e.material, e.motion, e.environment, e.split,
-               format_number(e.anchor_azimuth_deg), format_number(e.anchor_elevation_deg)});
+               format_number(e.anchor_azimuth_deg), format_number(e.anchor_elevation_deg),
+               e.scene});
   w.save(path);
 }
 

@@ -21,6 +21,10 @@ struct ManifestEntry {
   std::string split;  // "", "train" or "test"
   std::optional<double> anchor_azimuth_deg;
   std::optional<double> anchor_elevation_deg;
+  // Recordings of one static scene from one place share an id: they go to
+  // one split together, and their impacts anchor one scene depth fit.
+  // Empty: the recording is its own scene.
+  std::string scene;
   size_t line = 0;  // line in the manifest file, for messages
 };
 
