@@ -55,6 +55,15 @@ std::vector<hsize_t> to_h(const Dims& d) {
   return std::vector<hsize_t>(d.begin(), d.end());
 }
 
+// Datasets without their creation and modification times (HDF5 records them
+// by default), so the same inputs write the same bytes (docs/reliability.md,
+// "Determinism").
+H5::DSetCreatPropList untimed_dataset() {
+  H5::DSetCreatPropList props;
+  H5Pset_obj_track_times(props.getId(), false);
+  return props;
+}
+
 std::string parent_of(const std::string& p) {
   const auto slash = p.find_last_of('/');
   return slash == std::string::npos || slash == 0 ? "/" : p.substr(0, slash);
@@ -253,7 +262,7 @@ void H5Store::write_raw(const std::string& p, H5Type type, const void* data, siz
     std::vector<hsize_t> max = h;
     if (append) max[0] = H5S_UNLIMITED;
     H5::DataSpace space(static_cast<int>(h.size()), h.data(), max.data());
-    H5::DSetCreatPropList props;
+    H5::DSetCreatPropList props = untimed_dataset();
     // Chunk along the first dimension to roughly target_chunk_bytes.
     std::vector<hsize_t> chunk = h;
     uint64_t row_bytes = type_size(type);
@@ -305,7 +314,7 @@ void H5Store::write_strings(const std::string& p, const std::vector<std::string>
     type.setCset(H5T_CSET_UTF8);
     hsize_t n = values.size();
     H5::DataSpace space(1, &n);
-    H5::DataSet ds = state_->file_ptr->createDataSet(p, type, space);
+    H5::DataSet ds = state_->file_ptr->createDataSet(p, type, space, untimed_dataset());
     std::vector<const char*> ptrs;
     for (const auto& v : values) ptrs.push_back(v.c_str());
     if (!ptrs.empty()) ds.write(ptrs.data(), type);
