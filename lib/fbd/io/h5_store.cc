@@ -3,6 +3,8 @@
 #include <H5Cpp.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <mutex>
 
 #include "fbd/core/atomic_file.h"
@@ -64,6 +66,22 @@ H5::DSetCreatPropList untimed_dataset() {
   return props;
 }
 
+// HDF5 says only "write failed"; the system's reason, when it is one a
+// user can act on, follows it.
+std::string system_reason(int err) {
+  switch (err) {
+    case ENOSPC:
+    case EDQUOT:
+    case EFBIG:
+    case EROFS:
+    case EIO:
+    case EACCES:
+      return std::string(" (") + std::strerror(err) + ")";
+    default:
+      return "";
+  }
+}
+
 std::string parent_of(const std::string& p) {
   const auto slash = p.find_last_of('/');
   return slash == std::string::npos || slash == 0 ? "/" : p.substr(0, slash);
@@ -77,6 +95,20 @@ struct H5Store::State {
   std::unique_ptr<H5::H5File> file_ptr;
   bool open = false;
   H5::H5File& file_ref() { return *file_ptr; }
+
+  // Closes once. A close that fails (a full disk) leaves HDF5's file half
+  // torn down, and closing it again (~H5File does) crashes inside HDF5: the
+  // handle is let go instead; the temporary is removed all the same.
+  void close() {
+    if (!open) return;
+    open = false;
+    try {
+      file_ptr->close();
+    } catch (...) {
+      (void)file_ptr.release();
+      throw;
+    }
+  }
 
   std::string where(const std::string& object) const { return final_path.string() + ":" + object; }
 
@@ -96,10 +128,11 @@ struct H5Store::State {
 template <typename Fn>
 auto guarded(const std::string& where, const std::string& what, Fn fn) {
   std::lock_guard<std::recursive_mutex> lock(h5_mutex());
+  errno = 0;
   try {
     return fn();
   } catch (const H5::Exception& e) {
-    throw_input_error(where, what + ": " + e.getDetailMsg());
+    throw_input_error(where, what + ": " + e.getDetailMsg() + system_reason(errno));
   }
 }
 
@@ -110,11 +143,17 @@ H5Store& H5Store::operator=(H5Store&&) noexcept = default;
 H5Store::~H5Store() {
   if (!state_) return;
   std::lock_guard<std::recursive_mutex> lock(h5_mutex());
+  // A writing store that was not committed is thrown away: emptying its
+  // temporary first gives its space back, so the close's last metadata
+  // writes fit on a disk that filled up under it.
+  if (state_->temp && state_->open) {
+    std::error_code ec;
+    fs::resize_file(state_->temp->temp_path(), 0, ec);
+  }
   try {
-    if (state_->open) state_->file_ptr->close();
+    state_->close();
   } catch (...) {
   }
-  state_->open = false;
 }
 
 H5Store H5Store::create(const fs::path& path) {
@@ -168,10 +207,9 @@ void H5Store::commit() {
   if (!state_->temp) throw_internal_error(state_->final_path.string(), "store opened read-only");
   guarded(state_->final_path.string(), "cannot finish store", [&] {
     state_->file_ptr->flush(H5F_SCOPE_GLOBAL);
-    state_->file_ptr->close();
+    state_->close();
     return 0;
   });
-  state_->open = false;
   state_->temp->commit();
 }
 
