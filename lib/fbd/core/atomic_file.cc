@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -13,6 +15,10 @@ namespace fs = std::filesystem;
 
 namespace {
 std::atomic<int> g_counter{0};
+
+std::string errno_reason() {
+  return errno ? std::string(": ") + std::strerror(errno) : std::string();
+}
 }
 
 AtomicFile::AtomicFile(fs::path final_path) : final_(std::move(final_path)) {
@@ -38,15 +44,23 @@ void AtomicFile::commit() {
   committed_ = true;
 }
 
-void write_text_file_atomic(const fs::path& path, const std::string& content) {
+void write_file_atomic(const fs::path& path, const char* data, size_t size) {
   AtomicFile file(path);
   {
+    // The stream leaves errno as the failing call set it: the reason a
+    // user can act on (a full disk, a read-only folder).
+    errno = 0;
     std::ofstream out(file.temp_path(), std::ios::binary);
-    if (!out) throw_input_error(path.string(), "cannot write");
-    out << content;
-    if (!out.flush()) throw_input_error(path.string(), "write failed");
+    if (!out) throw_input_error(path.string(), "cannot write" + errno_reason());
+    out.write(data, static_cast<std::streamsize>(size));
+    out.close();
+    if (out.fail()) throw_input_error(path.string(), "write failed" + errno_reason());
   }
   file.commit();
+}
+
+void write_text_file_atomic(const fs::path& path, const std::string& content) {
+  write_file_atomic(path, content.data(), content.size());
 }
 
 std::string read_text_file(const fs::path& path) {

@@ -25,7 +25,9 @@ class AtomicFile {
   bool committed_ = false;
 };
 
-// Writes `content` to `path` through an AtomicFile.
+// Write `content` (or `size` bytes at `data`) to `path` through an
+// AtomicFile; a failure names the file and the system's reason.
+void write_file_atomic(const std::filesystem::path& path, const char* data, size_t size);
 void write_text_file_atomic(const std::filesystem::path& path, const std::string& content);
 std::string read_text_file(const std::filesystem::path& path);
 

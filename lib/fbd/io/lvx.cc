@@ -367,14 +367,7 @@ void write_lvx(const fs::path& path, const LidarDeviceInfo& device,
     put_i64_at(out, header_at + 16, static_cast<int64_t>(f));
   }
 
-  AtomicFile file(path);
-  {
-    std::ofstream stream(file.temp_path(), std::ios::binary);
-    if (!stream) throw_input_error(path.string(), "cannot write");
-    stream.write(out.data(), static_cast<std::streamsize>(out.size()));
-    if (!stream.flush()) throw_input_error(path.string(), "write failed");
-  }
-  file.commit();
+  write_file_atomic(path, out.data(), out.size());
 }
 
 }  // namespace fbd::io
