@@ -5,8 +5,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "fbd/core/atomic_file.h"
 #include "fbd/core/error.h"
+#include "fbd/train/archive_file.h"
 
 namespace fbd::train {
 
@@ -56,9 +56,7 @@ void save_checkpoint(const fs::path& path, const torch::nn::Module& module,
   archive.write("model", model);
   archive.write("optimizer", optim);
   archive.write(kStateKey, c10::IValue(j.dump()));
-  AtomicFile file(path);
-  archive.save_to(file.temp_path().string());
-  file.commit();
+  save_archive_atomic(path, archive);
 }
 
 TrainState load_checkpoint(const fs::path& path, torch::nn::Module& module,

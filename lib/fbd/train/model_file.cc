@@ -5,8 +5,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "fbd/core/atomic_file.h"
 #include "fbd/core/error.h"
+#include "fbd/train/archive_file.h"
 
 namespace fbd::train {
 
@@ -80,9 +80,7 @@ void save_model(const fs::path& path, const torch::nn::Module& module, const Mod
   torch::serialize::OutputArchive archive;
   module.save(archive);
   archive.write(kInfoKey, c10::IValue(j.dump()));
-  AtomicFile file(path);
-  archive.save_to(file.temp_path().string());
-  file.commit();
+  save_archive_atomic(path, archive);
 }
 
 ModelInfo read_model_info(const fs::path& path) {
