@@ -22,6 +22,7 @@
 #include "fbd/infer/measure.h"
 #include "fbd/io/audio_file.h"
 #include "fbd/io/manifest.h"
+#include "fbd/io/media_reader.h"
 #include "fbd/io/media_writer.h"
 #include "fbd/io/rig.h"
 #include "fbd/io/truth.h"
@@ -169,8 +170,8 @@ TEST_F(MeasureTest, JsonAndCsvHoldOneRecordPerEvent) {
 TEST_F(MeasureTest, AWindowWithoutImpactsGivesNoEventsAndSaysWhy) {
   MeasureConfig c;
   c.clip = clips().front().first;
-  c.window = "100:101";
-  c.event = "impact";  // auto would go on to look for flashes, and say so last
+  c.window = "0:0.001";  // in the clip, before any sound
+  c.event = "impact";    // auto would go on to look for flashes, and say so last
   const Measurement m = measure(c, false);
   EXPECT_TRUE(m.events.empty());
   EXPECT_EQ(m.impacts, 0);
@@ -178,6 +179,37 @@ TEST_F(MeasureTest, AWindowWithoutImpactsGivesNoEventsAndSaysWhy) {
   EXPECT_NE(m.notes.back().find("no impact"), std::string::npos);
   c.window = "5";
   EXPECT_NE(message_of([&] { measure(c, false); }).find("--window"), std::string::npos);
+}
+
+// Settings the clip cannot satisfy are refused, naming the clip, before its
+// audio is decoded (issue 16: out-of-range configuration).
+TEST_F(MeasureTest, AWindowOutsideTheClipOrARateItDoesNotHaveIsRefused) {
+  const fs::path clip = clips().front().first;
+  const double fps = io::MediaReader(clip).info().video->nominal_frame_rate.to_double();
+  auto refused = [&](const std::function<void(MeasureConfig&)>& edit, const std::string& why) {
+    MeasureConfig c;
+    c.clip = clip;
+    edit(c);
+    const std::string m = message_of([&] { measure(c, false); });
+    EXPECT_NE(m.find(why), std::string::npos) << why << " -> " << m;
+    return m;
+  };
+  const std::string after = refused([](MeasureConfig& c) { c.window = "100:101"; }, "outside the clip");
+  EXPECT_NE(after.find(clip.string()), std::string::npos) << after;
+  refused([](MeasureConfig& c) { c.window = "-3:-1"; }, "outside the clip");
+  refused([&](MeasureConfig& c) { c.fps = {static_cast<int>(2 * fps)}; }, "no faster rate");
+  refused([](MeasureConfig& c) { c.fps = {30, 0}; }, "rates must be positive");
+  refused([](MeasureConfig& c) { c.fps = {-30}; }, "rates must be positive");
+  refused([](MeasureConfig& c) { c.max_impacts = 0; }, "--max-impacts");
+  refused([](MeasureConfig& c) { c.max_distance_m = -1; }, "--max-distance-m");
+  refused([](MeasureConfig& c) { c.event = "bolt"; }, "--event");
+  // The clip's own rate and lower ones, and a window that overlaps it, run.
+  MeasureConfig c;
+  c.clip = clip;
+  c.event = "impact";
+  c.window = "-1:100";
+  c.fps = {static_cast<int>(std::lround(fps)), static_cast<int>(std::lround(fps / 2))};
+  EXPECT_NO_THROW(measure(c, false));
 }
 
 // Several bodies colliding in one clip: every impact heard is its own event

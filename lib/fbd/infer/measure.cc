@@ -51,6 +51,35 @@ Window parse_window(const std::string& text) {
   return w;
 }
 
+// A window that misses the clip, or a rate above the one it was captured
+// at, would give "no impact" or rows labelled with a rate nobody timed:
+// both are refused once the clip's header is read, before its audio is.
+void check_against_clip(const MeasureConfig& config, const Window& w, const io::MediaInfo& info,
+                        const std::string& clip) {
+  // File and real time differ for slow motion: the window must miss both.
+  double t0_s = 0, t1_s = info.duration_s;
+  for (const auto& [start, duration] :
+       {std::pair{info.video->start_time_s, info.video->duration_s},
+        info.audio ? std::pair{info.audio->start_time_s, info.audio->duration_s}
+                   : std::pair{0.0, 0.0}}) {
+    t0_s = std::min(t0_s, start);
+    t1_s = std::max(t1_s, start + duration);
+  }
+  char span[96];
+  std::snprintf(span, sizeof span, "%.3f to %.3f s", t0_s, t1_s);
+  if (!config.window.empty() && t1_s > t0_s && (w.t1_s <= t0_s || w.t0_s >= t1_s))
+    throw_input_error(clip, "--window " + config.window + " lies outside the clip (" + span + ")");
+  const double file_fps = info.video->nominal_frame_rate.to_double();
+  const double scale = info.time_mapping.video_scale > 0 ? info.time_mapping.video_scale : 1.0;
+  const double capture_fps =
+      info.time_mapping.capture_fps > 0 ? info.time_mapping.capture_fps : file_fps / scale;
+  if (!(capture_fps > 0)) return;  // unknown: every rate is tried
+  for (int fps : config.fps)
+    if (fps > capture_fps * 1.01)
+      throw_input_error(clip, "--fps " + std::to_string(fps) + ": the clip was captured at " +
+                                  fmt(capture_fps, "%.4g") + " fps; it has no faster rate");
+}
+
 // Flash events: each flash seen with the bang heard seconds later
 // (flash_measure.h), as physics rows of `m`.
 void add_flash_events(Measurement& m, const MeasureConfig& config, const Window& window,
@@ -136,6 +165,8 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
   if (!(config.window_margin_s > 0)) throw_input_error("--window-margin-s", "must be positive");
   if (!(config.impact_gap_s >= 0)) throw_input_error("--impact-gap-s", "must not be negative");
   if (config.max_impacts < 1) throw_input_error("--max-impacts", "must be at least 1");
+  for (int fps : config.fps)
+    if (fps <= 0) throw_input_error("--fps", "rates must be positive, got " + std::to_string(fps));
   const Window window = parse_window(config.window);
 
   Measurement m;
@@ -172,6 +203,7 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
   if (!info.video) throw_input_error(m.clip, "has no video stream (the collision must be seen)");
   if (!reader.has_audio())
     throw_input_error(m.clip, "has no audio stream (the collision must be heard)");
+  check_against_clip(config, window, info, m.clip);
   const int rate_hz = depth ? depth->audio_rate_hz() : 48000;
   const io::AudioTrack track = reader.read_audio(rate_hz);
   if (track.samples.empty()) throw_input_error(m.clip, "has an empty audio stream");
