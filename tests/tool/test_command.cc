@@ -141,3 +141,38 @@ TEST(FieldOptions, BooleansAreFlagsAndOnlyGivenFieldsOverrideTheBase) {
 
 }  // namespace
 }  // namespace fbd::tool
+
+namespace fbd::tool {
+namespace {
+
+struct Seeded {
+  uint64_t seed = 1;
+};
+
+// CLI11 reads "-1" into an unsigned field as 2^64-1 without a word; a seed
+// or count from a field table is refused instead, with a short message, and
+// so is a negative --threads.
+TEST(FieldOptions, NegativeValuesOfUnsignedFieldsAreUsageErrors) {
+  auto parse = [](std::vector<const char*> args, uint64_t* seed = nullptr) {
+    Command cmd("fbd-test", "test");
+    FieldOptions<Seeded> fields(cmd.app(), Seeded{},
+                                [](auto v) { v("seed", &Seeded::seed, "Seed"); });
+    args.insert(args.begin(), "fbd-test");
+    const int code = cmd.parse(static_cast<int>(args.size()), args.data());
+    if (seed) *seed = fields.apply(Seeded{}).seed;
+    return code;
+  };
+  uint64_t seed = 0;
+  EXPECT_EQ(parse({"--seed", "7"}, &seed), -1);
+  EXPECT_EQ(seed, 7u);
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(parse({"--seed", "-1"}), 2);
+  EXPECT_EQ(parse({"--threads", "-1"}), 2);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("--seed: must not be negative, got -1"), std::string::npos) << err;
+  EXPECT_NE(err.find("--threads: must not be negative, got -1"), std::string::npos) << err;
+  EXPECT_LT(err.size(), 300u) << "no 300-digit bound: " << err;
+}
+
+}  // namespace
+}  // namespace fbd::tool

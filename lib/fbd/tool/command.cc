@@ -7,6 +7,7 @@
 #include "fbd/core/threads.h"
 #include "fbd/io/versions.h"
 #include "fbd/tool/memory_policy.h"
+#include "fbd/tool/non_negative.h"
 
 namespace fbd::tool {
 
@@ -21,7 +22,7 @@ Command::Command(const std::string& name, const std::string& description)
   app_.set_version_flag("--version", io::version_line(),
                         "Print the version and the library versions");
   app_.add_option("--threads", common_.threads, "Worker threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   app_.add_flag("--verbose,-v", common_.verbose, "Log debug messages");
   app_.add_flag("--quiet,-q", common_.quiet, "Log warnings and errors only, no progress bars");
 }

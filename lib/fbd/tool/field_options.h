@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "fbd/core/config_text.h"
+#include "fbd/tool/non_negative.h"
 
 namespace fbd::tool {
 
@@ -29,6 +30,9 @@ class FieldOptions {
                                ConfigText::flag_name(name) + "=false turns it off)");
       else
         opt = app.add_option(flag, parsed_.*member, help);
+      if constexpr (std::is_integral_v<Field> && std::is_unsigned_v<Field> &&
+                    !std::is_same_v<Field, bool>)
+        opt->check(non_negative());
       if constexpr (std::is_same_v<Field, std::vector<std::string>> ||
                     std::is_same_v<Field, std::vector<double>> ||
                     std::is_same_v<Field, std::vector<int>>)
