@@ -203,6 +203,8 @@ TEST_F(MeasureTest, AWindowOutsideTheClipOrARateItDoesNotHaveIsRefused) {
   refused([](MeasureConfig& c) { c.max_impacts = 0; }, "--max-impacts");
   refused([](MeasureConfig& c) { c.max_distance_m = -1; }, "--max-distance-m");
   refused([](MeasureConfig& c) { c.event = "bolt"; }, "--event");
+  refused([](MeasureConfig& c) { c.temperature_c = 500; }, "--temperature-c");
+  refused([](MeasureConfig& c) { c.pair_threshold = 2; }, "--pair-threshold");
   // The clip's own rate and lower ones, and a window that overlaps it, run.
   MeasureConfig c;
   c.clip = clip;

@@ -165,6 +165,12 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
   if (!(config.window_margin_s > 0)) throw_input_error("--window-margin-s", "must be positive");
   if (!(config.impact_gap_s >= 0)) throw_input_error("--impact-gap-s", "must not be negative");
   if (config.max_impacts < 1) throw_input_error("--max-impacts", "must be at least 1");
+  // As fbd-train checks the temperature and fbd-eval the threshold: 500 °C
+  // would give a speed of sound and a threshold of 2 no pair, without a word.
+  if (!(config.temperature_c > -60 && config.temperature_c < 60))
+    throw_input_error("--temperature-c", "must be an air temperature in (-60, 60) °C");
+  if (!(config.pair_threshold > 0 && config.pair_threshold < 1))
+    throw_input_error("--pair-threshold", "must lie in (0, 1)");
   for (int fps : config.fps)
     if (fps <= 0) throw_input_error("--fps", "rates must be positive, got " + std::to_string(fps));
   const Window window = parse_window(config.window);
