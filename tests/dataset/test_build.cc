@@ -277,6 +277,37 @@ TEST_F(BuildTest, ShardsMergeIntoTheSameStore) {
       io::H5Store::open_read(*root_ / "store" / "store.h5").read_strings("/index/sequences"));
 }
 
+// A merge rerun after the store is assembled (its parts removed) used to
+// replace it with an empty store; one with no part at all is refused now and
+// the store is left as it is. An empty manifest is refused before any output.
+TEST_F(BuildTest, AMergeWithNothingToMergeLeavesTheStoreAsItIs) {
+  const io::Manifest m = io::read_manifest(*root_ / "day" / "manifest.csv");
+  io::write_manifest(*root_ / "day" / "one.csv", {m.entries[0]});
+  BuildConfig c = config("merged_once", "day/one.csv");
+  c.keep_parts = false;
+  ASSERT_TRUE(build_dataset(c).failed.empty());
+  ASSERT_FALSE(fs::exists(*root_ / "merged_once" / "parts"));
+  const std::string store = read_text_file(*root_ / "merged_once" / "store.h5");
+  try {
+    build_dataset(c, /*merge_only=*/true);
+    ADD_FAILURE() << "a merge without parts was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    EXPECT_NE(std::string(e.what()).find("no complete part file"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(read_text_file(*root_ / "merged_once" / "store.h5"), store);
+
+  io::write_manifest(*root_ / "day" / "none.csv", {});
+  BuildConfig none = config("from_none", "day/none.csv");
+  try {
+    build_dataset(none);
+    ADD_FAILURE() << "an empty manifest was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("lists no clips"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(*root_ / "from_none"));
+}
+
 void corrupt(const fs::path& p, size_t offset, const std::string& bytes) {
   std::fstream f(p, std::ios::in | std::ios::out | std::ios::binary);
   f.seekp(static_cast<std::streamoff>(offset));

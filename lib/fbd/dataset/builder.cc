@@ -1,5 +1,7 @@
 #include "fbd/dataset/builder.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <mutex>
@@ -44,10 +46,10 @@ std::string reason_of(const std::exception_ptr& e) {
 BuildSummary build_dataset(const BuildConfig& c, bool merge_only) {
   validate(c);
   const io::Manifest manifest = io::read_manifest(c.manifest);
+  if (manifest.entries.empty()) throw_input_error(c.manifest.string(), "lists no clips");
   std::optional<io::Rig> rig;
   if (!c.rig.empty()) rig = io::read_rig(c.rig);
   const auto [shard_i, shard_n] = parse_shard(c.shard);
-  fs::create_directories(c.out / "parts");
   const std::vector<Split> splits = assign_splits(manifest.entries, c.train_share, c.seed);
 
   BuildSummary summary;
@@ -56,6 +58,17 @@ BuildSummary build_dataset(const BuildConfig& c, bool merge_only) {
     if (static_cast<int>(i % static_cast<size_t>(shard_n)) == shard_i) mine.push_back(i);
   summary.clips = static_cast<int>(mine.size());
   auto part_of = [&](size_t i) { return c.out / "parts" / (manifest.entries[i].clip_id + ".h5"); };
+  // A merge with nothing to merge would replace an assembled store (its
+  // parts are gone once it is) with an empty one.
+  if (merge_only) {
+    bool any = false;
+    for (size_t i = 0; i < manifest.entries.size() && !any; ++i) any = part_complete(part_of(i));
+    if (!any)
+      throw_input_error((c.out / "parts").string(),
+                        "holds no complete part file to merge (build the shards first; an "
+                        "assembled store.h5 is left as it is)");
+  }
+  fs::create_directories(c.out / "parts");
 
   std::vector<ClipReport> reports(manifest.entries.size());
   std::vector<std::vector<EventRow>> events(manifest.entries.size());
@@ -134,9 +147,14 @@ BuildSummary build_dataset(const BuildConfig& c, bool merge_only) {
       c.oracle_video_time ? VideoTimeSource::kOracle : VideoTimeSource::kDetected;
   write_report(c.out, reports, all_events, totals);
   // The store holds everything the parts did; they only served resumption.
+  // Moved aside in one step before removal, so a run killed while removing
+  // leaves all of them or none, never a few that a merge would take for the
+  // whole dataset.
   if (!c.keep_parts) {
+    const fs::path doomed = c.out / (".parts-removed-" + std::to_string(::getpid()));
     std::error_code ec;
-    fs::remove_all(c.out / "parts", ec);
+    fs::rename(c.out / "parts", doomed, ec);
+    if (!ec) fs::remove_all(doomed, ec);
     if (ec) log::warn((c.out / "parts").string(), ": could not remove: ", ec.message());
   }
   log::info("store: ", (c.out / "store.h5").string(), " (", a.sequences, " sequences, ",
