@@ -68,6 +68,12 @@ BuildSummary build_dataset(const BuildConfig& c, bool merge_only) {
                         "holds no complete part file to merge (build the shards first; an "
                         "assembled store.h5 is left as it is)");
   }
+  // Hand labels and boxes are read before anything is written, so a bad one
+  // leaves no output behind.
+  const LabelOverrides labels =
+      c.labels.empty() || merge_only ? LabelOverrides{} : read_label_overrides(c.labels);
+  const BoxOverrides boxes =
+      c.boxes.empty() || merge_only ? BoxOverrides{} : read_box_overrides(c.boxes);
   fs::create_directories(c.out / "parts");
 
   std::vector<ClipReport> reports(manifest.entries.size());
@@ -75,9 +81,7 @@ BuildSummary build_dataset(const BuildConfig& c, bool merge_only) {
   std::vector<bool> ok(manifest.entries.size(), false);
   std::mutex mutex;
   if (!merge_only) {
-    const ClipProcessor processor(
-        c, manifest, rig, c.labels.empty() ? LabelOverrides{} : read_label_overrides(c.labels),
-        c.boxes.empty() ? BoxOverrides{} : read_box_overrides(c.boxes));
+    const ClipProcessor processor(c, manifest, rig, labels, boxes);
     log::info("building ", mine.size(), " clips from ", c.manifest.string(), " into ",
               c.out.string(), shard_n > 1 ? " (shard " + c.shard + ")" : "");
     Progress progress("build", static_cast<int64_t>(mine.size()), "clips");
