@@ -53,3 +53,12 @@ complete_subset() {
 }
 
 temporaries() { find "$1" -type f -name '.tmp-*' | wc -l; }
+
+# inventory_row COMMAND BAD_INPUT EXIT LOG: one row of the bad-input
+# inventory (docs/reliability.md) from what the command printed: its first
+# "error:" line, the scratch folder's path shortened to "…/".
+inventory_row() {
+  local msg
+  msg="$(grep -m 1 -E '^error: ' "$4" | sed -e "s|$work/|…/|g" -e 's/|/\\|/g' | cut -c1-200)"
+  printf '| %s | %s | `%s` | %s |\n' "$1" "$2" "$msg" "$3" >>"${FBD_INVENTORY:-$work/inventory.md}"
+}
