@@ -2,8 +2,11 @@
 
 #include <algorithm>
 
+#include <chrono>
 #include <cmath>
 #include <fstream>
+#include <iterator>
+#include <thread>
 
 #include "../support/temp_dir.h"
 #include "fbd/core/error.h"
@@ -114,6 +117,28 @@ TEST(H5Store, InterruptedWriteNeverReplacesTheExistingStore) {
   size_t files = 0;
   for (auto& e : std::filesystem::directory_iterator(dir.path())) files += e.is_regular_file();
   EXPECT_EQ(files, 1u) << "temporary store left behind";
+}
+
+// HDF5 stamps datasets with their creation time unless told not to: two
+// stores written a second apart from the same data must still be the same
+// bytes (docs/reliability.md, "Determinism").
+TEST(H5Store, TheSameContentWrittenASecondLaterIsTheSameBytes) {
+  TempDir dir;
+  auto write = [&](const std::string& name) {
+    H5Store s = H5Store::create(dir / name);
+    s.write<float>("/a/values", {1.f, 2.f, 3.f}, {3});
+    s.append<int32_t>("/a/rows", {1, 2}, {2});
+    s.write_strings("/a/names", {"x", "y"});
+    s.set_attr("/a", "note", std::string("same"));
+    s.commit();
+    std::ifstream in(dir / name, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string first = write("one.h5");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+  const std::string second = write("two.h5");
+  ASSERT_FALSE(first.empty());
+  EXPECT_TRUE(first == second) << "the stores differ in their bytes";
 }
 
 TEST(H5Store, NonHdf5FileIsAClearError) {
