@@ -194,7 +194,8 @@ TEST_F(MeasureTest, AWindowOutsideTheClipOrARateItDoesNotHaveIsRefused) {
     EXPECT_NE(m.find(why), std::string::npos) << why << " -> " << m;
     return m;
   };
-  const std::string after = refused([](MeasureConfig& c) { c.window = "100:101"; }, "outside the clip");
+  const std::string after =
+      refused([](MeasureConfig& c) { c.window = "100:101"; }, "outside the clip");
   EXPECT_NE(after.find(clip.string()), std::string::npos) << after;
   refused([](MeasureConfig& c) { c.window = "-3:-1"; }, "outside the clip");
   refused([&](MeasureConfig& c) { c.fps = {static_cast<int>(2 * fps)}; }, "no faster rate");
