@@ -5,3 +5,7 @@ fbd_add_module(core
   PRIVATE_LINKS ${TORCH_LIBRARIES} opencv_core)
 # threads.cc needs LibTorch's and OpenCV's headers only; users of core do not.
 target_include_directories(fbd_core PRIVATE ${TORCH_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+# The fuzzing build has no LibTorch: threads then sets OpenCV's pool only.
+if(NOT TORCH_FOUND)
+  target_compile_definitions(fbd_core PRIVATE FBD_WITHOUT_TORCH)
+endif()

@@ -1,7 +1,9 @@
 #include "fbd/core/threads.h"
 
+#ifndef FBD_WITHOUT_TORCH
 #include <ATen/Parallel.h>
 #include <torch/version.h>
+#endif
 
 #include <atomic>
 #include <opencv2/core.hpp>
@@ -20,7 +22,9 @@ int hardware_threads() {
 int set_num_threads(int n) {
   if (n <= 0) n = hardware_threads();
   g_threads = n;
+#ifndef FBD_WITHOUT_TORCH
   at::set_num_threads(n);
+#endif
   cv::setNumThreads(n);
   return n;
 }
@@ -30,6 +34,10 @@ int num_threads() {
   return n > 0 ? n : hardware_threads();
 }
 
+#ifdef FBD_WITHOUT_TORCH
+std::string torch_version() { return "none"; }
+#else
 std::string torch_version() { return TORCH_VERSION; }
+#endif
 
 }  // namespace fbd
