@@ -1,0 +1,49 @@
+// The HDF5 store opener (io/h5_store.h), walked the way the training loader
+// meets a store: the format attributes, then every group and dataset with its
+// dimensions and numbers. HDF5's own parsing is Debian's libhdf5; what we ask
+// of it and do with its answers (sizes, types, strings) is ours.
+#include "fbd/io/h5_store.h"
+#include "fuzz_input.h"
+
+namespace {
+
+void walk(const fbd::io::H5Store& store, const std::string& group, int depth, int& budget) {
+  for (const std::string& name : store.children(group)) {
+    if (--budget < 0) return;
+    const std::string path = (group == "/" ? "" : group) + "/" + name;
+    try {
+      if (depth < 4) walk(store, path, depth + 1, budget);
+      continue;
+    } catch (const fbd::Error&) {
+      // not a group: read it as a dataset
+    }
+    for (const char* attr : {"format", "flow_scale_px", "kind"})
+      if (store.has_attr(path, attr)) {
+        try {
+          store.attr_string(path, attr);
+        } catch (const fbd::Error&) {
+          store.attr_double(path, attr);
+        }
+      }
+    // Not read_strings: Debian's libhdf5 1.10.8 overruns its own buffer in
+    // H5HG_read on a corrupt global heap within seconds, beyond our reach
+    // (docs/reliability.md, "Fuzzing"), and would stop every run there.
+    store.dims(path);
+    store.read_rows<float>(path, 0, 2);
+    store.read<uint8_t>(path);
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const auto path = fbd::fuzz::write_input(data, size, ".h5");
+  fbd::fuzz::expect_clean([&] {
+    const fbd::io::H5Store store = fbd::io::H5Store::open_read(path);
+    if (store.has_attr("/", "format")) store.attr_string("/", "format");
+    if (store.has_attr("/", "schema_version")) store.attr_int("/", "schema_version");
+    int budget = 64;
+    walk(store, "/", 0, budget);
+  });
+  return 0;
+}
