@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <string>
 
@@ -106,6 +107,28 @@ TEST(PointCloudPcd, NoPointsOrNoCoordinatesIsAnError) {
   write_point_cloud(dir / "cut.pcd", sample_cloud());
   fs::resize_file(dir / "cut.pcd", fs::file_size(dir / "cut.pcd") - 100);
   expect_input_error(dir / "cut.pcd", "truncated");
+}
+
+// Found by fuzzing (tests/fuzz/fuzz_point_cloud.cc): PCL steps over header
+// lines it does not know and then read our binary points from the wrong place
+// (a SEGV inside PCDReader::read); only the header the format defines passes.
+TEST(PointCloudPcd, HeaderLinesPclWouldMisreadAreInputErrors) {
+  const fbd::testing::TempDir tmp;
+  write_point_cloud(tmp / "good.pcd", sample_cloud());
+  std::ifstream in(tmp / "good.pcd", std::ios::binary);
+  const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_EQ(read_point_cloud(tmp / "good.pcd").points.size(), 250u);
+  auto with_line_before = [&](const std::string& key, const std::string& line) {
+    std::string bytes = good;
+    bytes.insert(bytes.find(key), line);
+    return bytes;
+  };
+  write_file(tmp / "stray.pcd", with_line_before("VERSION", "1.0500,0.0000,0.2000,5\n"));
+  expect_input_error(tmp / "stray.pcd", "PCD header: unknown line \"1.0500,0.0000,0.2000,5\"");
+  write_file(tmp / "twice.pcd", with_line_before("DATA", "WIDTH 250\n"));
+  expect_input_error(tmp / "twice.pcd", "PCD header: WIDTH given twice");
+  write_file(tmp / "early.pcd", with_line_before("VERSION", "SIZE 4 4 4 4\n"));
+  expect_input_error(tmp / "early.pcd", "PCD header: SIZE before FIELDS");
 }
 
 TEST(PointCloudPly, TruncatedOrEmptyPlyIsAnInputError) {

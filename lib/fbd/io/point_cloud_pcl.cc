@@ -166,6 +166,18 @@ void check_pcd_header(const fs::path& path) {
     std::istringstream words(line);
     std::string key, value;
     words >> key;
+    if (key.empty()) continue;
+    // PCL steps over lines it does not know and reads the binary data from
+    // the wrong place; a repeated or early key would size its fields apart
+    // from ours. Only the header the PCD format defines passes.
+    static const std::vector<std::string> kKeys = {"VERSION", "FIELDS", "SIZE",   "TYPE",
+                                                   "COUNT",   "WIDTH",  "HEIGHT", "VIEWPOINT",
+                                                   "POINTS",  "DATA"};
+    if (std::find(kKeys.begin(), kKeys.end(), key) == kKeys.end())
+      throw_input_error(path.string(), "PCD header: unknown line \"" + line.substr(0, 40) + "\"");
+    if (keys.count(key)) throw_input_error(path.string(), "PCD header: " + key + " given twice");
+    if ((key == "SIZE" || key == "TYPE" || key == "COUNT") && !keys.count("FIELDS"))
+      throw_input_error(path.string(), "PCD header: " + key + " before FIELDS");
     std::vector<std::string>& values = keys[key];
     while (words >> value) values.push_back(value);
     if (key == "DATA") data_kind = values.empty() ? "?" : values[0];
