@@ -152,5 +152,39 @@ TEST(H5Store, ReadableByH5py) {
   EXPECT_EQ(fbd::testing::run_quiet("/usr/bin/python3 " + script + " " + path.string()), 0);
 }
 
+// A store whose datasets say more than the file holds, made by h5py (HDF5's
+// own writer) since ours refuses to write one. Seen reviewing what the store
+// opener does with HDF5's answers while writing tests/fuzz/fuzz_h5_store.cc:
+// read<T> allocated what the dimensions claimed, and read_strings let HDF5
+// write a 2-D extent into one number.
+TEST(H5Store, DatasetsLargerThanTheFileAreInputErrors) {
+  if (fbd::testing::run_quiet("/usr/bin/python3 -c 'import h5py'") != 0) GTEST_SKIP() << "no h5py";
+  TempDir dir;
+  const auto path = dir / "claims.h5";
+  const std::string script = dir.path().string() + "/make.py";
+  std::ofstream(script) << "import h5py, sys\n"
+                           "f = h5py.File(sys.argv[1], 'w')\n"
+                           "f.create_dataset('huge', (1 << 40,), dtype='f4', chunks=(1024,))\n"
+                           "f.create_dataset('grid', data=[['a', 'b'], ['c', 'd']],\n"
+                           "                 dtype=h5py.string_dtype())\n"
+                           "f.create_dataset('ok', data=[1.5, 2.5], dtype='f4')\n";
+  ASSERT_EQ(fbd::testing::run_quiet("/usr/bin/python3 " + script + " " + path.string()), 0);
+  const H5Store s = H5Store::open_read(path);
+  EXPECT_EQ(s.read<float>("/ok"), (std::vector<float>{1.5f, 2.5f}));
+  auto expect_error = [&](auto read, const std::string& reason) {
+    try {
+      read();
+      ADD_FAILURE() << "no error, expected: " << reason;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::kInput);
+      EXPECT_NE(std::string(e.what()).find("claims.h5"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
+    }
+  };
+  expect_error([&] { s.read<float>("/huge"); }, "but the file stores");
+  expect_error([&] { s.read_rows<float>("/huge", 0, 4); }, "but the file stores");
+  expect_error([&] { s.read_strings("/grid"); }, "strings must be a one-dimensional dataset");
+}
+
 }  // namespace
 }  // namespace fbd::io

@@ -3,6 +3,7 @@
 #include <H5Cpp.h>
 
 #include <algorithm>
+#include <limits>
 #include <mutex>
 
 #include "fbd/core/atomic_file.h"
@@ -290,6 +291,23 @@ void H5Store::read_rows_raw(const std::string& p, H5Type type, void* data, uint6
   });
 }
 
+void H5Store::check_size(const std::string& p, const Dims& d, size_t element_bytes) const {
+  uint64_t bytes = element_bytes;
+  for (uint64_t x : d) {
+    if (x != 0 && bytes > std::numeric_limits<uint64_t>::max() / x)
+      throw_input_error(state_->where(p), "dataset dimensions overflow");
+    bytes *= x;
+  }
+  const uint64_t stored = guarded(state_->where(p), "cannot open dataset", [&] {
+    return static_cast<uint64_t>(state_->file_ptr->openDataSet(p).getStorageSize());
+  });
+  // Deflate packs at most about 1032:1; more than that over the stored bytes
+  // is not data anyone wrote.
+  if (bytes > 1032 * stored + (uint64_t{1} << 20))
+    throw_input_error(state_->where(p), "dataset declares " + std::to_string(bytes) +
+                                            " bytes but the file stores " + std::to_string(stored));
+}
+
 void H5Store::read_raw(const std::string& p, H5Type type, void* data, size_t count) const {
   guarded(state_->where(p), "cannot read dataset", [&] {
     if (count > 0) state_->file_ptr->openDataSet(p).read(data, mem_type(type));
@@ -316,8 +334,14 @@ void H5Store::write_strings(const std::string& p, const std::vector<std::string>
 std::vector<std::string> H5Store::read_strings(const std::string& p) const {
   return guarded(state_->where(p), "cannot read strings", [&] {
     H5::DataSet ds = state_->file_ptr->openDataSet(p);
+    // HDF5 writes one extent per dimension: a 2-D dataset would overrun `n`.
+    if (ds.getSpace().getSimpleExtentNdims() != 1)
+      throw_input_error(state_->where(p), "strings must be a one-dimensional dataset");
     hsize_t n = 0;
     ds.getSpace().getSimpleExtentDims(&n);
+    if (n > (1032 * ds.getStorageSize() + (uint64_t{1} << 20)) / 16)  // 16 bytes a reference
+      throw_input_error(state_->where(p),
+                        "declares " + std::to_string(n) + " strings, more than the file stores");
     std::vector<std::string> out;
     if (n == 0) return out;
     H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);

@@ -83,6 +83,7 @@ class H5Store {
   std::vector<T> read(const std::string& dataset_path, Dims* dims_out = nullptr) const {
     std::vector<T> out;
     const Dims d = dims(dataset_path);
+    check_size(dataset_path, d, sizeof(T));
     uint64_t n = 1;
     for (auto x : d) n *= x;
     out.resize(n);
@@ -98,6 +99,7 @@ class H5Store {
                            Dims* dims_out = nullptr) const {
     Dims d = dims(dataset_path);
     if (d.empty()) return read<T>(dataset_path, dims_out);
+    check_size(dataset_path, d, sizeof(T));
     first = std::min<uint64_t>(first, d[0]);
     count = std::min<uint64_t>(count, d[0] - first);
     uint64_t row = 1;
@@ -127,6 +129,9 @@ class H5Store {
  private:
   struct State;
   explicit H5Store(std::unique_ptr<State> state);
+  // Throws fbd::Error (input) when `dims` overflow or hold more data than the
+  // dataset's stored bytes can, so a corrupt file cannot ask for terabytes.
+  void check_size(const std::string& path, const Dims& dims, size_t element_bytes) const;
   void write_raw(const std::string& path, H5Type type, const void* data, size_t count,
                  const Dims& dims, const DatasetOptions& options, bool append);
   void read_raw(const std::string& path, H5Type type, void* data, size_t count) const;
