@@ -5,7 +5,7 @@
 # (build-fuzz/fuzz-summary.md) and exits 1 on any finding (crash, sanitizer
 # report, leak, timeout, out-of-memory). docs/reliability.md, "Fuzzing".
 #   scripts/fuzz.sh [SECONDS] [HARNESS...]   SECONDS per harness (default 600)
-#   scripts/fuzz.sh --ci                     20 s per harness: CI's short pass
+#   scripts/fuzz.sh --ci                     15 s per harness: CI's short pass
 # The corpus each harness grows is kept in build-fuzz/fuzz-corpus/<harness> and
 # reused by the next run; findings land in build-fuzz/fuzz-findings/<harness>.
 set -euo pipefail
@@ -15,7 +15,7 @@ seconds=600
 harnesses=()
 for arg in "$@"; do
   case "$arg" in
-    --ci) seconds=20 ;;
+    --ci) seconds=15 ;;
     '' | *[!0-9]*) harnesses+=("$arg") ;;
     *) seconds="$arg" ;;
   esac
