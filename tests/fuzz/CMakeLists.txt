@@ -14,7 +14,8 @@ endforeach()
 # vision stack and LibTorch, and these files need only io and core.
 target_sources(fuzz_overrides PRIVATE ${PROJECT_SOURCE_DIR}/lib/fbd/dataset/label_overrides.cc)
 find_package(toml11 REQUIRED)
-target_sources(fuzz_config PRIVATE ${PROJECT_SOURCE_DIR}/lib/fbd/eval/experiment.cc)
+target_sources(fuzz_config PRIVATE ${PROJECT_SOURCE_DIR}/lib/fbd/eval/experiment.cc
+                                   ${PROJECT_SOURCE_DIR}/lib/fbd/dataset/chain_settings.cc)
 target_link_libraries(fuzz_config PRIVATE fbd::tool toml11::toml11)
 
 add_executable(fuzz_seeds fuzz_seeds.cc)

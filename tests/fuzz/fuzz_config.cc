@@ -1,13 +1,15 @@
 // The TOML files a user hands the commands: --config files of every fbd-*
 // command (fbd::tool::Command over CLI11's config reader, with options of each
-// kind the commands declare) and experiment files (eval/experiment.h). The
-// first byte picks the reader.
+// kind the commands declare), experiment files (eval/experiment.h) and the
+// build settings a store carries (dataset/chain_settings.h). The first byte
+// picks the reader.
 #include <fcntl.h>
 #include <unistd.h>
 
 #include <string>
 #include <vector>
 
+#include "fbd/dataset/chain_settings.h"
 #include "fbd/eval/experiment.h"
 #include "fbd/tool/command.h"
 #include "fuzz_input.h"
@@ -71,10 +73,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size == 0) return 0;
   const auto path = fbd::fuzz::write_input(data + 1, size - 1, ".toml");
   fbd::fuzz::expect_clean([&] {
-    if (data[0] & 1)
-      fbd::eval::read_experiment(path, kMethods);
-    else
-      read_command_config(path.string());
+    switch (data[0] % 3) {
+      case 0:
+        read_command_config(path.string());
+        break;
+      case 1:
+        fbd::eval::read_experiment(path, kMethods);
+        break;
+      default:
+        fbd::dataset::read_build_config(std::string(data + 1, data + size), path.string());
+    }
   });
   return 0;
 }

@@ -2,6 +2,7 @@
 // fuzz_seeds <folder> makes <folder>/<harness>/ for each harness. Run at fuzz
 // time (scripts/fuzz.sh), so no binary seed is committed. Every file is small:
 // libFuzzer mutates bytes, and a seed much over -max_len is cut.
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -10,6 +11,7 @@
 #include <functional>
 #include <iterator>
 #include <opencv2/core.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -239,6 +241,16 @@ void config(const fs::path& dir, const fs::path& source) {
   t.add("fps", std::vector<int>{30, 60, 240});
   t.add("names", std::vector<std::string>{"a", "b,c", "d\"e"});
   save(dir / "command.toml", std::string(1, 0) + t.str());
+  // The build settings as a store keeps them: every key of the command's
+  // default config file, uncommented.
+  std::istringstream defaults(slurp(source / "configs" / "fbd-build-dataset.toml"));
+  std::string line, build;
+  while (std::getline(defaults, line))
+    build += (line.rfind("# ", 0) == 0 && line.find(" = ") != std::string::npos &&
+              std::islower(static_cast<unsigned char>(line[2])))
+                 ? line.substr(2) + "\n"
+                 : line + "\n";
+  save(dir / "build-settings.toml", std::string(1, 2) + build);
   for (const auto& e : fs::directory_iterator(source / "experiments"))
     if (e.path().extension() == ".toml")
       save(dir / ("experiment-" + e.path().filename().string()),
