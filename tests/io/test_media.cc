@@ -207,6 +207,35 @@ TEST(Media, AndroidCaptureRateTagMapsPlaybackTimeToCaptureTime) {
   EXPECT_NEAR(MediaReader(path, raw).read_video().back().t_s, 47 / 30.0, 1e-5);
 }
 
+// Seen reviewing what the reader makes of the tag while writing
+// tests/fuzz/fuzz_media.cc: "nan" passed every comparison and made every time
+// NaN, "inf" and 1e300 scaled them all to zero. Such a tag is ignored.
+TEST(Media, CaptureRateTagThatIsNotAFrameRateIsIgnored) {
+  TempDir dir;
+  for (const char* tag : {"nan", "inf", "1e300", "-240"}) {
+    const auto path = dir / (std::string("tag_") + tag + ".mp4");
+    MediaWriterConfig cfg;
+    cfg.width = 32;
+    cfg.height = 16;
+    cfg.frame_rate = {30, 1};
+    cfg.preset = "ultrafast";
+    cfg.audio_codec = AudioCodec::kNone;
+    cfg.metadata["com.android.capture.fps"] = tag;
+    {
+      MediaWriter w(path, cfg);
+      for (int i = 0; i < 6; ++i) w.write_frame(cv::Mat(16, 32, CV_8UC3, cv::Scalar::all(i * 20)));
+      w.finish();
+    }
+    MediaReader reader(path);
+    const TimeMapping& m = reader.info().time_mapping;
+    EXPECT_EQ(m.capture_fps, 0.0) << tag;
+    EXPECT_EQ(m.video_scale, 1.0) << tag;
+    const auto frames = reader.read_video();
+    ASSERT_EQ(frames.size(), 6u) << tag;
+    for (size_t i = 0; i < frames.size(); ++i) EXPECT_NEAR(frames[i].t_s, i / 30.0, 1e-6) << tag;
+  }
+}
+
 TEST(Media, ReadsClipsMadeByTheFfmpegCommandLine) {
   if (!fbd::testing::have_program("ffmpeg")) GTEST_SKIP() << "ffmpeg CLI not installed";
   TempDir dir;

@@ -30,6 +30,8 @@ int clockwise_rotation(const AVStream* st) {
   return (cw + 45) / 90 * 90 % 360;  // snap to quarter turns, as players do
 }
 
+constexpr double kMaxCaptureFps = 100000;
+
 double stream_seconds(int64_t value, AVRational tb) {
   return value == AV_NOPTS_VALUE ? 0.0 : pts_to_seconds(value, ff::to_rational(tb));
 }
@@ -178,6 +180,12 @@ void MediaReader::State::detect_time_mapping() {
       m.capture_fps = std::stod(capture);
     } catch (const std::exception&) {
       log::warn(name, ": ignoring unreadable com.android.capture.fps tag '", capture, "'");
+    }
+    // "nan", "inf" or 1e300 would scale every time to NaN or zero; phones
+    // capture at most a few thousand frames a second.
+    if (!std::isfinite(m.capture_fps) || m.capture_fps < 0 || m.capture_fps > kMaxCaptureFps) {
+      log::warn(name, ": ignoring com.android.capture.fps tag '", capture, "': not a frame rate");
+      m.capture_fps = 0;
     }
   }
   if (!options.map_capture_rate || m.capture_fps <= 0 || nominal <= 0 ||
