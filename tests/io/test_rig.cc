@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "../support/temp_dir.h"
 #include "fbd/core/error.h"
@@ -59,6 +61,41 @@ TEST(Rig, HandWrittenMinimalRigAndErrors) {
   std::ofstream(dir / "syntax.toml") << "width = = 3\n";
   EXPECT_THROW(read_rig(dir / "syntax.toml"), Error);
   EXPECT_THROW(read_rig(dir / "missing.toml"), Error);
+}
+
+// Seen reviewing the rig reader while writing tests/fuzz/fuzz_rig.cc: TOML's
+// nan passed the positive-focal-length check and inf any sign check, and a
+// NaN focal length turns every depth map built with the rig into NaN.
+TEST(Rig, NumbersThatAreNotFiniteAreInputErrors) {
+  fbd::testing::TempDir dir;
+  const std::string camera =
+      "[[camera]]\nname = \"main\"\nwidth = 1920\nheight = 1080\n"
+      "fx_px = 1500.0\nfy_px = 1500.0\ncx_px = 960.0\ncy_px = 540.0\n";
+  struct Case {
+    std::string name, text, reason;
+  };
+  const std::vector<Case> cases = {
+      {"fx.toml", std::string(camera).replace(camera.find("fx_px = 1500.0"), 14, "fx_px = nan"),
+       "camera 'main': fx_px must be a finite number"},
+      {"cx.toml", std::string(camera).replace(camera.find("cx_px = 960.0"), 13, "cx_px = -inf"),
+       "camera 'main': cx_px must be a finite number"},
+      {"temperature.toml", "temperature_c = nan\n" + camera,
+       "temperature_c must be a finite number"},
+      {"offset.toml", "av_offset_s = inf\n" + camera, "av_offset_s must be a finite number"},
+      {"translation.toml", camera + "[lidar]\ntranslation_m = [0.0, nan, 0.0]\n",
+       "lidar.translation_m must be a finite number"},
+  };
+  for (const Case& c : cases) {
+    std::ofstream(dir / c.name) << c.text;
+    try {
+      read_rig(dir / c.name);
+      ADD_FAILURE() << "no error for " << c.name;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::kInput);
+      EXPECT_NE(std::string(e.what()).find(c.name), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(c.reason), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

@@ -135,6 +135,27 @@ Rig read_rig(const std::filesystem::path& path) {
         rig.lidar_to_camera_translation_m = {t[0], t[1], t[2]};
       }
     }
+    // TOML spells nan and inf; either would pass the sign checks above and
+    // turn every depth map and contact time computed from the rig into NaN.
+    auto finite = [&](double v, const std::string& key) {
+      if (!std::isfinite(v)) throw_input_error(where, key + " must be a finite number");
+    };
+    finite(rig.temperature_c, "temperature_c");
+    finite(rig.hfov_deg, "hfov_deg");
+    finite(rig.av_offset_s, "av_offset_s");
+    finite(rig.av_offset_spread_s, "av_offset_spread_s");
+    for (const CameraIntrinsics& k : rig.cameras)
+      for (const auto& [key, v] : {std::pair<const char*, double>{"zoom", k.zoom},
+                                   {"fx_px", k.fx_px},
+                                   {"fy_px", k.fy_px},
+                                   {"cx_px", k.cx_px},
+                                   {"cy_px", k.cy_px},
+                                   {"rolling_shutter_readout_s", k.rolling_shutter_readout_s},
+                                   {"exposure_s", k.exposure_s}})
+        finite(v, "camera '" + k.name + "': " + key);
+    for (const auto& row : rig.lidar_to_camera_rotation)
+      for (double v : row) finite(v, "lidar.rotation");
+    for (double v : rig.lidar_to_camera_translation_m) finite(v, "lidar.translation_m");
     if (data.contains("clip_camera"))
       for (const auto& [clip, cam] : toml::find<toml::table>(data, "clip_camera"))
         rig.clip_camera[clip] = cam.as_string();
