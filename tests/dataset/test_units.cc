@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <opencv2/imgproc.hpp>
 #include <set>
 
+#include "../support/temp_dir.h"
 #include "fbd/core/error.h"
 #include "fbd/dataset/build_config.h"
 #include "fbd/dataset/label_overrides.h"
@@ -53,6 +55,32 @@ TEST(BoxOverrides, InterpolatesBetweenHandDrawnBoxes) {
   EXPECT_EQ(mid.width, 35);
   EXPECT_EQ(box_at(boxes, -1.0).x, 10);
   EXPECT_EQ(box_at(boxes, 2.0).x, 110);
+}
+
+// Found by fuzz_overrides: a coordinate of 2.8e127 was cast to int, which is
+// undefined behaviour (UBSan stopped the run); huge ones now name the cell.
+TEST(BoxOverrides, CoordinatesBeyondAnyFrameAreInputErrors) {
+  fbd::testing::TempDir dir;
+  for (const char* column : {"x", "width"}) {
+    const auto path = dir / (std::string("boxes_") + column + ".csv");
+    std::ofstream(path) << "clip_id,t_video_s,x,y,width,height\n"
+                        << "ball,1.0,10,20,30,40\n"
+                        << "ball,1.5," << (column == std::string("x") ? "2.8e127" : "12") << ",22,"
+                        << (column == std::string("x") ? "28" : "-3e9") << ",38\n";
+    try {
+      read_box_overrides(path);
+      ADD_FAILURE() << "no error for " << path;
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(e.kind(), ErrorKind::kInput);
+      EXPECT_NE(what.find(path.filename().string()), std::string::npos) << what;
+      EXPECT_NE(what.find("line 3, column '" + std::string(column) + "'"), std::string::npos)
+          << what;
+      EXPECT_NE(what.find("beyond +-1000000"), std::string::npos) << what;
+    }
+  }
+  std::ofstream(dir / "fine.csv") << "clip_id,t_video_s,x,y,width,height\nball,1.0,-5,20,30,40\n";
+  EXPECT_EQ(read_box_overrides(dir / "fine.csv").at("ball").at(0).x, -5);
 }
 
 TEST(BuildConfig, RejectsImpossibleValues) {

@@ -53,11 +53,19 @@ BoxOverrides read_box_overrides(const std::filesystem::path& path) {
       if (!v) t.fail(r, c, "a value is required");
       return *v;
     };
+    // Casting a number outside int is undefined behaviour (found by
+    // fuzz_overrides), and sums of huge coordinates overflow later; no frame
+    // is a million pixels wide.
+    auto pixels = [&](const char* c) {
+      const double v = need(c);
+      if (std::abs(v) > 1e6) t.fail(r, c, "a pixel coordinate beyond +-1000000");
+      return static_cast<int>(v);
+    };
     b.t_video_s = need("t_video_s");
-    b.x = static_cast<int>(need("x"));
-    b.y = static_cast<int>(need("y"));
-    b.width = static_cast<int>(need("width"));
-    b.height = static_cast<int>(need("height"));
+    b.x = pixels("x");
+    b.y = pixels("y");
+    b.width = pixels("width");
+    b.height = pixels("height");
     if (b.width <= 0 || b.height <= 0) t.fail(r, "width", "box must have a positive size");
     const std::string& id = t.cell(r, "clip_id");
     if (id.empty()) t.fail(r, "clip_id", "empty clip id");
