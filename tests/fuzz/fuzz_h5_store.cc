@@ -1,7 +1,12 @@
 // The HDF5 store opener (io/h5_store.h), walked the way the training loader
-// meets a store: the format attributes, then every group and dataset with its
-// dimensions and numbers. HDF5's own parsing is Debian's libhdf5; what we ask
-// of it and do with its answers (sizes, types, strings) is ours.
+// meets a store: the schema version, then every group and dataset with its
+// dimensions, numbers and number or enum attributes. HDF5's own parsing is
+// Debian's libhdf5; what we ask of it and do with its answers is ours.
+//
+// No variable-length strings (read_strings, attr_string): libhdf5 1.10.8
+// overruns its own buffer in H5HG_read on a corrupt global heap, for datasets
+// and attributes alike, within seconds of any run; beyond our reach
+// (docs/reliability.md, "Fuzzing"), it would stop every run there.
 #include "fbd/io/h5_store.h"
 #include "fuzz_input.h"
 
@@ -17,17 +22,9 @@ void walk(const fbd::io::H5Store& store, const std::string& group, int depth, in
     } catch (const fbd::Error&) {
       // not a group: read it as a dataset
     }
-    for (const char* attr : {"format", "flow_scale_px", "kind"})
-      if (store.has_attr(path, attr)) {
-        try {
-          store.attr_string(path, attr);
-        } catch (const fbd::Error&) {
-          store.attr_double(path, attr);
-        }
-      }
-    // Not read_strings: Debian's libhdf5 1.10.8 overruns its own buffer in
-    // H5HG_read on a corrupt global heap within seconds, beyond our reach
-    // (docs/reliability.md, "Fuzzing"), and would stop every run there.
+    if (store.has_attr(path, "flow_scale_px")) store.attr_double(path, "flow_scale_px");
+    if (store.has_attr(path, "frame_full_index")) store.attr_int(path, "frame_full_index");
+    if (store.has_attr(path, "kind")) store.attr_enum(path, "kind");
     store.dims(path);
     store.read_rows<float>(path, 0, 2);
     store.read<uint8_t>(path);
@@ -40,7 +37,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const auto path = fbd::fuzz::write_input(data, size, ".h5");
   fbd::fuzz::expect_clean([&] {
     const fbd::io::H5Store store = fbd::io::H5Store::open_read(path);
-    if (store.has_attr("/", "format")) store.attr_string("/", "format");
     if (store.has_attr("/", "schema_version")) store.attr_int("/", "schema_version");
     int budget = 64;
     walk(store, "/", 0, budget);
