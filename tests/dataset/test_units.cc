@@ -8,6 +8,7 @@
 #include "../support/temp_dir.h"
 #include "fbd/core/error.h"
 #include "fbd/dataset/build_config.h"
+#include "fbd/dataset/chain_settings.h"
 #include "fbd/dataset/label_overrides.h"
 #include "fbd/dataset/pairs.h"
 #include "fbd/dataset/splits.h"
@@ -81,6 +82,20 @@ TEST(BoxOverrides, CoordinatesBeyondAnyFrameAreInputErrors) {
   }
   std::ofstream(dir / "fine.csv") << "clip_id,t_video_s,x,y,width,height\nball,1.0,-5,20,30,40\n";
   EXPECT_EQ(read_box_overrides(dir / "fine.csv").at("ball").at(0).x, -5);
+}
+
+// The build settings a store carries go through toml11 too (see
+// Rig.TextThatIsNotUtf8IsAnInputError): bad bytes are refused before it.
+TEST(BuildConfig, SettingsThatAreNotUtf8AreAnInputError) {
+  EXPECT_EQ(read_build_config("seed = 7\n", "store.h5").seed, 7u);
+  try {
+    read_build_config("out = 'runs'\n'\xDB' = 1\n", "store.h5");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    EXPECT_NE(std::string(e.what()).find("store.h5: not UTF-8 text (byte 14)"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(BuildConfig, RejectsImpossibleValues) {

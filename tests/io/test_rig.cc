@@ -98,5 +98,25 @@ TEST(Rig, NumbersThatAreNotFiniteAreInputErrors) {
   }
 }
 
+// Found by fuzz_config through the experiment reader, and the same in every
+// TOML reader: toml11 3.7.1 reports a bad UTF-8 byte inside a '...' string by
+// stepping past the end of its buffer (ASan: heap-buffer-overflow in
+// location::reset). The text is checked before toml11 sees it; under
+// scripts/test.sh --sanitize this input overflowed before the check.
+TEST(Rig, TextThatIsNotUtf8IsAnInputError) {
+  fbd::testing::TempDir dir;
+  std::ofstream(dir / "latin1.toml")
+      << "default_camera = 'caméra'\n[clip_camera]\n'\xDB\xDB' = 'x'\n";
+  try {
+    read_rig(dir / "latin1.toml");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    EXPECT_NE(std::string(e.what()).find("latin1.toml: not UTF-8 text (byte 42)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace fbd::io

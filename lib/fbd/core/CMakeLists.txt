@@ -1,6 +1,6 @@
 fbd_add_module(core
   SOURCES error.cc log.cc terminal.cc progress.cc time_base.cc threads.cc parallel.cc
-          atomic_file.cc stats.cc config_text.cc acoustics.cc material.cc
+          atomic_file.cc stats.cc config_text.cc acoustics.cc material.cc utf8.cc
   PUBLIC_LINKS Threads::Threads
   PRIVATE_LINKS ${TORCH_LIBRARIES} opencv_core)
 # threads.cc needs LibTorch's and OpenCV's headers only; users of core do not.

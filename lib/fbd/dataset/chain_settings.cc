@@ -6,6 +6,7 @@
 
 #include "fbd/core/config_text.h"
 #include "fbd/core/error.h"
+#include "fbd/core/utf8.h"
 
 namespace fbd::dataset {
 
@@ -31,6 +32,7 @@ clip::ClipChainOptions chain_options(const BuildConfig& c, const BuildChoices& c
 }
 
 BuildConfig read_build_config(const std::string& config_text, const std::string& subject) {
+  require_utf8(config_text, subject, "TOML");  // before toml11, which misreads bad bytes
   toml::value root;
   try {
     std::istringstream in(config_text);

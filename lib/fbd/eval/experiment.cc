@@ -5,10 +5,13 @@
 #include <cstdio>
 #include <map>
 #include <set>
+#include <sstream>
 #include <toml.hpp>
 
+#include "fbd/core/atomic_file.h"
 #include "fbd/core/enum_names.h"
 #include "fbd/core/error.h"
+#include "fbd/core/utf8.h"
 
 namespace fbd::eval {
 namespace {
@@ -187,9 +190,12 @@ Experiment read_experiment(const std::filesystem::path& path,
                            const std::vector<std::string>& known_methods) {
   const std::string where = path.string();
   if (!std::filesystem::exists(path)) throw_input_error(where, "no such file");
+  const std::string text = read_text_file(path);
+  require_utf8(text, where, "TOML");  // before toml11, which misreads bad bytes
   toml::value data;
   try {
-    data = toml::parse(where);
+    std::istringstream in(text);
+    data = toml::parse(in, where);
   } catch (const std::exception& ex) {
     throw_input_error(where, std::string("malformed experiment file: ") + ex.what());
   }

@@ -6,6 +6,7 @@
 
 #include "fbd/core/atomic_file.h"
 #include "fbd/core/error.h"
+#include "fbd/core/utf8.h"
 
 namespace fbd::io {
 
@@ -86,8 +87,11 @@ void write_rig(const std::filesystem::path& path, const Rig& rig) {
 Rig read_rig(const std::filesystem::path& path) {
   const std::string where = path.string();
   if (!std::filesystem::exists(path)) throw_input_error(where, "no such file");
+  const std::string text = read_text_file(path);
+  require_utf8(text, where, "TOML");  // before toml11, which misreads bad bytes
   try {
-    const auto data = toml::parse(where);
+    std::istringstream in(text);
+    const auto data = toml::parse(in, where);
     Rig rig;
     rig.format_version = toml::find_or<int>(data, "format_version", 1);
     if (rig.format_version != 1)
