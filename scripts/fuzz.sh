@@ -47,7 +47,8 @@ seeds="$build/fuzz-seeds"
 ASAN_OPTIONS=detect_leaks=0 "$build/fuzz/fuzz_seeds" "$seeds" "$root"
 
 # Inputs a little larger than the seeds; a reader should need well under a
-# second and a few hundred MB for any of them.
+# second and a few hundred MB for any of them. The timeout is wall time, and
+# at nice 19 on a busy machine an ordinary input can wait seconds for a core.
 max_len() {
   case "$1" in
     media | h5_store) echo 65536 ;;
@@ -76,7 +77,7 @@ for h in "${harnesses[@]}"; do
   corpus="$build/fuzz-corpus/$h"
   findings="$build/fuzz-findings/$h"
   mkdir -p "$corpus" "$findings"
-  args=(-max_total_time="$seconds" -max_len="$(max_len "$h")" -timeout=10 -rss_limit_mb=2048
+  args=(-max_total_time="$seconds" -max_len="$(max_len "$h")" -timeout=30 -rss_limit_mb=2048
         -malloc_limit_mb=1024 -print_final_stats=1 -artifact_prefix="$findings/")
   d="$(dict "$h")"
   [[ -n "$d" ]] && args+=(-dict="$root/tests/fuzz/$d.dict")
