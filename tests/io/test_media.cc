@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <numeric>
 
 #include "../support/temp_dir.h"
@@ -233,6 +234,44 @@ TEST(Media, CaptureRateTagThatIsNotAFrameRateIsIgnored) {
     const auto frames = reader.read_video();
     ASSERT_EQ(frames.size(), 6u) << tag;
     for (size_t i = 0; i < frames.size(); ++i) EXPECT_NEAR(frames[i].t_s, i / 30.0, 1e-6) << tag;
+  }
+}
+
+// Found by fuzz_media: a 24-byte ctts box declaring 150 994 945 entries made
+// FFmpeg's demuxer allocate 1.2 GB before reading one (libFuzzer's
+// out-of-memory); FFmpeg's allocations are now capped and the file refused.
+TEST(Media, SampleTableLargerThanTheFileIsAnInputError) {
+  TempDir dir;
+  const auto path = dir / "ctts.mp4";
+  MediaWriterConfig cfg;
+  cfg.width = 32;
+  cfg.height = 16;
+  cfg.frame_rate = {30, 1};
+  cfg.audio_codec = AudioCodec::kNone;
+  {
+    MediaWriter w(path, cfg);
+    for (int i = 0; i < 12; ++i)
+      w.write_frame(cv::Mat(16, 32, CV_8UC3, cv::Scalar(i * 20, 0, 255 - i * 20)));
+    w.finish();
+  }
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  EXPECT_NO_THROW(MediaReader{path});
+  const size_t ctts = bytes.find("ctts");
+  ASSERT_NE(ctts, std::string::npos) << "the writer's clip has no ctts box (no B-frames?)";
+  const char count[4] = {0x09, 0x00, 0x00, 0x01};  // entries, big-endian, after version and flags
+  bytes.replace(ctts + 8, 4, count, 4);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  try {
+    MediaReader reader(path);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    EXPECT_NE(std::string(e.what()).find("ctts.mp4: damaged header"), std::string::npos)
+        << e.what();
   }
 }
 

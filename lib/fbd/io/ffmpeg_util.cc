@@ -45,6 +45,11 @@ void log_callback(void* avcl, int level, const char* fmt, va_list args) {
 }
 }  // namespace
 
+void limit_allocations() {
+  static std::once_flag once;
+  std::call_once(once, [] { av_max_alloc(kMaxAllocationBytes); });
+}
+
 void install_log_callback() {
   static std::once_flag once;
   std::call_once(once, [] { av_log_set_callback(log_callback); });

@@ -49,4 +49,11 @@ PacketPtr make_packet();
 // Routes FFmpeg's own log lines through our logger (warnings and worse only).
 void install_log_callback();
 
+// The most FFmpeg may allocate at once (av_max_alloc). A damaged MP4 can
+// declare a table of 150 million entries in 24 bytes (found by fuzz_media: a
+// ctts box), and the demuxer allocates it before reading one; no clip's
+// index or frame needs this much.
+inline constexpr size_t kMaxAllocationBytes = size_t{512} << 20;
+void limit_allocations();
+
 }  // namespace fbd::io::ff

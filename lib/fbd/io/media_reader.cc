@@ -111,7 +111,14 @@ void MediaReader::State::probe() {
   if (fs::is_directory(path)) throw_input_error(name, "is a folder, not a media file");
   if (fs::file_size(path) == 0) throw_input_error(name, "file is empty");
   ff::install_log_callback();
+  ff::limit_allocations();
   int rc = avformat_open_input(&fmt, path.c_str(), nullptr, nullptr);
+  if (rc == AVERROR(ENOMEM)) {
+    fmt = nullptr;
+    throw_input_error(name, "damaged header: it asks for more than " +
+                                std::to_string(ff::kMaxAllocationBytes >> 20) +
+                                " MB at once (a sample table larger than the file?)");
+  }
   if (rc < 0) {
     fmt = nullptr;
     throw_input_error(name, "not a readable media file (truncated or corrupt?): " +
