@@ -69,6 +69,8 @@ dict() {
 
 summary="$build/fuzz-summary.md"
 {
+  echo "scripts/fuzz.sh $seconds, $(date -u '+%Y-%m-%d %H:%M UTC'), $(nproc) cores; seconds: as run (a finding ends a harness early)"
+  echo
   echo "| harness | seconds | executions | exec/s | cov | ft | corpus (files/bytes) | result |"
   echo "|---|---|---|---|---|---|---|---|"
 } >"$summary"
@@ -84,8 +86,10 @@ for h in "${harnesses[@]}"; do
   echo "fuzz: $h for ${seconds}s" >&2
   out="$build/fuzz-$h.log"
   rc=0
+  start=$(date +%s)
   # The readers write their input to a temporary file; keep it per harness.
   (cd "$build" && nice -n 19 "$build/fuzz/fuzz_$h" "${args[@]}" "$corpus" "$seeds/$h") >"$out" 2>&1 || rc=$?
+  elapsed=$(($(date +%s) - start))
   last="$(grep -E '^#[0-9]+' "$out" | tail -n 1 || true)"
   execs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$out" | tail -n 1)"
   [[ -n "$execs" ]] || execs="$(sed -E 's/^#([0-9]+).*/\1/' <<<"$last")"
@@ -102,7 +106,7 @@ for h in "${harnesses[@]}"; do
     result="FINDING ($kind) ${artifact#"$build/"}; log ${out#"$build/"}"
     failed+=("$h")
   fi
-  echo "| $h | $seconds | ${execs:-?} | ${rate:-?} | ${cov:-?} | ${ft:-?} | $files/$bytes | $result |" >>"$summary"
+  echo "| $h | $elapsed | ${execs:-?} | ${rate:-?} | ${cov:-?} | ${ft:-?} | $files/$bytes | $result |" >>"$summary"
 done
 cat "$summary"
 echo "fuzz: summary in $summary, logs in $build/fuzz-<harness>.log" >&2
