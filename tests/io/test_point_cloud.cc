@@ -129,6 +129,14 @@ TEST(PointCloudPcd, HeaderLinesPclWouldMisreadAreInputErrors) {
   expect_input_error(tmp / "twice.pcd", "PCD header: WIDTH given twice");
   write_file(tmp / "early.pcd", with_line_before("VERSION", "SIZE 4 4 4 4\n"));
   expect_input_error(tmp / "early.pcd", "PCD header: SIZE before FIELDS");
+  // Also found by fuzzing: a COUNT past 64 bits saturated strtoull, the byte
+  // count wrapped and PCL read past the data (SEGV in readBodyBinary).
+  std::string huge = good;
+  const size_t count = huge.find("COUNT 1 1 1 1");
+  ASSERT_NE(count, std::string::npos);
+  huge.replace(count, 13, "COUNT 1 1 1 " + std::string(54, '0').replace(0, 1, "1"));
+  write_file(tmp / "count.pcd", huge);
+  expect_input_error(tmp / "count.pcd", "PCD header: COUNT 100000000000000000000000 is too large");
 }
 
 TEST(PointCloudPly, TruncatedOrEmptyPlyIsAnInputError) {

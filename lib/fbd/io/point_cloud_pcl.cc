@@ -13,6 +13,7 @@
 #include <cstring>
 #include <exception>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -150,6 +151,8 @@ pcl::PointCloud<pcl::PointXYZI> to_pcl(const PointCloud& cloud) {
   return out;
 }
 
+constexpr uint64_t kMaxPcdCount = std::numeric_limits<int32_t>::max();
+
 // PCL trusts the header it parses (garbage input can crash it), so the header
 // and the amount of binary data are checked here first.
 void check_pcd_header(const fs::path& path) {
@@ -203,6 +206,12 @@ void check_pcd_header(const fs::path& path) {
       throw_input_error(path.string(),
                         std::string("PCD header: bad ") + what + " \"" + text + "\"");
     }
+    // PCL keeps these in 32-bit ints; larger ones (strtoull saturates) made
+    // our byte count wrap and PCL read past the data (found by fuzzing).
+    if (v > kMaxPcdCount) {
+      throw_input_error(path.string(), std::string("PCD header: ") + what + " " +
+                                           text.substr(0, 24) + " is too large");
+    }
     return static_cast<uint64_t>(v);
   };
   uint64_t point_bytes = 0;
@@ -215,6 +224,7 @@ void check_pcd_header(const fs::path& path) {
     }
     point_bytes += size * as_count(counts[i], "COUNT");
   }
+  if (point_bytes > kMaxPcdCount) throw_input_error(path.string(), "PCD header: points too large");
   const uint64_t width = as_count(keys["WIDTH"][0], "WIDTH");
   const uint64_t height = keys["HEIGHT"].empty() ? 1 : as_count(keys["HEIGHT"][0], "HEIGHT");
   const uint64_t points =
@@ -224,6 +234,7 @@ void check_pcd_header(const fs::path& path) {
   if (points != width * height) {
     throw_input_error(path.string(), "PCD header: POINTS differs from WIDTH x HEIGHT");
   }
+  if (points > kMaxPcdCount) throw_input_error(path.string(), "PCD header: too many points");
   const std::streamoff data_at = in.tellg();
   in.seekg(0, std::ios::end);
   const uint64_t available = static_cast<uint64_t>(in.tellg() - data_at);
