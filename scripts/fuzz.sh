@@ -40,7 +40,10 @@ targets=(--target fuzz_seeds)
 for h in "${harnesses[@]}"; do targets+=(--target "fuzz_$h"); done
 cmake --build "$build" -j "${FBD_JOBS:-$(nproc)}" "${targets[@]}"
 
-export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=0}"
+# A request past ASan's 1 TB limit returns null, as malloc does outside ASan
+# (libhdf5 asks for garbage sizes from a damaged cache entry and checks for
+# null); anything over 1 GB is still a finding through -malloc_limit_mb.
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}"
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/tests/fuzz/lsan.supp:print_suppressions=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 seeds="$build/fuzz-seeds"
