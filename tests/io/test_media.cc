@@ -275,6 +275,43 @@ TEST(Media, SampleTableLargerThanTheFileIsAnInputError) {
   }
 }
 
+// Found by fuzz_media: an stts entry of 4 127 195 142 samples of delta
+// 0xfc000c80 made FFmpeg report a stream duration of -1.0e13 s, passed on as
+// is. A negative duration is unknown (0), never negative.
+TEST(Media, NegativeStreamDurationIsReadAsUnknown) {
+  TempDir dir;
+  const auto path = dir / "stts.mp4";
+  MediaWriterConfig cfg;
+  cfg.width = 32;
+  cfg.height = 16;
+  cfg.frame_rate = {30, 1};
+  cfg.audio_codec = AudioCodec::kNone;
+  {
+    MediaWriter w(path, cfg);
+    for (int i = 0; i < 6; ++i) w.write_frame(cv::Mat(16, 32, CV_8UC3, cv::Scalar::all(i * 40)));
+    w.finish();
+  }
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const size_t stts = bytes.find("stts");
+  ASSERT_NE(stts, std::string::npos);
+  const char entry[8] = {'\xf6', 0, 0, 6, '\xfc', 0, '\x0c', '\x80'};  // count, delta (big-endian)
+  bytes.replace(stts + 12, 8, entry, 8);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  try {
+    MediaReader reader(path);
+    const MediaInfo& info = reader.info();
+    EXPECT_GE(info.video->duration_s, 0.0);
+    EXPECT_TRUE(std::isfinite(info.video->duration_s));
+    EXPECT_GE(info.duration_s, 0.0);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput) << e.what();  // refusing the file is fine too
+  }
+}
+
 TEST(Media, ReadsClipsMadeByTheFfmpegCommandLine) {
   if (!fbd::testing::have_program("ffmpeg")) GTEST_SKIP() << "ffmpeg CLI not installed";
   TempDir dir;

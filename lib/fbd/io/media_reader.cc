@@ -36,6 +36,13 @@ double stream_seconds(int64_t value, AVRational tb) {
   return value == AV_NOPTS_VALUE ? 0.0 : pts_to_seconds(value, ff::to_rational(tb));
 }
 
+// FFmpeg passes on a negative duration from damaged sample tables (found by
+// fuzz_media: -1e13 s from an stts entry); such a duration is unknown, 0.
+double duration_seconds(int64_t value, AVRational tb) {
+  const double d = stream_seconds(value, tb);
+  return std::isfinite(d) && d > 0 ? d : 0.0;
+}
+
 }  // namespace
 
 struct MediaReader::State {
@@ -152,7 +159,7 @@ void MediaReader::State::probe() {
   v.codec = avcodec_get_name(vs->codecpar->codec_id);
   v.frame_count = vs->nb_frames;
   v.start_time_s = stream_seconds(vs->start_time, vs->time_base);
-  v.duration_s = stream_seconds(vs->duration, vs->time_base);
+  v.duration_s = duration_seconds(vs->duration, vs->time_base);
   info.video = v;
 
   if (audio_index >= 0) {
@@ -162,7 +169,7 @@ void MediaReader::State::probe() {
     a.channels = as->codecpar->ch_layout.nb_channels;
     a.codec = avcodec_get_name(as->codecpar->codec_id);
     a.start_time_s = stream_seconds(as->start_time, as->time_base);
-    a.duration_s = stream_seconds(as->duration, as->time_base);
+    a.duration_s = duration_seconds(as->duration, as->time_base);
     if (a.sample_rate_hz <= 0 || a.channels <= 0) {
       log::warn(name, ": audio stream has no sample rate or channels; ignoring it");
       audio_index = -1;
@@ -170,7 +177,9 @@ void MediaReader::State::probe() {
       info.audio = a;
     }
   }
-  info.duration_s = fmt->duration != AV_NOPTS_VALUE ? fmt->duration / double(AV_TIME_BASE) : v.duration_s;
+  info.duration_s = fmt->duration != AV_NOPTS_VALUE && fmt->duration > 0
+                        ? fmt->duration / double(AV_TIME_BASE)
+                        : v.duration_s;
   detect_time_mapping();
 }
 
