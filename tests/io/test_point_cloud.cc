@@ -137,6 +137,12 @@ TEST(PointCloudPcd, HeaderLinesPclWouldMisreadAreInputErrors) {
   huge.replace(count, 13, "COUNT 1 1 1 " + std::string(54, '0').replace(0, 1, "1"));
   write_file(tmp / "count.pcd", huge);
   expect_input_error(tmp / "count.pcd", "PCD header: COUNT 100000000000000000000000 is too large");
+  // And a FIELDS name with a byte that is not ASCII, on which PCL appended
+  // about 100 TB to a string (found by fuzzing).
+  std::string name = good;
+  name.replace(name.find("intensity"), 9, "intensi\xBCty");
+  write_file(tmp / "name.pcd", name);
+  expect_input_error(tmp / "name.pcd", "PCD header: a byte that is not ASCII");
 }
 
 TEST(PointCloudPly, TruncatedOrEmptyPlyIsAnInputError) {

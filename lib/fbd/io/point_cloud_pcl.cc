@@ -166,6 +166,16 @@ void check_pcd_header(const fs::path& path) {
     if (++header_lines > 64) break;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
+    // The header is ASCII; PCL misreads a field name with other bytes in it
+    // (found by fuzzing: it appended 100 TB to a string).
+    for (const char c : line)
+      if (static_cast<unsigned char>(c) < 0x20 && c != '\t') {
+        throw_input_error(path.string(),
+                          "PCD header: a control byte in \"" + line.substr(0, 40) + "\"");
+      } else if (static_cast<unsigned char>(c) >= 0x7f) {
+        throw_input_error(path.string(),
+                          "PCD header: a byte that is not ASCII in \"" + line.substr(0, 40) + "\"");
+      }
     std::istringstream words(line);
     std::string key, value;
     words >> key;
