@@ -1,11 +1,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <opencv2/imgproc.hpp>
 #include <set>
 
+#include "../support/temp_dir.h"
 #include "fbd/core/error.h"
 #include "fbd/dataset/build_config.h"
+#include "fbd/dataset/chain_settings.h"
 #include "fbd/dataset/label_overrides.h"
 #include "fbd/dataset/pairs.h"
 #include "fbd/dataset/splits.h"
@@ -73,6 +76,46 @@ TEST(BoxOverrides, InterpolatesBetweenHandDrawnBoxes) {
   EXPECT_EQ(mid.width, 35);
   EXPECT_EQ(box_at(boxes, -1.0).x, 10);
   EXPECT_EQ(box_at(boxes, 2.0).x, 110);
+}
+
+// Found by fuzz_overrides: a coordinate of 2.8e127 was cast to int, which is
+// undefined behaviour (UBSan stopped the run); huge ones now name the cell.
+TEST(BoxOverrides, CoordinatesBeyondAnyFrameAreInputErrors) {
+  fbd::testing::TempDir dir;
+  for (const char* column : {"x", "width"}) {
+    const auto path = dir / (std::string("boxes_") + column + ".csv");
+    std::ofstream(path) << "clip_id,t_video_s,x,y,width,height\n"
+                        << "ball,1.0,10,20,30,40\n"
+                        << "ball,1.5," << (column == std::string("x") ? "2.8e127" : "12") << ",22,"
+                        << (column == std::string("x") ? "28" : "-3e9") << ",38\n";
+    try {
+      read_box_overrides(path);
+      ADD_FAILURE() << "no error for " << path;
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(e.kind(), ErrorKind::kInput);
+      EXPECT_NE(what.find(path.filename().string()), std::string::npos) << what;
+      EXPECT_NE(what.find("line 3, column '" + std::string(column) + "'"), std::string::npos)
+          << what;
+      EXPECT_NE(what.find("beyond +-1000000"), std::string::npos) << what;
+    }
+  }
+  std::ofstream(dir / "fine.csv") << "clip_id,t_video_s,x,y,width,height\nball,1.0,-5,20,30,40\n";
+  EXPECT_EQ(read_box_overrides(dir / "fine.csv").at("ball").at(0).x, -5);
+}
+
+// The build settings a store carries go through toml11 too (see
+// Rig.TextThatIsNotUtf8IsAnInputError): bad bytes are refused before it.
+TEST(BuildConfig, SettingsThatAreNotUtf8AreAnInputError) {
+  EXPECT_EQ(read_build_config("seed = 7\n", "store.h5").seed, 7u);
+  try {
+    read_build_config("out = 'runs'\n'\xDB' = 1\n", "store.h5");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    EXPECT_NE(std::string(e.what()).find("store.h5: not UTF-8 text (byte 14)"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(BuildConfig, RejectsImpossibleValues) {

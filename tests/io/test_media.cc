@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <numeric>
 
 #include "../support/temp_dir.h"
@@ -205,6 +206,110 @@ TEST(Media, AndroidCaptureRateTagMapsPlaybackTimeToCaptureTime) {
   MediaReaderOptions raw;
   raw.map_capture_rate = false;
   EXPECT_NEAR(MediaReader(path, raw).read_video().back().t_s, 47 / 30.0, 1e-5);
+}
+
+// Seen reviewing what the reader makes of the tag while writing
+// tests/fuzz/fuzz_media.cc: "nan" passed every comparison and made every time
+// NaN, "inf" and 1e300 scaled them all to zero. Such a tag is ignored.
+TEST(Media, CaptureRateTagThatIsNotAFrameRateIsIgnored) {
+  TempDir dir;
+  for (const char* tag : {"nan", "inf", "1e300", "-240"}) {
+    const auto path = dir / (std::string("tag_") + tag + ".mp4");
+    MediaWriterConfig cfg;
+    cfg.width = 32;
+    cfg.height = 16;
+    cfg.frame_rate = {30, 1};
+    cfg.preset = "ultrafast";
+    cfg.audio_codec = AudioCodec::kNone;
+    cfg.metadata["com.android.capture.fps"] = tag;
+    {
+      MediaWriter w(path, cfg);
+      for (int i = 0; i < 6; ++i) w.write_frame(cv::Mat(16, 32, CV_8UC3, cv::Scalar::all(i * 20)));
+      w.finish();
+    }
+    MediaReader reader(path);
+    const TimeMapping& m = reader.info().time_mapping;
+    EXPECT_EQ(m.capture_fps, 0.0) << tag;
+    EXPECT_EQ(m.video_scale, 1.0) << tag;
+    const auto frames = reader.read_video();
+    ASSERT_EQ(frames.size(), 6u) << tag;
+    for (size_t i = 0; i < frames.size(); ++i) EXPECT_NEAR(frames[i].t_s, i / 30.0, 1e-6) << tag;
+  }
+}
+
+// Found by fuzz_media: a 24-byte ctts box declaring 150 994 945 entries made
+// FFmpeg's demuxer allocate 1.2 GB before reading one (libFuzzer's
+// out-of-memory); FFmpeg's allocations are now capped and the file refused.
+TEST(Media, SampleTableLargerThanTheFileIsAnInputError) {
+  TempDir dir;
+  const auto path = dir / "ctts.mp4";
+  MediaWriterConfig cfg;
+  cfg.width = 32;
+  cfg.height = 16;
+  cfg.frame_rate = {30, 1};
+  cfg.audio_codec = AudioCodec::kNone;
+  {
+    MediaWriter w(path, cfg);
+    for (int i = 0; i < 12; ++i)
+      w.write_frame(cv::Mat(16, 32, CV_8UC3, cv::Scalar(i * 20, 0, 255 - i * 20)));
+    w.finish();
+  }
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  EXPECT_NO_THROW(MediaReader{path});
+  const size_t ctts = bytes.find("ctts");
+  ASSERT_NE(ctts, std::string::npos) << "the writer's clip has no ctts box (no B-frames?)";
+  const char count[4] = {0x09, 0x00, 0x00, 0x01};  // entries, big-endian, after version and flags
+  bytes.replace(ctts + 8, 4, count, 4);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  try {
+    MediaReader reader(path);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    EXPECT_NE(std::string(e.what()).find("ctts.mp4: damaged header"), std::string::npos)
+        << e.what();
+  }
+}
+
+// Found by fuzz_media: an stts entry of 4 127 195 142 samples of delta
+// 0xfc000c80 made FFmpeg report a stream duration of -1.0e13 s, passed on as
+// is. A negative duration is unknown (0), never negative.
+TEST(Media, NegativeStreamDurationIsReadAsUnknown) {
+  TempDir dir;
+  const auto path = dir / "stts.mp4";
+  MediaWriterConfig cfg;
+  cfg.width = 32;
+  cfg.height = 16;
+  cfg.frame_rate = {30, 1};
+  cfg.audio_codec = AudioCodec::kNone;
+  {
+    MediaWriter w(path, cfg);
+    for (int i = 0; i < 6; ++i) w.write_frame(cv::Mat(16, 32, CV_8UC3, cv::Scalar::all(i * 40)));
+    w.finish();
+  }
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const size_t stts = bytes.find("stts");
+  ASSERT_NE(stts, std::string::npos);
+  const char entry[8] = {'\xf6', 0, 0, 6, '\xfc', 0, '\x0c', '\x80'};  // count, delta (big-endian)
+  bytes.replace(stts + 12, 8, entry, 8);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  try {
+    MediaReader reader(path);
+    const MediaInfo& info = reader.info();
+    EXPECT_GE(info.video->duration_s, 0.0);
+    EXPECT_TRUE(std::isfinite(info.video->duration_s));
+    EXPECT_GE(info.duration_s, 0.0);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput) << e.what();  // refusing the file is fine too
+  }
 }
 
 TEST(Media, ReadsClipsMadeByTheFfmpegCommandLine) {

@@ -30,8 +30,17 @@ int clockwise_rotation(const AVStream* st) {
   return (cw + 45) / 90 * 90 % 360;  // snap to quarter turns, as players do
 }
 
+constexpr double kMaxCaptureFps = 100000;
+
 double stream_seconds(int64_t value, AVRational tb) {
   return value == AV_NOPTS_VALUE ? 0.0 : pts_to_seconds(value, ff::to_rational(tb));
+}
+
+// FFmpeg passes on a negative duration from damaged sample tables (found by
+// fuzz_media: -1e13 s from an stts entry); such a duration is unknown, 0.
+double duration_seconds(int64_t value, AVRational tb) {
+  const double d = stream_seconds(value, tb);
+  return std::isfinite(d) && d > 0 ? d : 0.0;
 }
 
 }  // namespace
@@ -109,7 +118,14 @@ void MediaReader::State::probe() {
   if (fs::is_directory(path)) throw_input_error(name, "is a folder, not a media file");
   if (fs::file_size(path) == 0) throw_input_error(name, "file is empty");
   ff::install_log_callback();
+  ff::limit_allocations();
   int rc = avformat_open_input(&fmt, path.c_str(), nullptr, nullptr);
+  if (rc == AVERROR(ENOMEM)) {
+    fmt = nullptr;
+    throw_input_error(name, "damaged header: it asks for more than " +
+                                std::to_string(ff::kMaxAllocationBytes >> 20) +
+                                " MB at once (a sample table larger than the file?)");
+  }
   if (rc < 0) {
     fmt = nullptr;
     throw_input_error(name, "not a readable media file (truncated or corrupt?): " +
@@ -143,7 +159,7 @@ void MediaReader::State::probe() {
   v.codec = avcodec_get_name(vs->codecpar->codec_id);
   v.frame_count = vs->nb_frames;
   v.start_time_s = stream_seconds(vs->start_time, vs->time_base);
-  v.duration_s = stream_seconds(vs->duration, vs->time_base);
+  v.duration_s = duration_seconds(vs->duration, vs->time_base);
   info.video = v;
 
   if (audio_index >= 0) {
@@ -153,7 +169,7 @@ void MediaReader::State::probe() {
     a.channels = as->codecpar->ch_layout.nb_channels;
     a.codec = avcodec_get_name(as->codecpar->codec_id);
     a.start_time_s = stream_seconds(as->start_time, as->time_base);
-    a.duration_s = stream_seconds(as->duration, as->time_base);
+    a.duration_s = duration_seconds(as->duration, as->time_base);
     if (a.sample_rate_hz <= 0 || a.channels <= 0) {
       log::warn(name, ": audio stream has no sample rate or channels; ignoring it");
       audio_index = -1;
@@ -161,7 +177,9 @@ void MediaReader::State::probe() {
       info.audio = a;
     }
   }
-  info.duration_s = fmt->duration != AV_NOPTS_VALUE ? fmt->duration / double(AV_TIME_BASE) : v.duration_s;
+  info.duration_s = fmt->duration != AV_NOPTS_VALUE && fmt->duration > 0
+                        ? fmt->duration / double(AV_TIME_BASE)
+                        : v.duration_s;
   detect_time_mapping();
 }
 
@@ -178,6 +196,12 @@ void MediaReader::State::detect_time_mapping() {
       m.capture_fps = std::stod(capture);
     } catch (const std::exception&) {
       log::warn(name, ": ignoring unreadable com.android.capture.fps tag '", capture, "'");
+    }
+    // "nan", "inf" or 1e300 would scale every time to NaN or zero; phones
+    // capture at most a few thousand frames a second.
+    if (!std::isfinite(m.capture_fps) || m.capture_fps < 0 || m.capture_fps > kMaxCaptureFps) {
+      log::warn(name, ": ignoring com.android.capture.fps tag '", capture, "': not a frame rate");
+      m.capture_fps = 0;
     }
   }
   if (!options.map_capture_rate || m.capture_fps <= 0 || nominal <= 0 ||

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <exception>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -150,6 +151,8 @@ pcl::PointCloud<pcl::PointXYZI> to_pcl(const PointCloud& cloud) {
   return out;
 }
 
+constexpr uint64_t kMaxPcdCount = std::numeric_limits<int32_t>::max();
+
 // PCL trusts the header it parses (garbage input can crash it), so the header
 // and the amount of binary data are checked here first.
 void check_pcd_header(const fs::path& path) {
@@ -163,9 +166,31 @@ void check_pcd_header(const fs::path& path) {
     if (++header_lines > 64) break;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
+    // The header is ASCII; PCL misreads a field name with other bytes in it
+    // (found by fuzzing: it appended 100 TB to a string).
+    for (const char c : line)
+      if (static_cast<unsigned char>(c) < 0x20 && c != '\t') {
+        throw_input_error(path.string(),
+                          "PCD header: a control byte in \"" + line.substr(0, 40) + "\"");
+      } else if (static_cast<unsigned char>(c) >= 0x7f) {
+        throw_input_error(path.string(),
+                          "PCD header: a byte that is not ASCII in \"" + line.substr(0, 40) + "\"");
+      }
     std::istringstream words(line);
     std::string key, value;
     words >> key;
+    if (key.empty()) continue;
+    // PCL steps over lines it does not know and reads the binary data from
+    // the wrong place; a repeated or early key would size its fields apart
+    // from ours. Only the header the PCD format defines passes.
+    static const std::vector<std::string> kKeys = {"VERSION", "FIELDS", "SIZE",   "TYPE",
+                                                   "COUNT",   "WIDTH",  "HEIGHT", "VIEWPOINT",
+                                                   "POINTS",  "DATA"};
+    if (std::find(kKeys.begin(), kKeys.end(), key) == kKeys.end())
+      throw_input_error(path.string(), "PCD header: unknown line \"" + line.substr(0, 40) + "\"");
+    if (keys.count(key)) throw_input_error(path.string(), "PCD header: " + key + " given twice");
+    if ((key == "SIZE" || key == "TYPE" || key == "COUNT") && !keys.count("FIELDS"))
+      throw_input_error(path.string(), "PCD header: " + key + " before FIELDS");
     std::vector<std::string>& values = keys[key];
     while (words >> value) values.push_back(value);
     if (key == "DATA") data_kind = values.empty() ? "?" : values[0];
@@ -191,6 +216,12 @@ void check_pcd_header(const fs::path& path) {
       throw_input_error(path.string(),
                         std::string("PCD header: bad ") + what + " \"" + text + "\"");
     }
+    // PCL keeps these in 32-bit ints; larger ones (strtoull saturates) made
+    // our byte count wrap and PCL read past the data (found by fuzzing).
+    if (v > kMaxPcdCount) {
+      throw_input_error(path.string(), std::string("PCD header: ") + what + " " +
+                                           text.substr(0, 24) + " is too large");
+    }
     return static_cast<uint64_t>(v);
   };
   uint64_t point_bytes = 0;
@@ -203,6 +234,7 @@ void check_pcd_header(const fs::path& path) {
     }
     point_bytes += size * as_count(counts[i], "COUNT");
   }
+  if (point_bytes > kMaxPcdCount) throw_input_error(path.string(), "PCD header: points too large");
   const uint64_t width = as_count(keys["WIDTH"][0], "WIDTH");
   const uint64_t height = keys["HEIGHT"].empty() ? 1 : as_count(keys["HEIGHT"][0], "HEIGHT");
   const uint64_t points =
@@ -212,6 +244,7 @@ void check_pcd_header(const fs::path& path) {
   if (points != width * height) {
     throw_input_error(path.string(), "PCD header: POINTS differs from WIDTH x HEIGHT");
   }
+  if (points > kMaxPcdCount) throw_input_error(path.string(), "PCD header: too many points");
   const std::streamoff data_at = in.tellg();
   in.seekg(0, std::ios::end);
   const uint64_t available = static_cast<uint64_t>(in.tellg() - data_at);

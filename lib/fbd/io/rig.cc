@@ -6,6 +6,7 @@
 
 #include "fbd/core/atomic_file.h"
 #include "fbd/core/error.h"
+#include "fbd/core/utf8.h"
 
 namespace fbd::io {
 
@@ -86,8 +87,11 @@ void write_rig(const std::filesystem::path& path, const Rig& rig) {
 Rig read_rig(const std::filesystem::path& path) {
   const std::string where = path.string();
   if (!std::filesystem::exists(path)) throw_input_error(where, "no such file");
+  const std::string text = read_text_file(path);
+  require_utf8(text, where, "TOML");  // before toml11, which misreads bad bytes
   try {
-    const auto data = toml::parse(where);
+    std::istringstream in(text);
+    const auto data = toml::parse(in, where);
     Rig rig;
     rig.format_version = toml::find_or<int>(data, "format_version", 1);
     if (rig.format_version != 1)
@@ -135,6 +139,27 @@ Rig read_rig(const std::filesystem::path& path) {
         rig.lidar_to_camera_translation_m = {t[0], t[1], t[2]};
       }
     }
+    // TOML spells nan and inf; either would pass the sign checks above and
+    // turn every depth map and contact time computed from the rig into NaN.
+    auto finite = [&](double v, const std::string& key) {
+      if (!std::isfinite(v)) throw_input_error(where, key + " must be a finite number");
+    };
+    finite(rig.temperature_c, "temperature_c");
+    finite(rig.hfov_deg, "hfov_deg");
+    finite(rig.av_offset_s, "av_offset_s");
+    finite(rig.av_offset_spread_s, "av_offset_spread_s");
+    for (const CameraIntrinsics& k : rig.cameras)
+      for (const auto& [key, v] : {std::pair<const char*, double>{"zoom", k.zoom},
+                                   {"fx_px", k.fx_px},
+                                   {"fy_px", k.fy_px},
+                                   {"cx_px", k.cx_px},
+                                   {"cy_px", k.cy_px},
+                                   {"rolling_shutter_readout_s", k.rolling_shutter_readout_s},
+                                   {"exposure_s", k.exposure_s}})
+        finite(v, "camera '" + k.name + "': " + key);
+    for (const auto& row : rig.lidar_to_camera_rotation)
+      for (double v : row) finite(v, "lidar.rotation");
+    for (double v : rig.lidar_to_camera_translation_m) finite(v, "lidar.translation_m");
     if (data.contains("clip_camera"))
       for (const auto& [clip, cam] : toml::find<toml::table>(data, "clip_camera"))
         rig.clip_camera[clip] = cam.as_string();
