@@ -12,10 +12,11 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${FBD_FUZZ_BUILD_DIR:-$root/build-fuzz}"
 seconds=600
+ci=0
 harnesses=()
 for arg in "$@"; do
   case "$arg" in
-    --ci) seconds=15 ;;
+    --ci) seconds=15 ci=1 ;;
     '' | *[!0-9]*) harnesses+=("$arg") ;;
     *) seconds="$arg" ;;
   esac
@@ -86,6 +87,8 @@ for h in "${harnesses[@]}"; do
         -malloc_limit_mb=1024 -print_final_stats=1 -artifact_prefix="$findings/")
   d="$(dict "$h")"
   [[ -n "$d" ]] && args+=(-dict="$root/tests/fuzz/$d.dict")
+  # CI's pass mutates from a fixed random seed, so a red run can be replayed.
+  ((ci)) && args+=(-seed=1)
   echo "fuzz: $h for ${seconds}s" >&2
   out="$build/fuzz-$h.log"
   rc=0
