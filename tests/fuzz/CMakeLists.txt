@@ -15,8 +15,9 @@ endforeach()
 target_sources(fuzz_overrides PRIVATE ${PROJECT_SOURCE_DIR}/lib/fbd/dataset/label_overrides.cc)
 find_package(toml11 REQUIRED)
 target_sources(fuzz_config PRIVATE ${PROJECT_SOURCE_DIR}/lib/fbd/eval/experiment.cc
-                                   ${PROJECT_SOURCE_DIR}/lib/fbd/dataset/chain_settings.cc)
-target_link_libraries(fuzz_config PRIVATE fbd::tool toml11::toml11)
+                                   ${PROJECT_SOURCE_DIR}/lib/fbd/dataset/chain_settings.cc
+                                   ${PROJECT_SOURCE_DIR}/lib/fbd/vision/scene_anchor.cc)
+target_link_libraries(fuzz_config PRIVATE fbd::tool toml11::toml11 opencv_imgproc)
 
 add_executable(fuzz_seeds fuzz_seeds.cc)
 target_compile_options(fuzz_seeds PRIVATE -Wall -Wextra)
