@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <numeric>
 
@@ -237,12 +238,10 @@ TEST(Media, CaptureRateTagThatIsNotAFrameRateIsIgnored) {
   }
 }
 
-// Found by fuzz_media: a 24-byte ctts box declaring 150 994 945 entries made
-// FFmpeg's demuxer allocate 1.2 GB before reading one (libFuzzer's
-// out-of-memory); FFmpeg's allocations are now capped and the file refused.
-TEST(Media, SampleTableLargerThanTheFileIsAnInputError) {
-  TempDir dir;
-  const auto path = dir / "ctts.mp4";
+// A 32×16, 30 fps clip without audio whose frame i has colour `colour(i)`,
+// and its bytes, for the tests that damage one box of it.
+std::string write_silent_clip(const std::filesystem::path& path, int frames,
+                              const std::function<cv::Scalar(int)>& colour) {
   MediaWriterConfig cfg;
   cfg.width = 32;
   cfg.height = 16;
@@ -250,15 +249,21 @@ TEST(Media, SampleTableLargerThanTheFileIsAnInputError) {
   cfg.audio_codec = AudioCodec::kNone;
   {
     MediaWriter w(path, cfg);
-    for (int i = 0; i < 12; ++i)
-      w.write_frame(cv::Mat(16, 32, CV_8UC3, cv::Scalar(i * 20, 0, 255 - i * 20)));
+    for (int i = 0; i < frames; ++i) w.write_frame(cv::Mat(16, 32, CV_8UC3, colour(i)));
     w.finish();
   }
-  std::string bytes;
-  {
-    std::ifstream in(path, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// Found by fuzz_media: a 24-byte ctts box declaring 150 994 945 entries made
+// FFmpeg's demuxer allocate 1.2 GB before reading one (libFuzzer's
+// out-of-memory); FFmpeg's allocations are now capped and the file refused.
+TEST(Media, SampleTableLargerThanTheFileIsAnInputError) {
+  TempDir dir;
+  const auto path = dir / "ctts.mp4";
+  std::string bytes = write_silent_clip(
+      path, 12, [](int i) { return cv::Scalar(i * 20, 0, 255 - i * 20); });
   EXPECT_NO_THROW(MediaReader{path});
   const size_t ctts = bytes.find("ctts");
   ASSERT_NE(ctts, std::string::npos) << "the writer's clip has no ctts box (no B-frames?)";
@@ -281,21 +286,7 @@ TEST(Media, SampleTableLargerThanTheFileIsAnInputError) {
 TEST(Media, NegativeStreamDurationIsReadAsUnknown) {
   TempDir dir;
   const auto path = dir / "stts.mp4";
-  MediaWriterConfig cfg;
-  cfg.width = 32;
-  cfg.height = 16;
-  cfg.frame_rate = {30, 1};
-  cfg.audio_codec = AudioCodec::kNone;
-  {
-    MediaWriter w(path, cfg);
-    for (int i = 0; i < 6; ++i) w.write_frame(cv::Mat(16, 32, CV_8UC3, cv::Scalar::all(i * 40)));
-    w.finish();
-  }
-  std::string bytes;
-  {
-    std::ifstream in(path, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  std::string bytes = write_silent_clip(path, 6, [](int i) { return cv::Scalar::all(i * 40); });
   const size_t stts = bytes.find("stts");
   ASSERT_NE(stts, std::string::npos);
   const char entry[8] = {'\xf6', 0, 0, 6, '\xfc', 0, '\x0c', '\x80'};  // count, delta (big-endian)
