@@ -143,6 +143,19 @@ TEST(PointCloudPcd, HeaderLinesPclWouldMisreadAreInputErrors) {
   name.replace(name.find("intensity"), 9, "intensi\xBCty");
   write_file(tmp / "name.pcd", name);
   expect_input_error(tmp / "name.pcd", "PCD header: a byte that is not ASCII");
+  // Point data that begins with a header keyword: PCL's reader goes on
+  // reading header lines past DATA and asked for 100 TB (found by fuzzing).
+  // A first line that only looks like a comment is harmless to PCL.
+  const size_t data = good.find("DATA binary\n") + 12;
+  ASSERT_GT(data, 12u);
+  std::string keyword = good;
+  keyword.replace(data, 6, "FIELDS");
+  write_file(tmp / "keyword.pcd", keyword);
+  expect_input_error(tmp / "keyword.pcd", "the point data begins like a FIELDS header line");
+  std::string hash = good;
+  hash.replace(data, 1, "#");
+  write_file(tmp / "hash.pcd", hash);
+  EXPECT_EQ(read_point_cloud(tmp / "hash.pcd").points.size(), 250u);
 }
 
 TEST(PointCloudPly, TruncatedOrEmptyPlyIsAnInputError) {

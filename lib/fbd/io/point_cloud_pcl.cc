@@ -153,6 +153,28 @@ pcl::PointCloud<pcl::PointXYZI> to_pcl(const PointCloud& cloud) {
 
 constexpr uint64_t kMaxPcdCount = std::numeric_limits<int32_t>::max();
 
+// PCL's header reader goes on reading lines after DATA until one is neither
+// empty, a comment nor a header keyword (each matched as a prefix), so point
+// data whose first bytes spell FIELDS, SIZE, ... is parsed as header again:
+// found by fuzzing, PCL then asked for 100 TB. `in` stands at the data.
+void check_data_not_header(const fs::path& path, std::istream& in) {
+  static const char* const kPclKeys[] = {"VERSION",   "FIELDS", "COLUMNS", "SIZE",
+                                         "TYPE",      "COUNT",  "WIDTH",   "HEIGHT",
+                                         "VIEWPOINT", "POINTS", "DATA"};
+  std::string line;
+  for (int lines = 0; lines < 64 && std::getline(in, line); ++lines) {
+    if (line.empty()) continue;
+    const size_t start = line.find_first_not_of(" \t\r\v\f");
+    if (start == std::string::npos) return;
+    if (line[start] == '#') continue;
+    for (const char* key : kPclKeys)
+      if (line.compare(start, std::strlen(key), key) == 0)
+        throw_input_error(path.string(), std::string("PCD: the point data begins like a ") + key +
+                                             " header line, which PCL would read as one");
+    return;
+  }
+}
+
 // PCL trusts the header it parses (garbage input can crash it), so the header
 // and the amount of binary data are checked here first.
 void check_pcd_header(const fs::path& path) {
@@ -246,6 +268,8 @@ void check_pcd_header(const fs::path& path) {
   }
   if (points > kMaxPcdCount) throw_input_error(path.string(), "PCD header: too many points");
   const std::streamoff data_at = in.tellg();
+  check_data_not_header(path, in);
+  in.clear();
   in.seekg(0, std::ios::end);
   const uint64_t available = static_cast<uint64_t>(in.tellg() - data_at);
   if (data_kind == "binary") {
