@@ -3,10 +3,9 @@
 // dimensions, numbers and number or enum attributes. HDF5's own parsing is
 // Debian's libhdf5; what we ask of it and do with its answers is ours.
 //
-// No variable-length strings (read_strings, attr_string): libhdf5 1.10.8
-// overruns its own buffer in H5HG_read on a corrupt global heap, for datasets
-// and attributes alike, within seconds of any run; beyond our reach
-// (docs/reliability.md, "Fuzzing"), it would stop every run there.
+// Strings too: the store's are fixed-length, inside checksummed structure
+// (variable-length ones live in HDF5's unchecked global heap, which libhdf5
+// 1.10.8 overruns when damaged; docs/reliability.md, "Fuzzing").
 #include "fbd/io/h5_store.h"
 #include "fuzz_input.h"
 
@@ -25,6 +24,12 @@ void walk(const fbd::io::H5Store& store, const std::string& group, int depth, in
     if (store.has_attr(path, "flow_scale_px")) store.attr_double(path, "flow_scale_px");
     if (store.has_attr(path, "frame_full_index")) store.attr_int(path, "frame_full_index");
     if (store.has_attr(path, "kind")) store.attr_enum(path, "kind");
+    if (store.has_attr(path, "note")) store.attr_string(path, "note");
+    try {
+      store.read_strings(path);
+    } catch (const fbd::Error&) {
+      // not a string dataset
+    }
     store.dims(path);
     store.read_rows<float>(path, 0, 2);
     store.read<uint8_t>(path);
@@ -38,6 +43,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   fbd::fuzz::expect_clean([&] {
     const fbd::io::H5Store store = fbd::io::H5Store::open_read(path);
     if (store.has_attr("/", "schema_version")) store.attr_int("/", "schema_version");
+    if (store.has_attr("/", "tool")) store.attr_string("/", "tool");
     int budget = 64;
     walk(store, "/", 0, budget);
   });

@@ -280,12 +280,14 @@ void store(const fs::path& dir) {
   H5Store s = H5Store::create(dir / "store.h5");
   s.set_attr("/", "format", std::string("fbd-store"));
   s.set_attr("/", "schema_version", int64_t{2});
+  s.set_attr("/", "tool", std::string("fbd-build-dataset 0.1"));
   s.create_group("/sequences/ball_0001");
   s.write<double>("/sequences/ball_0001/t_video_s", {0.0, 1.0 / 240, 2.0 / 240}, {3});
   s.write<uint8_t>("/sequences/ball_0001/mask_crop", std::vector<uint8_t>(2 * 4 * 4, 1), {2, 4, 4});
   s.append<int16_t>("/pairs/train/flow", std::vector<int16_t>(2 * 2 * 2, -3), {2, 2, 2});
   s.set_attr("/pairs/train/flow", "flow_scale_px", 0.05);
-  s.write_strings("/index/sequences", {"ball_0001"});
+  s.write_strings("/index/sequences", {"ball_0001", "ball_0002"});
+  s.set_attr("/index/sequences", "note", std::string("sequence ids"));
   s.set_enum_attr("/sequences/ball_0001", "kind", "bounce", {"bounce", "settle"});
   s.commit();
 }

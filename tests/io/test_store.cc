@@ -188,7 +188,7 @@ TEST(H5Store, DatasetsLargerThanTheFileAreInputErrors) {
   const auto path = dir / "claims.h5";
   const std::string script = dir.path().string() + "/make.py";
   std::ofstream(script) << "import h5py, sys\n"
-                           "f = h5py.File(sys.argv[1], 'w')\n"
+                           "f = h5py.File(sys.argv[1], 'w', libver='latest')\n"
                            "f.create_dataset('huge', (1 << 40,), dtype='f4', chunks=(1024,))\n"
                            "f.create_dataset('grid', data=[['a', 'b'], ['c', 'd']],\n"
                            "                 dtype=h5py.string_dtype())\n"
@@ -209,6 +209,91 @@ TEST(H5Store, DatasetsLargerThanTheFileAreInputErrors) {
   expect_error([&] { s.read<float>("/huge"); }, "but the file stores");
   expect_error([&] { s.read_rows<float>("/huge", 0, 4); }, "but the file stores");
   expect_error([&] { s.read_strings("/grid"); }, "strings must be a one-dimensional dataset");
+}
+
+// Every content a small store holds, read back in one string; throws
+// fbd::Error when anything cannot be read.
+std::string read_everything(const std::filesystem::path& path) {
+  const H5Store s = H5Store::open_read(path);
+  std::string out =
+      s.attr_string("/", "tool") + "|" + std::to_string(s.attr_int("/", "schema_version"));
+  for (const std::string& name : s.read_strings("/index/sequences")) out += "|" + name;
+  for (float v : s.read<float>("/depth/distance_m")) out += "|" + std::to_string(v);
+  for (int32_t v : s.read<int32_t>("/depth/rows")) out += "|" + std::to_string(v);
+  return out + "|" + s.attr_enum("/depth", "kind") + "|" +
+         std::to_string(s.attr_double("/depth", "scale"));
+}
+
+// Damage anywhere in a store must read as an error, never as other numbers or
+// names: its structure carries HDF5's checksums and every chunk its own. Each
+// byte of a small store is flipped in turn; in HDF5 1.8's format (what the
+// store was written in before) a flip in a name or a value read back changed.
+TEST(H5Store, EveryDamagedByteIsAnErrorOrChangesNothing) {
+  TempDir dir;
+  const auto path = dir / "small.h5";
+  {
+    H5Store s = H5Store::create(path);
+    s.set_attr("/", "tool", std::string("fbd-build-dataset 1.0"));
+    s.set_attr("/", "schema_version", int64_t{2});
+    s.write_strings("/index/sequences", {"clip00001_0", "clip00002_0", ""});
+    s.write<float>("/depth/distance_m", {2.5f, 10.0f, 42.25f}, {3});
+    s.append<int32_t>("/depth/rows", {4, 5, 6}, {3});
+    s.set_enum_attr("/depth", "kind", "oracle", {"detected", "oracle"});
+    s.set_attr("/depth", "scale", 0.125);
+    s.commit();
+  }
+  const std::string original = read_everything(path);
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes(std::istreambuf_iterator<char>(in), {});
+  ASSERT_GT(bytes.size(), 1000u);
+  const auto damaged = dir / "damaged.h5";
+  int errors = 0, changed = 0;
+  for (size_t i = 0; i < bytes.size(); ++i) {
+    std::string copy = bytes;
+    copy[i] = static_cast<char>(copy[i] ^ 0x5a);
+    std::ofstream(damaged, std::ios::binary | std::ios::trunc) << copy;
+    try {
+      if (read_everything(damaged) != original) {
+        ++changed;
+        ADD_FAILURE() << "a flip at byte " << i << " read as other content";
+      }
+    } catch (const Error& e) {
+      ++errors;
+      EXPECT_NE(std::string(e.what()).find("damaged.h5"), std::string::npos) << e.what();
+    }
+    if (changed > 3) break;
+  }
+  // Most of a small store is structure and data; a few bytes are padding.
+  EXPECT_GT(errors, static_cast<int>(bytes.size() / 2));
+}
+
+// Stores from other writers in the older format have no checksums to check:
+// refused by name, with how to convert them; read unchecked when asked.
+TEST(H5Store, FilesWithoutMetadataChecksumsAreRefusedUnlessAskedFor) {
+  if (fbd::testing::run_quiet("/usr/bin/python3 -c 'import h5py'") != 0) GTEST_SKIP() << "no h5py";
+  TempDir dir;
+  const auto path = dir / "old.h5";
+  const std::string script = dir.path().string() + "/make.py";
+  std::ofstream(script)
+      << "import h5py, sys\n"
+         "f = h5py.File(sys.argv[1], 'w', libver='earliest')\n"
+         "f.create_dataset('mask', data=[[1, 0], [0, 1]], dtype='u1')\n"
+         "f.create_dataset('names', data=['a', 'bc'], dtype=h5py.string_dtype())\n";
+  ASSERT_EQ(fbd::testing::run_quiet("/usr/bin/python3 " + script + " " + path.string()), 0);
+  try {
+    H5Store::open_read(path);
+    ADD_FAILURE() << "an old-format file was opened as a store";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    EXPECT_NE(std::string(e.what()).find("old.h5"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("without metadata checksums"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("h5repack"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(H5Store::update(path), Error);
+  const H5Store s = H5Store::open_read(path, H5Checks::kAnyFormat);
+  EXPECT_EQ(s.read<uint8_t>("/mask"), (std::vector<uint8_t>{1, 0, 0, 1}));
+  EXPECT_EQ(s.read_strings("/names"), (std::vector<std::string>{"a", "bc"}));
 }
 
 }  // namespace

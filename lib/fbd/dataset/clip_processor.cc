@@ -10,12 +10,12 @@
 #include "fbd/audio/impact_clip.h"
 #include "fbd/clip/clip_chain.h"
 #include "fbd/clip/pair_input.h"
-#include "fbd/dataset/chain_settings.h"
 #include "fbd/core/acoustics.h"
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
 #include "fbd/core/seeded_draw.h"
 #include "fbd/core/time_base.h"
+#include "fbd/dataset/chain_settings.h"
 #include "fbd/io/h5_store.h"
 #include "fbd/io/media_reader.h"
 #include "fbd/io/truth.h"
@@ -42,7 +42,8 @@ void warn(ClipReport& rep, const std::string& what) {
 // each body index + 1) at the same frame times.
 double truth_mask_iou(const fs::path& mask_file, const std::vector<double>& t,
                       const std::vector<cv::Mat>& masks, int body) {
-  io::H5Store store = io::H5Store::open_read(mask_file);
+  // Truth masks may come from other writers (h5py's default format).
+  io::H5Store store = io::H5Store::open_read(mask_file, io::H5Checks::kAnyFormat);
   const std::vector<double> truth_t = store.read<double>("/t_s");
   const io::Dims d = store.dims("/mask");
   const int h = static_cast<int>(d[1]), w = static_cast<int>(d[2]);
@@ -388,8 +389,7 @@ ProcessedClip ClipProcessor::process(const io::ManifestEntry& entry, Split split
           if (e.audible && (!heard || std::abs(e.t_audio_arrival_s - onset) <
                                           std::abs(heard->t_audio_arrival_s - onset)))
             heard = &e;
-        s.mask_iou =
-            truth_mask_iou(mask_file, s.t_video_s, w.masks.masks, heard ? heard->body : 0);
+        s.mask_iou = truth_mask_iou(mask_file, s.t_video_s, w.masks.masks, heard ? heard->body : 0);
         if (s.mask_iou >= 0) iou_sum += s.mask_iou, ++iou_n;
       }
     }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <mutex>
 
@@ -67,6 +68,22 @@ H5::DSetCreatPropList untimed_dataset() {
   return props;
 }
 
+// Groups likewise; the file's creation list carries the root group's.
+hid_t untimed_group() {
+  static const hid_t props = [] {
+    const hid_t g = H5Pcreate(H5P_GROUP_CREATE);
+    H5Pset_obj_track_times(g, false);
+    return g;
+  }();
+  return props;
+}
+
+H5::FileCreatPropList untimed_file() {
+  H5::FileCreatPropList props;
+  H5Pset_obj_track_times(props.getId(), false);
+  return props;
+}
+
 // HDF5 says only "write failed"; the system's reason, when it is one a
 // user can act on, follows it.
 std::string system_reason(int err) {
@@ -83,9 +100,49 @@ std::string system_reason(int err) {
   }
 }
 
+// Files written with HDF5 1.10's format: a superblock, object headers, chunk
+// indexes and heaps that carry checksums, which libhdf5 checks on every read.
+// A damaged byte in the store's structure then reads as a clean error; in the
+// 1.8 format libhdf5 parses it unchecked and can overrun its own buffers.
+H5::FileAccPropList checksummed_format() {
+  H5::FileAccPropList props;
+  props.setLibverBounds(H5F_LIBVER_V110, H5F_LIBVER_LATEST);
+  return props;
+}
+
+// The version byte of the file's superblock, found where HDF5 looks for its
+// signature (offset 0, then 512, 1024, 2048, ...); -1 when none is found.
+int superblock_version(const fs::path& path) {
+  static const char kSignature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
+  std::ifstream in(path, std::ios::binary);
+  std::error_code ec;
+  const uintmax_t size = fs::file_size(path, ec);
+  if (!in || ec) return -1;
+  for (uintmax_t at = 0; at + 9 <= size; at = at == 0 ? 512 : at * 2) {
+    char head[9];
+    in.seekg(static_cast<std::streamoff>(at));
+    if (!in.read(head, 9)) return -1;
+    if (std::memcmp(head, kSignature, 8) == 0) return static_cast<unsigned char>(head[8]);
+  }
+  return -1;
+}
+
 std::string parent_of(const std::string& p) {
   const auto slash = p.find_last_of('/');
   return slash == std::string::npos || slash == 0 ? "/" : p.substr(0, slash);
+}
+
+void check_format(const fs::path& path, H5Checks checks) {
+  if (checks == H5Checks::kAnyFormat) return;
+  const int version = superblock_version(path);
+  if (version < 0)
+    throw_input_error(path.string(), "not a readable HDF5 store (no HDF5 signature)");
+  if (version < 2)
+    throw_input_error(path.string(),
+                      "an HDF5 file without metadata checksums (superblock version " +
+                          std::to_string(version) +
+                          "), as HDF5 1.8's format and h5py's defaults write: rebuild it with "
+                          "fbd-build-dataset, or convert it with `h5repack -L IN OUT`");
 }
 
 }  // namespace
@@ -163,7 +220,8 @@ H5Store H5Store::create(const fs::path& path) {
   s->temp = std::make_unique<AtomicFile>(path);
   H5::Exception::dontPrint();
   guarded(path.string(), "cannot create store", [&] {
-    s->file_ptr = std::make_unique<H5::H5File>(s->temp->temp_path().string(), H5F_ACC_TRUNC);
+    s->file_ptr = std::make_unique<H5::H5File>(s->temp->temp_path().string(), H5F_ACC_TRUNC,
+                                               untimed_file(), checksummed_format());
     return 0;
   });
   s->open = true;
@@ -175,20 +233,24 @@ H5Store H5Store::update(const fs::path& path) {
   auto s = std::make_unique<State>();
   s->final_path = path;
   s->temp = std::make_unique<AtomicFile>(path);
+  check_format(path, H5Checks::kChecksummed);
   std::error_code ec;
   fs::copy_file(path, s->temp->temp_path(), fs::copy_options::overwrite_existing, ec);
   if (ec) throw_input_error(path.string(), "cannot copy store for update: " + ec.message());
   H5::Exception::dontPrint();
   guarded(path.string(), "not a readable HDF5 store", [&] {
-    s->file_ptr = std::make_unique<H5::H5File>(s->temp->temp_path().string(), H5F_ACC_RDWR);
+    s->file_ptr =
+        std::make_unique<H5::H5File>(s->temp->temp_path().string(), H5F_ACC_RDWR,
+                                     H5::FileCreatPropList::DEFAULT, checksummed_format());
     return 0;
   });
   s->open = true;
   return H5Store(std::move(s));
 }
 
-H5Store H5Store::open_read(const fs::path& path) {
+H5Store H5Store::open_read(const fs::path& path, H5Checks checks) {
   if (!fs::exists(path)) throw_input_error(path.string(), "no such store");
+  check_format(path, checks);
   auto s = std::make_unique<State>();
   s->final_path = path;
   H5::Exception::dontPrint();
@@ -236,7 +298,12 @@ void H5Store::create_group(const std::string& g) {
     while (pos <= g.size()) {
       const auto next = g.find('/', pos);
       const std::string partial = g.substr(0, next);
-      if (!state_->file_ptr->nameExists(partial)) state_->file_ptr->createGroup(partial);
+      if (!state_->file_ptr->nameExists(partial)) {
+        const hid_t g = H5Gcreate2(state_->file_ptr->getId(), partial.c_str(), H5P_DEFAULT,
+                                   untimed_group(), H5P_DEFAULT);
+        if (g < 0) throw H5::GroupIException("H5Gcreate2", "cannot create group " + partial);
+        H5Gclose(g);
+      }
       if (next == std::string::npos) break;
       pos = next + 1;
     }
@@ -314,6 +381,9 @@ void H5Store::write_raw(const std::string& p, H5Type type, const void* data, siz
       if (options.shuffle) props.setShuffle();
       props.setDeflate(options.compression_level);
     }
+    // A checksum on every chunk: a damaged byte of data reads as an error,
+    // never as a different number.
+    props.setFletcher32();
     H5::DataSet ds = state_->file_ptr->createDataSet(p, mem_type(type), space, props);
     if (n > 0) ds.write(data, mem_type(type));
     return 0;
@@ -362,18 +432,36 @@ void H5Store::read_raw(const std::string& p, H5Type type, void* data, size_t cou
   });
 }
 
+// Strings are fixed-length (padded to the longest value): they sit inside the
+// dataset's chunks or the checksummed object header, where variable-length
+// strings would live in HDF5's global heap, which has no checksum and which
+// libhdf5 1.10 overruns when it is damaged (docs/reliability.md, "Fuzzing").
+namespace {
+H5::StrType fixed_string_type(size_t longest) {
+  H5::StrType type(H5::PredType::C_S1, std::max<size_t>(longest, 1));
+  type.setStrpad(H5T_STR_NULLPAD);
+  type.setCset(H5T_CSET_UTF8);
+  return type;
+}
+}  // namespace
+
 void H5Store::write_strings(const std::string& p, const std::vector<std::string>& values) {
   create_group(parent_of(p));
   guarded(state_->where(p), "cannot write strings", [&] {
     if (state_->file_ptr->nameExists(p)) state_->file_ptr->unlink(p);
-    H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
-    type.setCset(H5T_CSET_UTF8);
-    hsize_t n = values.size();
-    H5::DataSpace space(1, &n);
-    H5::DataSet ds = state_->file_ptr->createDataSet(p, type, space, untimed_dataset());
-    std::vector<const char*> ptrs;
-    for (const auto& v : values) ptrs.push_back(v.c_str());
-    if (!ptrs.empty()) ds.write(ptrs.data(), type);
+    size_t longest = 0;
+    for (const auto& v : values) longest = std::max(longest, v.size());
+    const H5::StrType type = fixed_string_type(longest);
+    hsize_t n = values.size(), unlimited = H5S_UNLIMITED, chunk = std::max<hsize_t>(n, 1);
+    H5::DataSpace space(1, &n, &unlimited);
+    H5::DSetCreatPropList props = untimed_dataset();
+    props.setChunk(1, &chunk);
+    props.setFletcher32();
+    H5::DataSet ds = state_->file_ptr->createDataSet(p, type, space, props);
+    std::vector<char> packed(values.size() * type.getSize(), '\0');
+    for (size_t i = 0; i < values.size(); ++i)
+      std::copy(values[i].begin(), values[i].end(), packed.begin() + i * type.getSize());
+    if (!values.empty()) ds.write(packed.data(), type);
     return 0;
   });
 }
@@ -386,13 +474,28 @@ std::vector<std::string> H5Store::read_strings(const std::string& p) const {
       throw_input_error(state_->where(p), "strings must be a one-dimensional dataset");
     hsize_t n = 0;
     ds.getSpace().getSimpleExtentDims(&n);
-    if (n > (1032 * ds.getStorageSize() + (uint64_t{1} << 20)) / 16)  // 16 bytes a reference
+    const H5::StrType file_type = ds.getStrType();
+    const bool variable = file_type.isVariableStr();
+    // A reference of a variable-length string takes 16 bytes in the file.
+    const uint64_t item_bytes = variable ? 16 : std::max<uint64_t>(file_type.getSize(), 1);
+    if (n > (1032 * ds.getStorageSize() + (uint64_t{1} << 20)) / item_bytes)
       throw_input_error(state_->where(p),
                         "declares " + std::to_string(n) + " strings, more than the file stores");
     std::vector<std::string> out;
     if (n == 0) return out;
+    if (!variable) {
+      H5::StrType type = fixed_string_type(file_type.getSize());
+      std::vector<char> packed(n * type.getSize(), '\0');
+      ds.read(packed.data(), type);
+      for (hsize_t i = 0; i < n; ++i) {
+        const char* s = packed.data() + i * type.getSize();
+        out.emplace_back(s, strnlen(s, type.getSize()));
+      }
+      return out;
+    }
+    // Variable-length strings, as other writers (h5py) make them.
     H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
-    type.setCset(ds.getStrType().getCset());
+    type.setCset(file_type.getCset());
     std::vector<char*> ptrs(n, nullptr);
     ds.read(ptrs.data(), type);
     for (char* s : ptrs) out.emplace_back(s ? s : "");
@@ -405,10 +508,11 @@ void H5Store::set_attr(const std::string& p, const std::string& name, const std:
   guarded(state_->where(p), "cannot set attribute " + name, [&] {
     state_->with(p, [&](H5::H5Object& o) {
       if (o.attrExists(name)) o.removeAttr(name);
-      H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
-      type.setCset(H5T_CSET_UTF8);
+      const H5::StrType type = fixed_string_type(value.size());
       H5::Attribute a = o.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
-      a.write(type, value);
+      std::vector<char> padded(type.getSize(), '\0');
+      std::copy(value.begin(), value.end(), padded.begin());
+      a.write(type, padded.data());
     });
     return 0;
   });

@@ -49,11 +49,18 @@ struct DatasetOptions {
   uint64_t target_chunk_bytes = 1 << 20;
 };
 
+// What opening asks of a file's structure. Our writer uses HDF5 1.10's
+// format, whose metadata carries checksums, so a damaged store is a clean
+// error; files from other writers in the older format (truth masks made with
+// h5py's defaults) are read unchecked, as libhdf5 reads them.
+enum class H5Checks { kChecksummed, kAnyFormat };
+
 class H5Store {
  public:
   static H5Store create(const std::filesystem::path& path);  // new store (replaces on commit)
   static H5Store update(const std::filesystem::path& path);  // edit a copy of an existing store
-  static H5Store open_read(const std::filesystem::path& path);
+  static H5Store open_read(const std::filesystem::path& path,
+                           H5Checks checks = H5Checks::kChecksummed);
 
   H5Store(H5Store&&) noexcept;
   H5Store& operator=(H5Store&&) noexcept;
