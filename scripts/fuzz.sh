@@ -5,7 +5,10 @@
 # (build-fuzz/fuzz-summary.md) and exits 1 on any finding (crash, sanitizer
 # report, leak, timeout, out-of-memory). docs/reliability.md, "Fuzzing".
 #   scripts/fuzz.sh [SECONDS] [HARNESS...]   SECONDS per harness (default 600)
-#   scripts/fuzz.sh --ci                     15 s per harness: CI's short pass
+#   scripts/fuzz.sh --ci                     CI's short pass: a fixed number of
+#                                            runs per harness (about 15 s each)
+#                                            from a fixed seed, so CI's result
+#                                            does not hang on the machine's speed
 # The corpus each harness grows is kept in build-fuzz/fuzz-corpus/<harness> and
 # reused by the next run; findings land in build-fuzz/fuzz-findings/<harness>.
 set -euo pipefail
@@ -16,7 +19,7 @@ ci=0
 harnesses=()
 for arg in "$@"; do
   case "$arg" in
-    --ci) seconds=15 ci=1 ;;
+    --ci) seconds=180 ci=1 ;;
     '' | *[!0-9]*) harnesses+=("$arg") ;;
     *) seconds="$arg" ;;
   esac
@@ -60,6 +63,14 @@ max_len() {
     *) echo 8192 ;;
   esac
 }
+# CI's runs per harness: about 15 s at each one's rate on a 2-core machine.
+ci_runs() {
+  case "$1" in
+    media | h5_store) echo 4000 ;;
+    rig | config) echo 10000 ;;
+    *) echo 40000 ;;
+  esac
+}
 dict() {
   case "$1" in
     media) echo media ;;
@@ -73,7 +84,7 @@ dict() {
 
 summary="$build/fuzz-summary.md"
 {
-  echo "scripts/fuzz.sh $seconds, $(date -u '+%Y-%m-%d %H:%M UTC'), $(nproc) cores; seconds: as run (a finding ends a harness early)"
+  echo "scripts/fuzz.sh $( ((ci)) && echo "--ci" || echo "$seconds"), $(date -u '+%Y-%m-%d %H:%M UTC'), $(nproc) cores; seconds: as run (a finding ends a harness early)"
   echo
   echo "| harness | seconds | executions | exec/s | cov | ft | corpus (files/bytes) | result |"
   echo "|---|---|---|---|---|---|---|---|"
@@ -87,9 +98,10 @@ for h in "${harnesses[@]}"; do
         -malloc_limit_mb=1024 -print_final_stats=1 -artifact_prefix="$findings/")
   d="$(dict "$h")"
   [[ -n "$d" ]] && args+=(-dict="$root/tests/fuzz/$d.dict")
-  # CI's pass mutates from a fixed random seed, so a red run can be replayed.
-  ((ci)) && args+=(-seed=1)
-  echo "fuzz: $h for ${seconds}s" >&2
+  # CI's pass mutates from a fixed random seed for a fixed number of runs, so
+  # a red run is replayed exactly; the time limit above is then only a guard.
+  ((ci)) && args+=(-seed=1 -runs="$(ci_runs "$h")")
+  if ((ci)); then echo "fuzz: $h for $(ci_runs "$h") runs" >&2; else echo "fuzz: $h for ${seconds}s" >&2; fi
   out="$build/fuzz-$h.log"
   rc=0
   start=$(date +%s)
