@@ -334,6 +334,43 @@ TEST(Train, DepthLossFallsAndTheModelFileSaysWhatItSaw) {
             std::string::npos);
 }
 
+// LibTorch reads its archives without checking their CRC-32s: a damaged byte
+// of a weight loaded as another weight. Each damaged byte of a small model
+// file, at 200 places spread over it, must now be an error or change nothing.
+TEST(ModelFile, ADamagedByteIsAnErrorNeverAnotherWeight) {
+  const fs::path dir = fresh_dir("damaged_model");
+  DepthModelOptions o;
+  o.regressor.encoder_channels = 8;
+  o.regressor.residual_channels = 4;
+  o.regressor.residual_blocks = 1;
+  DepthModel net(o);
+  ModelInfo info;
+  info.task = Task::kDepth;
+  info.options_json = to_json(o);
+  info.config_text = "task = \"depth\"";
+  save_model(dir / "model.pt", *net, info);
+  const auto original = weights_of(dir / "model.pt");
+  std::ifstream in(dir / "model.pt", std::ios::binary);
+  const std::string bytes(std::istreambuf_iterator<char>(in), {});
+  int errors = 0, changed = 0;
+  for (int k = 0; k < 200; ++k) {
+    const size_t i = bytes.size() * static_cast<size_t>(k) / 200;
+    std::string damaged = bytes;
+    damaged[i] = static_cast<char>(damaged[i] ^ 0x5a);
+    std::ofstream(dir / "damaged.pt", std::ios::binary | std::ios::trunc) << damaged;
+    try {
+      const auto w = weights_of(dir / "damaged.pt");
+      for (const auto& [name, t] : original)
+        if (!w.count(name) || !torch::equal(t, w.at(name))) ++changed;
+    } catch (const Error& e) {
+      ++errors;
+      EXPECT_NE(std::string(e.what()).find("damaged.pt"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(changed, 0) << "damaged bytes read as other weights";
+  EXPECT_GT(errors, 100);  // the rest: padding LibTorch aligns entries with
+}
+
 TEST(Train, MonodepthFineTuningReducesTheMaskedLoss) {
   const fs::path out = fresh_dir("monodepth");
   TrainConfig c = small_config("monodepth", out);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "fbd/core/error.h"
+#include "fbd/core/zip_archive.h"
 
 namespace fbd::models {
 namespace {
@@ -146,6 +147,7 @@ ScriptedDepthNet::ScriptedDepthNet(const std::string& path, const ScriptedDepthO
   if (!fs::is_regular_file(path_, ec)) throw_input_error(path_, "not a file");
   if (fs::file_size(path_, ec) == 0)
     throw_input_error(path_, "empty file, not a TorchScript network");
+  verify_zip_archive(path_);  // LibTorch does not check its checksums
   try {
     module_ = torch::jit::load(path_, options_.device);
   } catch (const std::exception& e) {

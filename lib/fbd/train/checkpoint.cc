@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fbd/core/error.h"
+#include "fbd/core/zip_archive.h"
 #include "fbd/train/archive_file.h"
 
 namespace fbd::train {
@@ -63,6 +64,11 @@ TrainState load_checkpoint(const fs::path& path, torch::nn::Module& module,
                            torch::optim::Optimizer& optimizer) {
   torch::serialize::InputArchive archive, model, optim;
   c10::IValue value;
+  try {
+    verify_zip_archive(path);
+  } catch (const Error& e) {
+    throw_input_error(path.string(), e.reason() + "; remove it to start the run again");
+  }
   try {
     archive.load_from(path.string());
     if (!archive.try_read(kStateKey, value) || !value.isString())

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fbd/core/error.h"
+#include "fbd/core/zip_archive.h"
 #include "fbd/train/archive_file.h"
 
 namespace fbd::train {
@@ -21,6 +22,9 @@ constexpr int kFormatVersion = 1;
 
 torch::serialize::InputArchive open_archive(const fs::path& path) {
   if (!fs::exists(path)) throw_input_error(path.string(), "no such model file");
+  // LibTorch does not check the archive's checksums: a damaged weight would
+  // load as another number.
+  verify_zip_archive(path);
   torch::serialize::InputArchive archive;
   try {
     archive.load_from(path.string());
@@ -32,7 +36,14 @@ torch::serialize::InputArchive open_archive(const fs::path& path) {
 
 ModelInfo info_from(torch::serialize::InputArchive& archive, const fs::path& path) {
   c10::IValue value;
-  if (!archive.try_read(kInfoKey, value) || !value.isString())
+  bool found = false;
+  try {
+    found = archive.try_read(kInfoKey, value);
+  } catch (const c10::Error& e) {
+    throw_input_error(path.string(), "not a readable model file (" +
+                                         std::string(e.what_without_backtrace()) + ")");
+  }
+  if (!found || !value.isString())
     throw_input_error(path.string(), "not an fbd model file (no model information inside)");
   try {
     const json j = json::parse(value.toStringRef());

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "fbd/core/error.h"
+#include "fbd/core/zip_archive.h"
 #include "fbd/vision/optical_flow.h"
 
 namespace fbd::vision {
@@ -25,6 +26,7 @@ class RaftFlow : public OpticalFlow {
                         "downloaded");
     if (!std::filesystem::is_regular_file(path_))
       throw_input_error(path_.string(), "RAFT model file does not exist", "flow-model");
+    verify_zip_archive(path_);  // LibTorch does not check its checksums
     try {
       module_ = torch::jit::load(path_.string());
     } catch (const c10::Error& e) {
