@@ -24,7 +24,7 @@ for arg in "$@"; do
     *) seconds="$arg" ;;
   esac
 done
-all=(media audio_file lvx point_cloud manifest overrides rig config truth h5_store)
+all=(media audio_file lvx point_cloud manifest overrides rig config truth h5_store model_file)
 ((${#harnesses[@]})) || harnesses=("${all[@]}")
 for h in "${harnesses[@]}"; do
   [[ " ${all[*]} " == *" $h "* ]] || { echo "usage: scripts/fuzz.sh [--ci] [SECONDS] [HARNESS...] (harnesses: ${all[*]})" >&2; exit 2; }
@@ -52,13 +52,17 @@ export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/tests/fuzz/lsan.supp:pri
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 seeds="$build/fuzz-seeds"
 ASAN_OPTIONS=detect_leaks=0 "$build/fuzz/fuzz_seeds" "$seeds" "$root"
+# LibTorch's archives come from LibTorch's own writer (Debian's python3-torch).
+if [[ " ${harnesses[*]} " == *" model_file "* ]]; then
+  /usr/bin/python3 "$root/tests/fuzz/model_seeds.py" "$seeds/model_file"
+fi
 
 # Inputs a little larger than the seeds; a reader should need well under a
 # second and a few hundred MB for any of them. The timeout is wall time, and
 # at nice 19 on a busy machine an ordinary input can wait seconds for a core.
 max_len() {
   case "$1" in
-    media | h5_store) echo 65536 ;;
+    media | h5_store | model_file) echo 65536 ;;
     lvx | point_cloud) echo 32768 ;;
     *) echo 8192 ;;
   esac
@@ -67,6 +71,7 @@ max_len() {
 ci_runs() {
   case "$1" in
     media | h5_store) echo 4000 ;;
+    model_file) echo 2000 ;;
     rig | config) echo 10000 ;;
     *) echo 40000 ;;
   esac

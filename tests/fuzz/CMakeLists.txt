@@ -2,7 +2,7 @@
 # corpora with our own writers (scripts/fuzz.sh, docs/reliability.md). Built
 # only with -DFBD_FUZZ=ON under clang.
 set(FBD_FUZZ_HARNESSES media audio_file lvx point_cloud manifest overrides rig config truth
-    h5_store)
+    h5_store model_file)
 foreach(name ${FBD_FUZZ_HARNESSES})
   add_executable(fuzz_${name} fuzz_${name}.cc)
   target_compile_options(fuzz_${name} PRIVATE -Wall -Wextra)
