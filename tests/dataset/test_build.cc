@@ -195,8 +195,8 @@ TEST_F(BuildTest, StoreHoldsSequencesPairsAndDepthSamplesByTheRules) {
   }
   // The mask IoU broken down by material, motion and distance.
   const std::string md = read_text_file(*root_ / "store" / "report.md");
-  for (const char* table : {"| material | clips | mean mask IoU |", "| motion | clips |",
-                            "| distance | clips |"})
+  for (const char* table :
+       {"| material | clips | mean mask IoU |", "| motion | clips |", "| distance | clips |"})
     EXPECT_NE(md.find(table), std::string::npos) << table;
   const io::CsvTable events = io::CsvTable::read(*root_ / "store" / "events.csv");
   EXPECT_GT(events.rows(), 0u);
@@ -312,6 +312,25 @@ void corrupt(const fs::path& p, size_t offset, const std::string& bytes) {
   std::fstream f(p, std::ios::in | std::ios::out | std::ios::binary);
   f.seekp(static_cast<std::streamoff>(offset));
   f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+// A variant above the clips' own rate would be every frame under another
+// rate's name; it is refused before anything is written.
+TEST_F(BuildTest, FrameRatesAboveTheClipsAreRefusedBeforeAnyWork) {
+  BuildConfig c = config("too_fast");
+  c.fps_variants = {960, 30};
+  try {
+    build_dataset(c);
+    ADD_FAILURE() << "a 960 fps variant of slower clips was built";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    EXPECT_EQ(e.subject(), "fps-variants");
+    EXPECT_NE(e.reason().find("960 fps is above the frame rate of 6 clips: clip"),
+              std::string::npos)
+        << e.reason();
+    EXPECT_NE(e.reason().find(" fps)"), std::string::npos) << e.reason();
+  }
+  EXPECT_FALSE(fs::exists(*root_ / "too_fast"));
 }
 
 TEST_F(BuildTest, BadClipsFailOneByOneWithClearReasons) {

@@ -38,6 +38,19 @@ echo "not = [valid" >"$work/broken.toml"
 printf 'seed = 5\nclipz = 3\n' >"$work/typo.toml"
 head -c 2000 "$clip" >"$work/truncated.mov"
 mkdir -p "$work/no_models"
+# HDF5 1.8's format (h5py's default), and a TorchScript file with one weight damaged.
+/usr/bin/python3 - "$work/old.h5" "$work/damaged.pt" <<'PY'
+import struct, sys, zipfile
+import h5py, torch
+with h5py.File(sys.argv[1], "w", libver="earliest") as f:
+    f.attrs["format"] = "fbd-store"
+torch.jit.save(torch.jit.script(torch.nn.Linear(4, 3)), sys.argv[2])
+entry = [i for i in zipfile.ZipFile(sys.argv[2]).infolist() if i.filename.endswith("data/0")][0]
+b = bytearray(open(sys.argv[2], "rb").read())
+n, e = struct.unpack("<HH", b[entry.header_offset + 26:entry.header_offset + 30])
+b[entry.header_offset + 30 + n + e + 1] ^= 0x40
+open(sys.argv[2], "wb").write(b)
+PY
 o="$work/out"
 S="$bin/fbd-simulate" B="$bin/fbd-build-dataset" T="$bin/fbd-train" M="$bin/fbd-measure" E="$bin/fbd-eval"
 
@@ -66,6 +79,7 @@ refused fbd-simulate "--out into a dataset of other settings" 2 'other settings'
 b=(--manifest "$work/day/manifest.csv" --rig "$work/day/rig.toml" --out "$o")
 refused fbd-build-dataset "--train-share 1.5" 2 'train-share: must lie in' "$o" -- $B "${b[@]}" --train-share 1.5
 refused fbd-build-dataset "--fps-variants 0" 2 'fps-variants' "$o" -- $B "${b[@]}" --fps-variants 0
+refused fbd-build-dataset "--fps-variants above the clips' rate" 2 'fps-variants: 960 fps is above the frame rate of 3 clips' "$o" -- $B "${b[@]}" --fps-variants 960,30
 refused fbd-build-dataset "--shard 2/2" 2 'shard must be i/N' "$o" -- $B "${b[@]}" --shard 2/2
 refused fbd-build-dataset "--shard 0/0" 2 'shard must be i/N' "$o" -- $B "${b[@]}" --shard 0/0
 refused fbd-build-dataset "--crop-size 30" 2 'crop-size' "$o" -- $B "${b[@]}" --crop-size 30
@@ -94,6 +108,8 @@ refused fbd-train "--seed -1" 2 'seed: must not be negative' "$o" -- $T "${t[@]}
 refused fbd-train "an unknown task" 2 'sonar not in' "$o" -- $T sonar --data "$store" --out "$o"
 refused fbd-train "a batch larger than the store" 2 'fewer than one batch' "$o/checkpoint.pt" -- $T "${t[@]}" --batch-size 1000
 refused fbd-train "a missing --data" 2 'no such store' "$o" -- $T depth --data "$work/missing.h5" --out "$o"
+refused fbd-train "--data in HDF5 1.8's format" 2 'without metadata checksums' "$o" -- $T depth --data "$work/old.h5" --out "$o"
+refused fbd-train "--init with a damaged weight" 2 "entry '.*data/0' does not match its checksum" "$o" -- $T monodepth --data "$store" --out "$o" --init "$work/damaged.pt"
 refused fbd-train "--data not HDF5" 2 'not a readable HDF5 store' "$o" -- $T depth --data "$work/text.h5" --out "$o"
 
 # ---- fbd-measure ----
@@ -103,6 +119,7 @@ refused fbd-measure "--window -3:-1 (before the clip)" 2 'outside the clip' "$j"
 refused fbd-measure "--window 5:1" 2 'ends before it starts' "$j" -- $M "$clip" --window 5:1 --json "$j"
 refused fbd-measure "--window abc" 2 'is not START:END' "$j" -- $M "$clip" --window abc --json "$j"
 refused fbd-measure "--fps 480 (a 240 fps clip)" 2 'no faster rate' "$j" -- $M "$clip" --fps 480 --json "$j"
+refused fbd-measure "--scene-model with a damaged weight" 2 'does not match its checksum' "$j" -- $M "$clip" --scene-depth "$work/scene.png" --scene-model "$work/damaged.pt" --json "$j"
 refused fbd-measure "--fps 0" 2 'rates must be positive' "$j" -- $M "$clip" --fps 0 --json "$j"
 refused fbd-measure "--max-distance-m -1" 2 'max-distance-m' "$j" -- $M "$clip" --max-distance-m -1 --json "$j"
 refused fbd-measure "--max-impacts 0" 2 'max-impacts' "$j" -- $M "$clip" --max-impacts 0 --json "$j"

@@ -19,6 +19,7 @@
 #include "fbd/dataset/splits.h"
 #include "fbd/dataset/store_writer.h"
 #include "fbd/io/manifest.h"
+#include "fbd/io/media_reader.h"
 #include "fbd/io/rig.h"
 
 namespace fbd::dataset {
@@ -39,6 +40,37 @@ std::string reason_of(const std::exception_ptr& e) {
   } catch (const std::exception& x) {
     return x.what();
   }
+}
+
+// A frame-rate variant above a clip's own rate would keep every frame and be
+// labelled with a rate it does not have. Probing the clips first refuses it
+// before any work; clips that cannot be probed fail later, one by one.
+void check_rates_against_clips(const BuildConfig& c, const io::Manifest& manifest,
+                               const std::vector<size_t>& clips) {
+  const int fastest = *std::max_element(c.fps_variants.begin(), c.fps_variants.end());
+  std::vector<std::string> slow;
+  for (size_t i : clips) {
+    double fps = 0;
+    try {
+      const io::MediaInfo info = io::probe_media(manifest.resolve(manifest.entries[i].video));
+      if (info.video)
+        fps = info.video->nominal_frame_rate.to_double() / info.time_mapping.video_scale;
+    } catch (const Error&) {
+      continue;
+    }
+    // A few per cent of slack: phones record 239.76 or drop a frame or two.
+    if (fps > 0 && fastest > 1.03 * fps)
+      slow.push_back(manifest.entries[i].clip_id + " (" + std::to_string(std::lround(fps)) +
+                     " fps)");
+  }
+  if (slow.empty()) return;
+  std::string list;
+  for (size_t k = 0; k < slow.size() && k < 5; ++k) list += (k ? ", " : "") + slow[k];
+  if (slow.size() > 5) list += " and " + std::to_string(slow.size() - 5) + " more";
+  throw_input_error("fps-variants", std::to_string(fastest) + " fps is above the frame rate of " +
+                                        std::to_string(slow.size()) + " clip" +
+                                        (slow.size() > 1 ? "s" : "") + ": " + list +
+                                        "; ask only for rates the slowest clip has");
 }
 
 }  // namespace
@@ -74,6 +106,12 @@ BuildSummary build_dataset(const BuildConfig& c, bool merge_only) {
       c.labels.empty() || merge_only ? LabelOverrides{} : read_label_overrides(c.labels);
   const BoxOverrides boxes =
       c.boxes.empty() || merge_only ? BoxOverrides{} : read_box_overrides(c.boxes);
+  if (!merge_only) {
+    std::vector<size_t> todo;
+    for (size_t i : mine)
+      if (!part_complete(part_of(i))) todo.push_back(i);
+    check_rates_against_clips(c, manifest, todo);
+  }
   fs::create_directories(c.out / "parts");
 
   std::vector<ClipReport> reports(manifest.entries.size());

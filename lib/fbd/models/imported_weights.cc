@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fbd/core/error.h"
+#include "fbd/core/zip_archive.h"
 
 namespace fbd::models {
 
@@ -30,6 +31,7 @@ const c10::IValue* entry(const c10::Dict<c10::IValue, c10::IValue>& dict, const 
 ImportedWeights read_imported_weights(const std::filesystem::path& path,
                                       const std::string& expected_format) {
   const std::string file = path.string();
+  verify_zip_archive(path);  // LibTorch does not check its checksums
   std::ifstream in(path, std::ios::binary);
   if (!in) throw_input_error(file, "cannot be opened");
   const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
