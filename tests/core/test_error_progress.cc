@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <filesystem>
@@ -90,6 +92,29 @@ TEST(AtomicFile, LeavesOldContentWhenNotCommitted) {
   write_text_file_atomic(target, "new\n");
   EXPECT_EQ(read_text_file(target), "new\n");
   EXPECT_THROW(read_text_file(dir / "missing.txt"), Error);
+  fs::remove_all(dir);
+}
+
+// A killed run's temporaries go when the same file is next written; a live
+// process's, and other files', stay.
+TEST(AtomicFile, TheNextWriterRemovesTemporariesOfDeadRuns) {
+  const fs::path dir = fs::temp_directory_path() / ("fbd_stale_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const pid_t dead = ::fork();
+  if (dead == 0) ::_exit(0);
+  ASSERT_GT(dead, 0);
+  ::waitpid(dead, nullptr, 0);
+  const std::string d = std::to_string(dead), live = std::to_string(::getppid());
+  const std::vector<std::string> stale = {".tmp-" + d + "-3-report.csv"};
+  const std::vector<std::string> kept = {".tmp-" + live + "-1-report.csv", ".tmp-" + d + "-1-other.csv",
+                                         ".tmp-x-report.csv", ".tmp-" + d + "-report.csv"};
+  for (const auto& n : stale) std::ofstream(dir / n) << "half";
+  for (const auto& n : kept) std::ofstream(dir / n) << "half";
+  write_text_file_atomic(dir / "report.csv", "done\n");
+  for (const auto& n : stale) EXPECT_FALSE(fs::exists(dir / n)) << n;
+  for (const auto& n : kept) EXPECT_TRUE(fs::exists(dir / n)) << n;
+  EXPECT_EQ(read_text_file(dir / "report.csv"), "done\n");
   fs::remove_all(dir);
 }
 
