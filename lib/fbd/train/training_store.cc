@@ -19,13 +19,8 @@ TrainingStore TrainingStore::open(const fs::path& given) {
                       fs::is_directory(given)
                           ? "the folder holds no store.h5 (run fbd-build-dataset first)"
                           : "no such store");
-  io::H5Store h5 = [&] {
-    try {
-      return io::H5Store::open_read(path);
-    } catch (const Error& e) {
-      throw_input_error(path.string(), "not a readable HDF5 store (" + e.reason() + ")");
-    }
-  }();
+  // The opener's error names the file and says why.
+  io::H5Store h5 = io::H5Store::open_read(path);
   if (!h5.has_attr("/", "format") || h5.attr_string("/", "format") != schema::kFormat)
     throw_input_error(path.string(), std::string("not an fbd store (no format = \"") +
                                          schema::kFormat + "\" attribute)");
