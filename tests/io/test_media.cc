@@ -6,11 +6,11 @@
 #include <iterator>
 #include <numeric>
 
+#include <opencv2/imgcodecs.hpp>
 #include "../support/temp_dir.h"
 #include "fbd/core/error.h"
 #include "fbd/io/media_reader.h"
 #include "fbd/io/media_writer.h"
-#include <opencv2/imgcodecs.hpp>
 
 namespace fbd::io {
 namespace {
@@ -54,7 +54,8 @@ FlashClip write_flash_clip(const std::filesystem::path& path, AudioCodec codec) 
   return clip;
 }
 
-// Lag (in samples) that best aligns `decoded` (starting at t_start_s) with `original` (starting at 0).
+// Lag (in samples) that best aligns `decoded` (starting at t_start_s) with `original` (starting at
+// 0).
 int64_t best_lag(const AudioTrack& decoded, const std::vector<float>& original, int64_t centre,
                  int search) {
   const int64_t offset = std::llround(decoded.t_start_s * kRate);
@@ -104,11 +105,12 @@ TEST(Media, Mp4LosslessAudioKeepsAlignmentWithinOneSample) {
   const auto path = dir / "flash.mp4";
   const FlashClip clip = write_flash_clip(path, AudioCodec::kAlac);
   expect_av_aligned(path, clip);
-  EXPECT_THROW(MediaWriter(dir / "x.mp4", [] {
-                 MediaWriterConfig c;
-                 c.audio_codec = AudioCodec::kPcm;
-                 return c;
-               }()),
+  EXPECT_THROW(MediaWriter(dir / "x.mp4",
+                           [] {
+                             MediaWriterConfig c;
+                             c.audio_codec = AudioCodec::kPcm;
+                             return c;
+                           }()),
                Error);
 }
 
@@ -119,8 +121,9 @@ TEST(Media, MovPcmKeepsAlignmentAndSamplesExactly) {
   expect_av_aligned(path, clip);
   const AudioTrack audio = MediaReader(path).read_audio(kRate);
   const int64_t i = clip.click_sample - audio.sample_at(0.0);
-  EXPECT_NEAR(audio.samples[static_cast<size_t>(clip.click_sample - std::llround(audio.t_start_s * kRate))],
-              clip.audio[static_cast<size_t>(clip.click_sample)], 1.0 / 16000);
+  EXPECT_NEAR(
+      audio.samples[static_cast<size_t>(clip.click_sample - std::llround(audio.t_start_s * kRate))],
+      clip.audio[static_cast<size_t>(clip.click_sample)], 1.0 / 16000);
   (void)i;
 }
 
@@ -141,7 +144,8 @@ TEST(Media, VariableFrameRateKeepsRealTimestamps) {
   {
     MediaWriter w(path, cfg);
     for (size_t i = 0; i < times.size(); ++i)
-      w.write_frame(cv::Mat(48, 64, CV_8UC3, cv::Scalar::all(static_cast<double>(i * 4))), times[i]);
+      w.write_frame(cv::Mat(48, 64, CV_8UC3, cv::Scalar::all(static_cast<double>(i * 4))),
+                    times[i]);
     w.finish();
   }
   MediaReader reader(path);
@@ -262,8 +266,8 @@ std::string write_silent_clip(const std::filesystem::path& path, int frames,
 TEST(Media, SampleTableLargerThanTheFileIsAnInputError) {
   TempDir dir;
   const auto path = dir / "ctts.mp4";
-  std::string bytes = write_silent_clip(
-      path, 12, [](int i) { return cv::Scalar(i * 20, 0, 255 - i * 20); });
+  std::string bytes =
+      write_silent_clip(path, 12, [](int i) { return cv::Scalar(i * 20, 0, 255 - i * 20); });
   EXPECT_NO_THROW(MediaReader{path});
   const size_t ctts = bytes.find("ctts");
   ASSERT_NE(ctts, std::string::npos) << "the writer's clip has no ctts box (no B-frames?)";
@@ -313,12 +317,14 @@ TEST(Media, ReadsClipsMadeByTheFfmpegCommandLine) {
   const std::string encode =
       "ffmpeg -nostdin -y -f lavfi -i testsrc=size=96x64:rate=240:duration=1 -f lavfi -i "
       "\"aevalsrc='if(eq(n\\,22050)\\,0.9\\,0)':s=44100:d=1\" -c:v libx264 -preset ultrafast "
-      "-c:a pcm_s16le " + encoded.string();
+      "-c:a pcm_s16le " +
+      encoded.string();
   ASSERT_EQ(fbd::testing::run_quiet(encode), 0);
   // FFmpeg 5.1 writes a rotation only when stream-copying.
   const std::string tag = "ffmpeg -nostdin -y -i " + encoded.string() +
                           " -c copy -metadata:s:v:0 rotate=90 -metadata com.android.capture.fps=240"
-                          " -movflags use_metadata_tags " + path.string();
+                          " -movflags use_metadata_tags " +
+                          path.string();
   ASSERT_EQ(fbd::testing::run_quiet(tag), 0);
   MediaReader reader(path);
   ASSERT_TRUE(reader.info().video);
@@ -333,12 +339,14 @@ TEST(Media, ReadsClipsMadeByTheFfmpegCommandLine) {
   ASSERT_EQ(frames[0].bgr.rows, 96);
   // Our upright frame must match FFmpeg's own auto-rotated decode of the same frame.
   const auto png = dir / "first.png";
-  ASSERT_EQ(fbd::testing::run_quiet("ffmpeg -nostdin -y -i " + path.string() +
-                                    " -frames:v 1 " + png.string()), 0);
+  ASSERT_EQ(fbd::testing::run_quiet("ffmpeg -nostdin -y -i " + path.string() + " -frames:v 1 " +
+                                    png.string()),
+            0);
   const cv::Mat reference = cv::imread(png.string());
   ASSERT_EQ(reference.size(), frames[0].bgr.size());
   EXPECT_LT(cv::mean(cv::abs(reference - frames[0].bgr))[0] +
-                cv::mean(cv::abs(frames[0].bgr - reference))[0], 8.0);
+                cv::mean(cv::abs(frames[0].bgr - reference))[0],
+            8.0);
   const AudioTrack audio = reader.read_audio(kRate);
   const auto peak = std::max_element(audio.samples.begin(), audio.samples.end(),
                                      [](float a, float b) { return std::abs(a) < std::abs(b); });
