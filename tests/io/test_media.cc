@@ -307,6 +307,105 @@ TEST(Media, NegativeStreamDurationIsReadAsUnknown) {
   }
 }
 
+// What FFmpeg passes on from header fields a damaged or odd file sets (the
+// reliability issue's list): a display matrix that is not a quarter turn, a
+// media time scale of zero, an edit list pointing past the stream, an audio
+// sample rate of zero. Each clip is made by the ffmpeg command line and one
+// field patched; the reader must refuse the file by name or give a size,
+// rotation, times and audio that are usable.
+TEST(Media, HeaderFieldsFfmpegPassesOnAreReadSafely) {
+  TempDir dir;
+  const std::string video = (dir / "v.mp4").string(), audio = (dir / "a.mov").string();
+  ASSERT_EQ(std::system(("ffmpeg -nostdin -v error -f lavfi -i testsrc=size=32x16:rate=30 -t 0.5 "
+                         "-c:v libx264 -y " +
+                         video)
+                            .c_str()),
+            0);
+  ASSERT_EQ(std::system(("ffmpeg -nostdin -v error -f lavfi -i testsrc=size=32x16:rate=30 -f lavfi "
+                         "-i sine=frequency=440:sample_rate=48000 -t 0.5 -c:v libx264 -c:a "
+                         "pcm_s16le -shortest -y " +
+                         audio)
+                            .c_str()),
+            0);
+  auto bytes_of = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  // Writes `source` with big-endian words replaced: each patch gives a box
+  // type, which of its boxes (0: the first), the offset after the type and
+  // the words.
+  struct Patch {
+    std::string box;
+    int nth;
+    size_t offset;
+    std::vector<uint32_t> words;
+  };
+  auto patched = [&](const std::string& source, const std::vector<Patch>& patches,
+                     const std::string& name) {
+    std::string b = bytes_of(source);
+    for (const Patch& p : patches) {
+      size_t at = b.find(p.box);
+      for (int k = 0; k < p.nth && at != std::string::npos; ++k) at = b.find(p.box, at + 1);
+      EXPECT_NE(at, std::string::npos) << p.box;
+      if (at == std::string::npos) continue;
+      for (size_t k = 0; k < p.words.size(); ++k)
+        for (int byte = 0; byte < 4; ++byte)
+          b[at + p.offset + 4 * k + static_cast<size_t>(byte)] =
+              static_cast<char>((p.words[k] >> (24 - 8 * byte)) & 0xff);
+    }
+    const auto out = dir / name;
+    std::ofstream(out, std::ios::binary) << b;
+    return out;
+  };
+  const uint32_t c45 = 46341, minus_c45 = static_cast<uint32_t>(-46341);  // cos 45° in 16.16
+  struct Case {
+    std::filesystem::path file;
+    bool has_audio;
+    std::string refused_for;  // the reason expected, or "" when either answer is fine
+  };
+  // FFmpeg takes a zero sample rate from the track's time scale, so both go.
+  const std::vector<Case> cases = {
+      {patched(video, {{"tkhd", 0, 44, {c45, c45, 0, minus_c45, c45}}}, "rotated45.mp4"), false,
+       ""},
+      // FFmpeg reads the time scale as 1: 15 frames 512 s apart, of which one
+      // was decoded before the reader refused the rate.
+      {patched(video, {{"mdhd", 0, 16, {0}}}, "timescale0.mp4"), false, "below 1 fps"},
+      {patched(video, {{"elst", 0, 16, {0x7fffff00}}}, "edit_past.mp4"), false, ""},
+      {patched(audio, {{"sowt", 0, 28, {0}}, {"mdhd", 1, 16, {0}}}, "rate0.mov"), true, ""},
+  };
+  for (const Case& c : cases) {
+    const std::string name = c.file.filename().string();
+    try {
+      MediaReader reader(c.file);
+      const MediaInfo& info = reader.info();
+      EXPECT_TRUE(c.refused_for.empty()) << name << " was read";
+      ASSERT_TRUE(info.video) << name;
+      const int rot = info.video->rotation_deg;
+      EXPECT_TRUE(rot == 0 || rot == 90 || rot == 180 || rot == 270) << name << ": " << rot;
+      EXPECT_GT(info.video->width, 0) << name;
+      EXPECT_TRUE(std::isfinite(info.duration_s) && info.duration_s >= 0) << name;
+      EXPECT_TRUE(std::isfinite(info.time_mapping.video_scale) && info.time_mapping.video_scale > 0)
+          << name;
+      for (const VideoFrame& f : reader.read_video()) {
+        EXPECT_TRUE(std::isfinite(f.t_s)) << name;
+        EXPECT_EQ(f.bgr.cols, info.video->width) << name;
+        EXPECT_EQ(f.bgr.rows, info.video->height) << name;
+      }
+      if (info.audio) {
+        EXPECT_GT(info.audio->sample_rate_hz, 0) << name;
+        const AudioTrack a = reader.read_audio(8000);
+        for (float x : a.samples) ASSERT_TRUE(std::isfinite(x)) << name;
+      } else if (c.has_audio) {
+        EXPECT_THROW(reader.read_audio(), Error) << name;  // a clear "no audio stream"
+      }
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::kInput) << name << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(c.refused_for), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Media, ReadsClipsMadeByTheFfmpegCommandLine) {
   if (!fbd::testing::have_program("ffmpeg")) GTEST_SKIP() << "ffmpeg CLI not installed";
   TempDir dir;

@@ -63,8 +63,9 @@ struct MediaReader::State {
   ff::CodecContextPtr open_decoder(int index) const {
     const AVStream* st = fmt->streams[index];
     const AVCodec* codec = avcodec_find_decoder(st->codecpar->codec_id);
-    if (!codec) throw_input_error(name, "no decoder for codec " +
-                                            std::string(avcodec_get_name(st->codecpar->codec_id)));
+    if (!codec)
+      throw_input_error(
+          name, "no decoder for codec " + std::string(avcodec_get_name(st->codecpar->codec_id)));
     ff::CodecContextPtr ctx(avcodec_alloc_context3(codec));
     ff::check(avcodec_parameters_to_context(ctx.get(), st->codecpar), name, "decoder setup");
     ctx->pkt_timebase = st->time_base;
@@ -88,9 +89,9 @@ struct MediaReader::State {
 
   cv::Mat to_bgr(const AVFrame* frame) {
     if (!sws || frame->width != sws_w || frame->height != sws_h || frame->format != sws_fmt) {
-      sws.reset(sws_getContext(frame->width, frame->height, static_cast<AVPixelFormat>(frame->format),
-                               frame->width, frame->height, AV_PIX_FMT_BGR24, SWS_BILINEAR, nullptr,
-                               nullptr, nullptr));
+      sws.reset(sws_getContext(
+          frame->width, frame->height, static_cast<AVPixelFormat>(frame->format), frame->width,
+          frame->height, AV_PIX_FMT_BGR24, SWS_BILINEAR, nullptr, nullptr, nullptr));
       if (!sws) throw_input_error(name, "cannot convert pixel format");
       sws_w = frame->width, sws_h = frame->height, sws_fmt = frame->format;
     }
@@ -101,10 +102,14 @@ struct MediaReader::State {
     if (!options.apply_rotation) return bgr;
     const int rot = info.video ? info.video->rotation_deg : 0;
     cv::Mat out;
-    if (rot == 90) cv::rotate(bgr, out, cv::ROTATE_90_CLOCKWISE);
-    else if (rot == 180) cv::rotate(bgr, out, cv::ROTATE_180);
-    else if (rot == 270) cv::rotate(bgr, out, cv::ROTATE_90_COUNTERCLOCKWISE);
-    else out = bgr;
+    if (rot == 90)
+      cv::rotate(bgr, out, cv::ROTATE_90_CLOCKWISE);
+    else if (rot == 180)
+      cv::rotate(bgr, out, cv::ROTATE_180);
+    else if (rot == 270)
+      cv::rotate(bgr, out, cv::ROTATE_90_COUNTERCLOCKWISE);
+    else
+      out = bgr;
     return out;
   }
 
@@ -128,22 +133,24 @@ void MediaReader::State::probe() {
   }
   if (rc < 0) {
     fmt = nullptr;
-    throw_input_error(name, "not a readable media file (truncated or corrupt?): " +
-                                ff::error_string(rc));
+    throw_input_error(name,
+                      "not a readable media file (truncated or corrupt?): " + ff::error_string(rc));
   }
   rc = avformat_find_stream_info(fmt, nullptr);
   if (rc < 0) throw_input_error(name, "cannot read stream information: " + ff::error_string(rc));
 
   info.path = path;
   info.container = fmt->iformat ? fmt->iformat->name : "";
-  for (const AVDictionaryEntry* e = nullptr; (e = av_dict_get(fmt->metadata, "", e, AV_DICT_IGNORE_SUFFIX));)
+  for (const AVDictionaryEntry* e = nullptr;
+       (e = av_dict_get(fmt->metadata, "", e, AV_DICT_IGNORE_SUFFIX));)
     info.metadata[e->key] = e->value;
   video_index = av_find_best_stream(fmt, AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
   audio_index = av_find_best_stream(fmt, AVMEDIA_TYPE_AUDIO, -1, video_index, nullptr, 0);
   if (video_index < 0) throw_input_error(name, "has no video stream");
 
   const AVStream* vs = fmt->streams[video_index];
-  for (const AVDictionaryEntry* e = nullptr; (e = av_dict_get(vs->metadata, "", e, AV_DICT_IGNORE_SUFFIX));)
+  for (const AVDictionaryEntry* e = nullptr;
+       (e = av_dict_get(vs->metadata, "", e, AV_DICT_IGNORE_SUFFIX));)
     info.metadata.emplace(e->key, e->value);
   if (vs->codecpar->width <= 0 || vs->codecpar->height <= 0)
     throw_input_error(name, "video stream has no frame size (damaged header?)");
@@ -155,7 +162,14 @@ void MediaReader::State::probe() {
   v.width = swap ? v.coded_height : v.coded_width;
   v.height = swap ? v.coded_width : v.coded_height;
   v.time_base = ff::to_rational(vs->time_base);
-  v.nominal_frame_rate = ff::to_rational(vs->avg_frame_rate.num > 0 ? vs->avg_frame_rate : vs->r_frame_rate);
+  v.nominal_frame_rate =
+      ff::to_rational(vs->avg_frame_rate.num > 0 ? vs->avg_frame_rate : vs->r_frame_rate);
+  // A media time scale of 0, which FFmpeg replaces by 1, puts frames
+  // hundreds of seconds apart: nothing here can time such a clip.
+  if (v.nominal_frame_rate.num > 0 && v.nominal_frame_rate.to_double() < 1.0)
+    throw_input_error(name, "damaged header: a video frame rate of " +
+                                std::to_string(v.nominal_frame_rate.to_double()) +
+                                " fps (below 1 fps; a media time scale of 0?)");
   v.codec = avcodec_get_name(vs->codecpar->codec_id);
   v.frame_count = vs->nb_frames;
   v.start_time_s = stream_seconds(vs->start_time, vs->time_base);
@@ -188,9 +202,10 @@ void MediaReader::State::detect_time_mapping() {
   std::string capture = info.metadata.count("com.android.capture.fps")
                             ? info.metadata.at("com.android.capture.fps")
                             : "";
-  const double nominal = info.video->nominal_frame_rate.valid() && info.video->nominal_frame_rate.num > 0
-                             ? info.video->nominal_frame_rate.to_double()
-                             : 0.0;
+  const double nominal =
+      info.video->nominal_frame_rate.valid() && info.video->nominal_frame_rate.num > 0
+          ? info.video->nominal_frame_rate.to_double()
+          : 0.0;
   if (!capture.empty()) {
     try {
       m.capture_fps = std::stod(capture);
@@ -249,7 +264,9 @@ MediaReader::MediaReader(const fs::path& path, MediaReaderOptions options)
 
 MediaReader::~MediaReader() = default;
 
-const MediaInfo& MediaReader::info() const { return state_->info; }
+const MediaInfo& MediaReader::info() const {
+  return state_->info;
+}
 
 std::vector<double> MediaReader::frame_times_s() {
   State& s = *state_;
@@ -310,7 +327,8 @@ void MediaReader::for_each_frame(const std::function<bool(VideoFrame&)>& visit, 
     avcodec_send_packet(dec.get(), nullptr);
     drain();
   }
-  if (decoded == 0) throw_input_error(s.name, "no video frame could be decoded (truncated or corrupt?)");
+  if (decoded == 0)
+    throw_input_error(s.name, "no video frame could be decoded (truncated or corrupt?)");
 }
 
 std::vector<VideoFrame> MediaReader::read_video(double t0_s, double t1_s) {
@@ -370,8 +388,8 @@ AudioTrack MediaReader::read_audio(int sample_rate_hz, double t0_s, double t1_s)
         AVChannelLayout layout;
         av_channel_layout_copy(&layout, &frame->ch_layout);
         ff::check(swr_alloc_set_opts2(&raw, &layout, AV_SAMPLE_FMT_FLT, sample_rate_hz, &layout,
-                                      static_cast<AVSampleFormat>(frame->format), virtual_in_rate, 0,
-                                      nullptr),
+                                      static_cast<AVSampleFormat>(frame->format), virtual_in_rate,
+                                      0, nullptr),
                   s.name, "audio resampler setup");
         av_channel_layout_uninit(&layout);
         swr.reset(raw);
@@ -409,15 +427,16 @@ AudioTrack MediaReader::read_audio(int sample_rate_hz, double t0_s, double t1_s)
 
   // Crop to the requested window on the sample grid.
   const int64_t first = std::isfinite(t0_s) ? std::max<int64_t>(0, track.sample_at(t0_s)) : 0;
-  const int64_t last = std::isfinite(t1_s)
-                           ? std::min<int64_t>(static_cast<int64_t>(track.samples.size()),
-                                               track.sample_at(t1_s) + 1)
-                           : static_cast<int64_t>(track.samples.size());
+  const int64_t last =
+      std::isfinite(t1_s)
+          ? std::min<int64_t>(static_cast<int64_t>(track.samples.size()), track.sample_at(t1_s) + 1)
+          : static_cast<int64_t>(track.samples.size());
   if (first > 0 || last < static_cast<int64_t>(track.samples.size())) {
     if (first >= last) {
       track.samples.clear();
     } else {
-      track.samples = std::vector<float>(track.samples.begin() + first, track.samples.begin() + last);
+      track.samples =
+          std::vector<float>(track.samples.begin() + first, track.samples.begin() + last);
     }
     track.t_start_s = track.time_of_sample_s(first);
   }
