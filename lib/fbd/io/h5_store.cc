@@ -299,10 +299,10 @@ void H5Store::create_group(const std::string& g) {
       const auto next = g.find('/', pos);
       const std::string partial = g.substr(0, next);
       if (!state_->file_ptr->nameExists(partial)) {
-        const hid_t g = H5Gcreate2(state_->file_ptr->getId(), partial.c_str(), H5P_DEFAULT,
-                                   untimed_group(), H5P_DEFAULT);
-        if (g < 0) throw H5::GroupIException("H5Gcreate2", "cannot create group " + partial);
-        H5Gclose(g);
+        const hid_t made = H5Gcreate2(state_->file_ptr->getId(), partial.c_str(), H5P_DEFAULT,
+                                      untimed_group(), H5P_DEFAULT);
+        if (made < 0) throw H5::GroupIException("H5Gcreate2", "cannot create group " + partial);
+        H5Gclose(made);
       }
       if (next == std::string::npos) break;
       pos = next + 1;
