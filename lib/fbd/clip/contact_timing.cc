@@ -23,6 +23,7 @@ SearchFrames frames_of(const FrameWindow& w, const vision::MovingRegion& region,
     f.bgr = w.bgr[i];
     f.t_s = w.t_s[i];
     f.mask = region.masks[i];
+    if (i < region.boxes.size()) f.mask_bound = region.boxes[i];
     out.frames.push_back(f);
   }
   return out;
@@ -32,9 +33,9 @@ SearchFrames frames_of(const FrameWindow& w, const vision::MovingRegion& region,
 // the rate's frames (`period_s` apart, so the frames both hold are the same
 // frames), and segmented on its own.
 SearchFrames widened_frames(io::MediaReader& reader, const FrameWindow& window, double t0_s,
-                            double t1_s, double fps,
-                            double period_s, const std::vector<double>& kept_t,
-                            const ContactPrior& prior, const MaskSource& mask_source) {
+                            double t1_s, double fps, double period_s,
+                            const std::vector<double>& kept_t, const ContactPrior& prior,
+                            const MaskSource& mask_source) {
   FrameWindow all = decode_window(reader, t0_s, t1_s);
   if (all.empty()) return {};
   for (size_t i = 0; i < window.earlier_t_s.size(); ++i) {
@@ -98,8 +99,8 @@ RateTiming time_contact_at_rate(io::MediaReader& reader, const FrameWindow& wind
     const double side_s = (options.side_frames + 0.5) * period;
     std::vector<double> kept_t;
     for (const auto& f : fr) kept_t.push_back(f.t_s);
-    sf = widened_frames(reader, window, prior.t_earliest_s - side_s, prior.t_latest_s + side_s, fps, period,
-                        kept_t, prior, mask_source);
+    sf = widened_frames(reader, window, prior.t_earliest_s - side_s, prior.t_latest_s + side_s, fps,
+                        period, kept_t, prior, mask_source);
     out.widened = true;
   }
   out.searched_to_kept = sf.to_kept;

@@ -13,8 +13,11 @@ ObjectTrace trace_object(const std::vector<double>& t_s, const vision::MovingReg
     cv::Point2d c;
     bool found = false;
     if (!mask.empty()) {
-      const cv::Moments mo = cv::moments(mask, true);
-      if (mo.m00 > 0) c = {mo.m10 / mo.m00, mo.m01 / mo.m00}, found = true;
+      // The box bounds the mask: its moments are the whole mask's.
+      const cv::Rect scan = box.empty() ? cv::Rect(0, 0, mask.cols, mask.rows)
+                                        : box & cv::Rect(0, 0, mask.cols, mask.rows);
+      const cv::Moments mo = cv::moments(mask(scan), true);
+      if (mo.m00 > 0) c = {scan.x + mo.m10 / mo.m00, scan.y + mo.m01 / mo.m00}, found = true;
     }
     if (!found && !box.empty()) {
       // Pixel centres lie on whole coordinates, as the moments' do.

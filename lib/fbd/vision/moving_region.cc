@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <opencv2/calib3d.hpp>
@@ -12,34 +13,10 @@
 #include "fbd/core/log.h"
 #include "fbd/vision/object_track.h"
 #include "fbd/vision/optical_flow.h"
+#include "fbd/vision/pixel_median.h"
 
 namespace fbd::vision {
 namespace {
-
-cv::Mat median_background(const std::vector<cv::Mat>& gray) {
-  const int rows = gray[0].rows, cols = gray[0].cols;
-  cv::Mat bg(rows, cols, CV_8UC1);
-  std::vector<uint8_t> v(gray.size());
-  const size_t mid = v.size() / 2;
-  for (int y = 0; y < rows; ++y) {
-    for (int x = 0; x < cols; ++x) {
-      for (size_t k = 0; k < gray.size(); ++k) v[k] = gray[k].at<uint8_t>(y, x);
-      std::nth_element(v.begin(), v.begin() + static_cast<long>(mid), v.end());
-      bg.at<uint8_t>(y, x) = v[mid];
-    }
-  }
-  return bg;
-}
-
-// Median of a one-channel 8-bit or float image's values.
-double median_of(const cv::Mat& m) {
-  cv::Mat flat;
-  m.reshape(1, 1).convertTo(flat, CV_32F);
-  if (flat.cols == 0) return 0;
-  auto* p = flat.ptr<float>(0);
-  std::nth_element(p, p + flat.cols / 2, p + flat.cols);
-  return p[flat.cols / 2];
-}
 
 // The camera's own motion from `gray` to `key_gray`: a similarity (shift,
 // rotation, zoom — what a shaking hand does over a fraction of a second)
@@ -151,10 +128,16 @@ Stabilised stabilise(const std::vector<cv::Mat>& frames, size_t key, cv::Size wo
   const size_t n = frames.size();
   Stabilised s;
   std::vector<cv::Mat> small(n), gray(n);
-  for (size_t k = 0; k < n; ++k) {
+  // Frames are independent from here on: each on its own worker.
+  auto each_frame = [n](const std::function<void(size_t)>& body) {
+    cv::parallel_for_(cv::Range(0, static_cast<int>(n)), [&](const cv::Range& r) {
+      for (int k = r.start; k < r.end; ++k) body(static_cast<size_t>(k));
+    });
+  };
+  each_frame([&](size_t k) {
     cv::resize(frames[k], small[k], work, 0, 0, cv::INTER_AREA);
     cv::cvtColor(small[k], gray[k], cv::COLOR_BGR2GRAY);
-  }
+  });
   std::vector<cv::Point2f> corners;
   if (o.stabilize) corners = spread_corners(gray[key]);
   s.bgr.resize(n);
@@ -162,7 +145,7 @@ Stabilised stabilise(const std::vector<cv::Mat>& frames, size_t key, cv::Size wo
   s.to_key.resize(n);
   s.valid.resize(n);
   const cv::Mat ones(work, CV_8UC1, cv::Scalar(255));
-  for (size_t k = 0; k < n; ++k) {
+  each_frame([&](size_t k) {
     s.to_key[k] = background_motion(gray[key], corners, gray[k], o.stabilize_ransac_px);
     const bool moved = cv::norm(s.to_key[k], cv::Mat::eye(2, 3, CV_64F), cv::NORM_INF) > 0;
     if (moved) {
@@ -177,7 +160,7 @@ Stabilised stabilise(const std::vector<cv::Mat>& frames, size_t key, cv::Size wo
     cv::Mat g;
     cv::cvtColor(s.bgr[k], g, cv::COLOR_BGR2GRAY);
     cv::GaussianBlur(g, s.gray[k], {3, 3}, 0.8);
-  }
+  });
   for (const cv::Mat& frame : before) {
     if (frame.size() != frames[key].size()) continue;  // another view
     cv::Mat small_bgr, g, warped;
@@ -238,7 +221,7 @@ void drop_shadows(cv::Mat& fg, const cv::Mat& frame, const std::vector<const cv:
 // A difference image's foreground threshold: the noise σ from its median
 // absolute value (most pixels are background), times the options' factor.
 double noise_threshold(const cv::Mat& diff, const MovingRegionOptions& o) {
-  return std::max(o.min_threshold, o.noise_sigmas * 1.4826 * median_of(diff));
+  return std::max(o.min_threshold, o.noise_sigmas * 1.4826 * median_value(diff));
 }
 
 // Per frame: pixels that differ from the median background by more than the
@@ -251,7 +234,7 @@ struct Foreground {
 
 Foreground foreground(const Stabilised& s, cv::Size work, const MovingRegionOptions& o) {
   const size_t n = s.gray.size();
-  const cv::Mat bg = median_background(s.gray);
+  const cv::Mat bg = median_of_frames(s.gray);
   // A body that stops dead at the contact (a block, a hammer head) rests for
   // most of the window after it, so the window's median holds it there. The
   // frames well before the contact saw that place empty: their median is a
@@ -261,7 +244,7 @@ Foreground foreground(const Stabilised& s, cv::Size work, const MovingRegionOpti
   cv::Mat bg_before;
   const size_t min_frames = static_cast<size_t>(std::max(3, o.min_before_frames));
   if (o.rest_aware && s.before_gray.size() >= min_frames)
-    bg_before = median_background(s.before_gray);
+    bg_before = median_of_frames(s.before_gray);
   const double min_area = std::max(3.0, o.min_area_fraction * work.area());
   const cv::Mat kernel =
       cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * o.close_px + 1, 2 * o.close_px + 1});
@@ -276,7 +259,7 @@ Foreground foreground(const Stabilised& s, cv::Size work, const MovingRegionOpti
       cv::max(hi, g, hi);
     }
     const cv::Mat range = hi - lo;
-    changed = range > std::max(o.min_threshold, 3.0 * median_of(range));
+    changed = range > std::max(o.min_threshold, 3.0 * median_value(range));
     cv::dilate(changed, changed, kernel);
   }
   std::vector<const cv::Mat*> window_refs, before_refs;
@@ -286,23 +269,25 @@ Foreground foreground(const Stabilised& s, cv::Size work, const MovingRegionOpti
   f.mask.resize(n);
   f.labels.resize(n);
   f.blobs.resize(n);
-  for (size_t k = 0; k < n; ++k) {
-    cv::Mat diff;
-    cv::absdiff(s.gray[k], bg, diff);
-    cv::Mat fg = (diff > noise_threshold(diff, o)) & s.valid[k];
-    drop_shadows(fg, s.bgr[k], window_refs, o);
-    if (!bg_before.empty()) {
-      cv::absdiff(s.gray[k], bg_before, diff);
-      cv::Mat more = (diff > noise_threshold(diff, o)) & s.valid[k];
-      more &= ~fg;
-      more &= changed;
-      drop_shadows(more, s.bgr[k], before_refs, o);
-      fg |= more;
+  cv::parallel_for_(cv::Range(0, static_cast<int>(n)), [&](const cv::Range& r) {
+    for (size_t k = static_cast<size_t>(r.start); k < static_cast<size_t>(r.end); ++k) {
+      cv::Mat diff;
+      cv::absdiff(s.gray[k], bg, diff);
+      cv::Mat fg = (diff > noise_threshold(diff, o)) & s.valid[k];
+      drop_shadows(fg, s.bgr[k], window_refs, o);
+      if (!bg_before.empty()) {
+        cv::absdiff(s.gray[k], bg_before, diff);
+        cv::Mat more = (diff > noise_threshold(diff, o)) & s.valid[k];
+        more &= ~fg;
+        more &= changed;
+        drop_shadows(more, s.bgr[k], before_refs, o);
+        fg |= more;
+      }
+      cv::morphologyEx(fg, fg, cv::MORPH_CLOSE, kernel);
+      f.blobs[k] = blobs_of(fg, &f.labels[k], min_area);
+      f.mask[k] = fg;
     }
-    cv::morphologyEx(fg, fg, cv::MORPH_CLOSE, kernel);
-    f.blobs[k] = blobs_of(fg, &f.labels[k], min_area);
-    f.mask[k] = fg;
-  }
+  });
   return f;
 }
 

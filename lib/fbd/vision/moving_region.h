@@ -50,8 +50,10 @@ struct MovingRegionOptions {
 struct MovingRegion {
   std::vector<cv::Mat>
       masks;  // CV_8UC1, 255 on the object, source resolution; empty Mat when not found
-  std::vector<cv::Rect> boxes;  // source-resolution boxes (empty when not found)
-  cv::Rect union_box;           // of all found boxes
+  // Source-resolution boxes, empty when not found; no set pixel of a frame's
+  // mask lies outside its box (every maker of a MovingRegion keeps this).
+  std::vector<cv::Rect> boxes;
+  cv::Rect union_box;  // of all found boxes
   int found_frames = 0;
   bool tracked = false;  // the walk was unsure and the tracker was used
 };

@@ -1,5 +1,6 @@
 #include "fbd/vision/object_track.h"
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/tracking.hpp>
 
@@ -17,9 +18,21 @@ cv::Mat object_mask(const ObjectFrame& f) {
   return mask;
 }
 
+namespace {
+
+// The part of the mask that holds every set pixel.
+cv::Rect mask_scan_box(const ObjectFrame& f) {
+  const cv::Rect whole(0, 0, f.mask.cols, f.mask.rows);
+  return f.mask_bound.empty() ? whole : f.mask_bound & whole;
+}
+
+}  // namespace
+
 cv::Rect object_bbox(const ObjectFrame& f) {
-  if (!f.mask.empty()) return cv::boundingRect(f.mask);
-  return f.bbox;
+  if (f.mask.empty()) return f.bbox;
+  const cv::Rect scan = mask_scan_box(f);
+  const cv::Rect b = cv::boundingRect(f.mask(scan));
+  return b.empty() ? cv::Rect() : b + scan.tl();
 }
 
 bool object_in_view(const ObjectFrame& f, int min_pixels) {
@@ -28,15 +41,16 @@ bool object_in_view(const ObjectFrame& f, int min_pixels) {
   if (box.empty() || size.empty()) return false;
   if (box.x <= 0 || box.y <= 0 || box.br().x >= size.width || box.br().y >= size.height)
     return false;
-  if (!f.mask.empty()) return cv::countNonZero(f.mask) >= min_pixels;
+  if (!f.mask.empty()) return cv::countNonZero(f.mask(mask_scan_box(f))) >= min_pixels;
   return box.area() >= min_pixels;
 }
 
 cv::Point2d object_centroid(const ObjectFrame& f) {
   if (f.has_position()) return f.position;
   if (!f.mask.empty()) {
-    const cv::Moments m = cv::moments(f.mask, true);
-    if (m.m00 > 0) return {m.m10 / m.m00, m.m01 / m.m00};
+    const cv::Rect scan = mask_scan_box(f);
+    const cv::Moments m = cv::moments(f.mask(scan), true);
+    if (m.m00 > 0) return {scan.x + m.m10 / m.m00, scan.y + m.m01 / m.m00};
     return {0, 0};
   }
   return {f.bbox.x + 0.5 * f.bbox.width, f.bbox.y + 0.5 * f.bbox.height};
@@ -65,19 +79,23 @@ std::vector<cv::Rect> track_object(const std::vector<cv::Mat>& frames_bgr, size_
     throw_input_error("track_object", "initial box is empty or outside the frame");
   std::vector<cv::Rect> boxes(frames_bgr.size());
   boxes[start] = initial_bbox;
-  // One pass each way from the start frame; a lost object stays lost.
-  for (int dir : {+1, -1}) {
-    auto tracker = cv::TrackerCSRT::create(csrt_params());
-    tracker->init(frames_bgr[start], initial_bbox);
-    for (int i = static_cast<int>(start) + dir; i >= 0 && i < static_cast<int>(frames_bgr.size());
-         i += dir) {
-      cv::Rect box;
-      if (!tracker->update(frames_bgr[i], box)) break;
-      box &= frame_rect;
-      if (box.empty()) break;
-      boxes[i] = box;
+  // One pass each way from the start frame; a lost object stays lost. The
+  // two passes share nothing, so they run side by side.
+  cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& r) {
+    for (int pass = r.start; pass < r.end; ++pass) {
+      const int dir = pass == 0 ? +1 : -1;
+      auto tracker = cv::TrackerCSRT::create(csrt_params());
+      tracker->init(frames_bgr[start], initial_bbox);
+      for (int i = static_cast<int>(start) + dir; i >= 0 && i < static_cast<int>(frames_bgr.size());
+           i += dir) {
+        cv::Rect box;
+        if (!tracker->update(frames_bgr[i], box)) break;
+        box &= frame_rect;
+        if (box.empty()) break;
+        boxes[static_cast<size_t>(i)] = box;
+      }
     }
-  }
+  });
   return boxes;
 }
 

@@ -13,6 +13,10 @@ struct ObjectFrame {
   double t_s = 0;  // real presentation time (row 0 starts exposing)
   cv::Mat mask;    // CV_8UC1, non-zero on the object; may be empty when bbox is set
   cv::Rect bbox;   // used when mask is empty; empty when the object is not seen
+  // No set pixel of `mask` lies outside this box (empty: unknown). The mask
+  // is a whole frame for a few hundred pixels of object: with a bound, the
+  // functions below scan only the box.
+  cv::Rect mask_bound;
   // The object's position when known more precisely than its mask's centroid
   // (object_registration.h); NaN where the centroid stands.
   cv::Point2d position{std::numeric_limits<double>::quiet_NaN(),
