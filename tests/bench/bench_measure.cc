@@ -6,9 +6,16 @@
 // 1280×720 240 fps clip on 2 cores. The per-stage split says where the time
 // goes; the process start-up (loading the shared libraries) is timed apart
 // by scripts/bench-measure.sh, since it is the same for every clip.
+// With --command=FBD_MEASURE it also times the command itself on the clip,
+// as a user runs it: a fresh process, whose start-up and first touches of
+// memory the in-process runs (which reuse the heap of the runs before) do
+// not pay.
 //
 //   bench_measure [--clip=FILE] [--reps=N] [--width=W --height=H --fps=F --duration-s=S]
-//                 [--markdown=FILE]
+//                 [--command=FILE] [--markdown=FILE]
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -57,6 +64,7 @@ struct Options {
   int width = 1280, height = 720;
   double fps = 240, duration_s = 2.0;
   fs::path markdown;
+  fs::path command;
 };
 
 // One simulated impact clip of the asked size (the tiny profile otherwise).
@@ -91,6 +99,31 @@ double decode_floor_s(const fs::path& clip) {
   return since(t);
 }
 
+extern "C" char** environ;
+
+// Wall time of `command --method physics --quiet CLIP` as its own process.
+double command_s(const fs::path& command, const fs::path& clip) {
+  const std::string exe = command.string(), c = clip.string();
+  std::vector<std::string> args = {exe, "--method", "physics", "--quiet", c};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  const auto t = Clock::now();
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw std::runtime_error("cannot run " + exe);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error(exe + " failed on " + c);
+  return since(t);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -110,11 +143,13 @@ int main(int argc, char** argv) {
       o.fps = std::stod(v);
     } else if (starts_with(a, "--duration-s=", &v)) {
       o.duration_s = std::stod(v);
+    } else if (starts_with(a, "--command=", &v)) {
+      o.command = v;
     } else if (starts_with(a, "--markdown=", &v)) {
       o.markdown = v;
     } else {
       std::cerr << "usage: bench_measure [--clip=FILE] [--reps=N] [--width=W --height=H "
-                   "--fps=F --duration-s=S] [--markdown=FILE]\n";
+                   "--fps=F --duration-s=S] [--command=FILE] [--markdown=FILE]\n";
       return 2;
     }
   }
@@ -129,12 +164,13 @@ int main(int argc, char** argv) {
     c.clip = clip;
     c.method = "physics";
     decode_floor_s(clip);  // warm the file cache and the codecs
-    std::vector<double> floor_s, measure_s;
+    std::vector<double> floor_s, measure_s, process_s;
     std::map<std::string, std::vector<double>> stages;
     std::vector<std::string> stage_order;
     size_t events = 0;
     for (int r = 0; r < o.reps; ++r) {
       floor_s.push_back(decode_floor_s(clip));
+      if (!o.command.empty()) process_s.push_back(command_s(o.command, clip));
       const auto t = Clock::now();
       const fbd::infer::Measurement m = fbd::infer::measure(c, false);
       measure_s.push_back(since(t));
@@ -148,12 +184,20 @@ int main(int argc, char** argv) {
     const double f = median(floor_s), t = median(measure_s);
     char line[512];
     std::string md =
-        "| clip | frames | decode floor (s) | fbd-measure --method physics (s) | "
-        "ratio | events |\n|---|---|---|---|---|---|\n";
-    std::snprintf(
-        line, sizeof line, "| %dx%d, %.0f fps, %.2f s | %lld | %.3f | %.3f | %.2f× | %zu |\n",
-        info.video->width, info.video->height, info.video->nominal_frame_rate.to_double(),
-        info.duration_s, static_cast<long long>(info.video->frame_count), f, t, t / f, events);
+        "| clip | frames | decode floor (s) | measuring, in process (s) | ratio | "
+        "fbd-measure as a command (s) | ratio | events |\n|---|---|---|---|---|---|---|---|\n";
+    std::string as_command = "— | —";
+    if (!process_s.empty()) {
+      const double p = median(process_s);
+      char cell[64];
+      std::snprintf(cell, sizeof cell, "%.3f | %.2f×", p, p / f);
+      as_command = cell;
+    }
+    std::snprintf(line, sizeof line,
+                  "| %dx%d, %.0f fps, %.2f s | %lld | %.3f | %.3f | %.2f× | %s | %zu |\n",
+                  info.video->width, info.video->height, info.video->nominal_frame_rate.to_double(),
+                  info.duration_s, static_cast<long long>(info.video->frame_count), f, t, t / f,
+                  as_command.c_str(), events);
     md += line;
     md += "\nStages of the measurement (median of " + std::to_string(o.reps) + " runs, threads " +
           std::to_string(fbd::num_threads()) + "):\n\n| stage | s | share |\n|---|---|---|\n";
