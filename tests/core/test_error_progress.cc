@@ -5,6 +5,7 @@
 #include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "fbd/core/atomic_file.h"
 #include "fbd/core/error.h"
@@ -65,6 +66,38 @@ TEST(Parallel, RunsEveryItemAndCapturesFailuresPerItem) {
     if (errors[i]) ++failed;
   }
   EXPECT_EQ(failed, 5);
+}
+
+// Work within one item runs on OpenCV's pool from the main thread, and on the
+// worker's own thread inside parallel_for; every index once, either way, and
+// an item's exception reaches the caller.
+TEST(Parallel, ItemsWithinAnItemRunOnTheWorkersThread) {
+  set_num_threads(2);
+  EXPECT_FALSE(in_parallel_worker());
+  std::vector<std::atomic<int>> hits(40);
+  parallel_items(40, [&](int64_t i) { hits[static_cast<size_t>(i)]++; });
+  for (const auto& h : hits) EXPECT_EQ(h.load(), 1);
+  std::atomic<int> nested_on_other_thread{0}, nested_total{0};
+  auto errors = parallel_for(
+      4,
+      [&](int64_t) {
+        EXPECT_TRUE(in_parallel_worker());
+        const auto me = std::this_thread::get_id();
+        parallel_items(25, [&](int64_t) {
+          ++nested_total;
+          if (std::this_thread::get_id() != me) ++nested_on_other_thread;
+        });
+      },
+      2);
+  for (const auto& e : errors) EXPECT_FALSE(e);
+  EXPECT_EQ(nested_total.load(), 100);
+  EXPECT_EQ(nested_on_other_thread.load(), 0);
+  EXPECT_THROW(parallel_items(8,
+                              [](int64_t i) {
+                                if (i == 5) throw_input_error("item 5", "bad");
+                              }),
+               Error);
+  set_num_threads(0);
 }
 
 TEST(Threads, SetsAllCoresByDefault) {

@@ -11,6 +11,7 @@
 
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
+#include "fbd/core/parallel.h"
 #include "fbd/vision/object_track.h"
 #include "fbd/vision/optical_flow.h"
 #include "fbd/vision/pixel_median.h"
@@ -130,9 +131,7 @@ Stabilised stabilise(const std::vector<cv::Mat>& frames, size_t key, cv::Size wo
   std::vector<cv::Mat> small(n), gray(n);
   // Frames are independent from here on: each on its own worker.
   auto each_frame = [n](const std::function<void(size_t)>& body) {
-    cv::parallel_for_(cv::Range(0, static_cast<int>(n)), [&](const cv::Range& r) {
-      for (int k = r.start; k < r.end; ++k) body(static_cast<size_t>(k));
-    });
+    parallel_items(static_cast<int64_t>(n), [&](int64_t k) { body(static_cast<size_t>(k)); });
   };
   each_frame([&](size_t k) {
     cv::resize(frames[k], small[k], work, 0, 0, cv::INTER_AREA);
@@ -269,24 +268,23 @@ Foreground foreground(const Stabilised& s, cv::Size work, const MovingRegionOpti
   f.mask.resize(n);
   f.labels.resize(n);
   f.blobs.resize(n);
-  cv::parallel_for_(cv::Range(0, static_cast<int>(n)), [&](const cv::Range& r) {
-    for (size_t k = static_cast<size_t>(r.start); k < static_cast<size_t>(r.end); ++k) {
-      cv::Mat diff;
-      cv::absdiff(s.gray[k], bg, diff);
-      cv::Mat fg = (diff > noise_threshold(diff, o)) & s.valid[k];
-      drop_shadows(fg, s.bgr[k], window_refs, o);
-      if (!bg_before.empty()) {
-        cv::absdiff(s.gray[k], bg_before, diff);
-        cv::Mat more = (diff > noise_threshold(diff, o)) & s.valid[k];
-        more &= ~fg;
-        more &= changed;
-        drop_shadows(more, s.bgr[k], before_refs, o);
-        fg |= more;
-      }
-      cv::morphologyEx(fg, fg, cv::MORPH_CLOSE, kernel);
-      f.blobs[k] = blobs_of(fg, &f.labels[k], min_area);
-      f.mask[k] = fg;
+  parallel_items(static_cast<int64_t>(n), [&](int64_t i) {
+    const size_t k = static_cast<size_t>(i);
+    cv::Mat diff;
+    cv::absdiff(s.gray[k], bg, diff);
+    cv::Mat fg = (diff > noise_threshold(diff, o)) & s.valid[k];
+    drop_shadows(fg, s.bgr[k], window_refs, o);
+    if (!bg_before.empty()) {
+      cv::absdiff(s.gray[k], bg_before, diff);
+      cv::Mat more = (diff > noise_threshold(diff, o)) & s.valid[k];
+      more &= ~fg;
+      more &= changed;
+      drop_shadows(more, s.bgr[k], before_refs, o);
+      fg |= more;
     }
+    cv::morphologyEx(fg, fg, cv::MORPH_CLOSE, kernel);
+    f.blobs[k] = blobs_of(fg, &f.labels[k], min_area);
+    f.mask[k] = fg;
   });
   return f;
 }

@@ -1,10 +1,10 @@
 #include "fbd/vision/object_track.h"
 
-#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/tracking.hpp>
 
 #include "fbd/core/error.h"
+#include "fbd/core/parallel.h"
 
 namespace fbd::vision {
 
@@ -81,19 +81,17 @@ std::vector<cv::Rect> track_object(const std::vector<cv::Mat>& frames_bgr, size_
   boxes[start] = initial_bbox;
   // One pass each way from the start frame; a lost object stays lost. The
   // two passes share nothing, so they run side by side.
-  cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& r) {
-    for (int pass = r.start; pass < r.end; ++pass) {
-      const int dir = pass == 0 ? +1 : -1;
-      auto tracker = cv::TrackerCSRT::create(csrt_params());
-      tracker->init(frames_bgr[start], initial_bbox);
-      for (int i = static_cast<int>(start) + dir; i >= 0 && i < static_cast<int>(frames_bgr.size());
-           i += dir) {
-        cv::Rect box;
-        if (!tracker->update(frames_bgr[i], box)) break;
-        box &= frame_rect;
-        if (box.empty()) break;
-        boxes[static_cast<size_t>(i)] = box;
-      }
+  parallel_items(2, [&](int64_t pass) {
+    const int dir = pass == 0 ? +1 : -1;
+    auto tracker = cv::TrackerCSRT::create(csrt_params());
+    tracker->init(frames_bgr[start], initial_bbox);
+    for (int i = static_cast<int>(start) + dir; i >= 0 && i < static_cast<int>(frames_bgr.size());
+         i += dir) {
+      cv::Rect box;
+      if (!tracker->update(frames_bgr[i], box)) break;
+      box &= frame_rect;
+      if (box.empty()) break;
+      boxes[static_cast<size_t>(i)] = box;
     }
   });
   return boxes;

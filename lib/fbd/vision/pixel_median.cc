@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
-#include <opencv2/core/utility.hpp>
 
 #include "fbd/core/error.h"
+#include "fbd/core/parallel.h"
 
 namespace fbd::vision {
 
@@ -23,7 +23,11 @@ cv::Mat median_of_frames(const std::vector<cv::Mat>& gray) {
   const size_t n = gray.size();
   const size_t rank = n / 2;
   cv::Mat bg(rows, cols, CV_8UC1);
-  cv::parallel_for_(cv::Range(0, rows), [&](const cv::Range& range) {
+  // Bands of rows, each with its own counters.
+  const int band = 16;
+  parallel_items((rows + band - 1) / band, [&](int64_t b) {
+    const cv::Range range(static_cast<int>(b) * band,
+                          std::min(rows, static_cast<int>(b + 1) * band));
     std::vector<uint32_t> below(static_cast<size_t>(cols));
     std::vector<uint8_t> candidate(static_cast<size_t>(cols));
     for (int y = range.start; y < range.end; ++y) {
