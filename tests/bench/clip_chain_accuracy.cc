@@ -66,7 +66,9 @@ struct TruthMasks {
 TruthMasks read_masks(const fs::path& file) {
   TruthMasks m;
   if (!fs::exists(file)) return m;
-  const io::H5Store store = io::H5Store::open_read(file);
+  // Truth masks come from other writers too (the independent generator's
+  // h5py writes HDF5 1.8's format, without metadata checksums).
+  const io::H5Store store = io::H5Store::open_read(file, io::H5Checks::kAnyFormat);
   m.labels = store.read<uint8_t>("/mask", &m.dims);
   m.t_s = store.read<double>("/t_s");
   return m;
