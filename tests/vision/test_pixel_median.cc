@@ -1,6 +1,8 @@
 // The segmentation's medians against the plain selection they replace, and
 // the object functions' scans limited to a mask's bound.
 #include <gtest/gtest.h>
+#include <sys/mman.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <opencv2/imgproc.hpp>
@@ -8,6 +10,7 @@
 
 #include "fbd/vision/object_track.h"
 #include "fbd/vision/pixel_median.h"
+#include "fbd/vision/untouched_zeros.h"
 
 namespace fbd::vision {
 namespace {
@@ -74,6 +77,34 @@ TEST(PixelMedian, ObjectFunctionsGiveTheSameWithAMaskBound) {
   // A bound reaching past the frame is clipped to it.
   bounded.mask_bound = cv::Rect(-20, -20, 400, 400);
   EXPECT_EQ(object_bbox(bounded), object_bbox(f));
+}
+
+// Pages of the image that hold no written pixel stay unmapped (what the
+// source-resolution masks are made with), and it reads as zeros throughout.
+TEST(UntouchedZeros, IsZeroAndMapsOnlyThePagesWritten) {
+  const long page = sysconf(_SC_PAGESIZE);
+  cv::Mat m = untouched_zeros({1280, 720}, CV_8UC1);
+  ASSERT_EQ(m.size(), cv::Size(1280, 720));
+  ASSERT_EQ(m.type(), CV_8UC1);
+  ASSERT_TRUE(m.isContinuous());
+  m(cv::Rect(600, 300, 40, 30)).setTo(255);
+  const auto start = reinterpret_cast<uintptr_t>(m.data) / page * page;
+  const size_t pages = (reinterpret_cast<uintptr_t>(m.data) + m.total() - start + page - 1) / page;
+  std::vector<unsigned char> resident(pages);
+  ASSERT_EQ(mincore(reinterpret_cast<void*>(start), pages * page, resident.data()), 0);
+  size_t mapped = 0;
+  for (unsigned char r : resident) mapped += r & 1;
+  EXPECT_GE(mapped, 1u);
+  EXPECT_LE(mapped, 12u) << "of " << pages << " pages";  // 30 rows of 1280 bytes
+  EXPECT_EQ(cv::countNonZero(m), 40 * 30);
+  EXPECT_EQ(cv::boundingRect(m), cv::Rect(600, 300, 40, 30));
+  // Shared, cloned and released like any image; a small one comes from the heap.
+  cv::Mat shared = m;
+  m.release();
+  EXPECT_EQ(cv::countNonZero(shared.clone()), 40 * 30);
+  const cv::Mat small = untouched_zeros({8, 8}, CV_32FC1);
+  EXPECT_EQ(small.type(), CV_32FC1);
+  EXPECT_EQ(cv::countNonZero(small), 0);
 }
 
 }  // namespace

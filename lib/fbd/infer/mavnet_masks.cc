@@ -8,11 +8,12 @@
 #include "fbd/clip/pair_input.h"
 #include "fbd/core/error.h"
 #include "fbd/vision/object_box.h"
+#include "fbd/vision/untouched_zeros.h"
 
 namespace fbd::infer {
 
-MavnetMasks::MavnetMasks(std::shared_ptr<const CorrespondenceNet> net,
-                         const io::AudioTrack& track, MavnetMaskOptions options,
+MavnetMasks::MavnetMasks(std::shared_ptr<const CorrespondenceNet> net, const io::AudioTrack& track,
+                         MavnetMaskOptions options,
                          std::shared_ptr<SegmentationCache> segmentations)
     : net_(std::move(net)),
       track_(track),
@@ -25,7 +26,9 @@ MavnetMasks::MavnetMasks(std::shared_ptr<const CorrespondenceNet> net,
 }
 
 namespace {
-int64_t micros(double t_s) { return static_cast<int64_t>(std::llround(t_s * 1e6)); }
+int64_t micros(double t_s) {
+  return static_cast<int64_t>(std::llround(t_s * 1e6));
+}
 }  // namespace
 
 vision::MovingRegion MavnetMasks::masks(const clip::FrameWindow& window,
@@ -102,7 +105,7 @@ vision::MovingRegion MavnetMasks::masks(const clip::FrameWindow& window,
     if (cv::countNonZero(mask) == 0) continue;
     cv::Mat in_box;
     cv::resize(mask, in_box, cache.box.size(), 0, 0, cv::INTER_NEAREST);
-    cv::Mat full = cv::Mat::zeros(frame_size, CV_8UC1);
+    cv::Mat full = vision::untouched_zeros(frame_size, CV_8UC1);
     in_box.copyTo(full(cache.box));
     const cv::Rect b = cv::boundingRect(full);
     out.masks[k] = full;

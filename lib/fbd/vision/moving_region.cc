@@ -15,6 +15,7 @@
 #include "fbd/vision/object_track.h"
 #include "fbd/vision/optical_flow.h"
 #include "fbd/vision/pixel_median.h"
+#include "fbd/vision/untouched_zeros.h"
 
 namespace fbd::vision {
 namespace {
@@ -495,7 +496,7 @@ cv::Mat upscale_mask(const cv::Mat& work_mask, cv::Size src, cv::Rect* box) {
   cv::resize(work_mask(part), up_part, dst.size(), 0, 0, cv::INTER_LINEAR);
   up_part = up_part > 127;
   if (cv::countNonZero(up_part) == 0) return cv::Mat();
-  full = cv::Mat::zeros(src, CV_8UC1);
+  full = untouched_zeros(src, CV_8UC1);
   up_part.copyTo(full(dst));
   const cv::Rect b = cv::boundingRect(up_part);
   *box = b + dst.tl();
