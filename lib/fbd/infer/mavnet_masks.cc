@@ -107,7 +107,9 @@ vision::MovingRegion MavnetMasks::masks(const clip::FrameWindow& window,
     cv::resize(mask, in_box, cache.box.size(), 0, 0, cv::INTER_NEAREST);
     cv::Mat full = vision::untouched_zeros(frame_size, CV_8UC1);
     in_box.copyTo(full(cache.box));
-    const cv::Rect b = cv::boundingRect(full);
+    // Only the proposal's box holds pixels: the rest of `full` stays unread.
+    const cv::Rect in = cv::boundingRect(in_box);
+    const cv::Rect b = in.empty() ? cv::Rect() : in + cache.box.tl();
     out.masks[k] = full;
     out.boxes[k] = b;
     out.union_box = out.found_frames == 0 ? b : (out.union_box | b);

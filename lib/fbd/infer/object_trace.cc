@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <opencv2/imgproc.hpp>
 
+#include "fbd/vision/object_track.h"
+
 namespace fbd::infer {
 
 ObjectTrace trace_object(const std::vector<double>& t_s, const vision::MovingRegion& masks) {
@@ -11,14 +13,7 @@ ObjectTrace trace_object(const std::vector<double>& t_s, const vision::MovingReg
     const cv::Mat mask = k < masks.masks.size() ? masks.masks[k] : cv::Mat();
     const cv::Rect box = k < masks.boxes.size() ? masks.boxes[k] : cv::Rect();
     cv::Point2d c;
-    bool found = false;
-    if (!mask.empty()) {
-      // The box bounds the mask: its moments are the whole mask's.
-      const cv::Rect scan = box.empty() ? cv::Rect(0, 0, mask.cols, mask.rows)
-                                        : box & cv::Rect(0, 0, mask.cols, mask.rows);
-      const cv::Moments mo = cv::moments(mask(scan), true);
-      if (mo.m00 > 0) c = {scan.x + mo.m10 / mo.m00, scan.y + mo.m01 / mo.m00}, found = true;
-    }
+    bool found = vision::mask_centroid(mask, box, &c);  // the box bounds the mask
     if (!found && !box.empty()) {
       // Pixel centres lie on whole coordinates, as the moments' do.
       c = {box.x + 0.5 * (box.width - 1), box.y + 0.5 * (box.height - 1)};

@@ -21,12 +21,25 @@ cv::Mat object_mask(const ObjectFrame& f) {
 namespace {
 
 // The part of the mask that holds every set pixel.
+cv::Rect scan_box(const cv::Mat& mask, const cv::Rect& bound) {
+  const cv::Rect whole(0, 0, mask.cols, mask.rows);
+  return bound.empty() ? whole : bound & whole;
+}
+
 cv::Rect mask_scan_box(const ObjectFrame& f) {
-  const cv::Rect whole(0, 0, f.mask.cols, f.mask.rows);
-  return f.mask_bound.empty() ? whole : f.mask_bound & whole;
+  return scan_box(f.mask, f.mask_bound);
 }
 
 }  // namespace
+
+bool mask_centroid(const cv::Mat& mask, const cv::Rect& bound, cv::Point2d* centroid) {
+  if (mask.empty()) return false;
+  const cv::Rect scan = scan_box(mask, bound);
+  const cv::Moments m = cv::moments(mask(scan), true);
+  if (!(m.m00 > 0)) return false;
+  *centroid = {scan.x + m.m10 / m.m00, scan.y + m.m01 / m.m00};
+  return true;
+}
 
 cv::Rect object_bbox(const ObjectFrame& f) {
   if (f.mask.empty()) return f.bbox;
@@ -48,10 +61,8 @@ bool object_in_view(const ObjectFrame& f, int min_pixels) {
 cv::Point2d object_centroid(const ObjectFrame& f) {
   if (f.has_position()) return f.position;
   if (!f.mask.empty()) {
-    const cv::Rect scan = mask_scan_box(f);
-    const cv::Moments m = cv::moments(f.mask(scan), true);
-    if (m.m00 > 0) return {scan.x + m.m10 / m.m00, scan.y + m.m01 / m.m00};
-    return {0, 0};
+    cv::Point2d c;
+    return mask_centroid(f.mask, f.mask_bound, &c) ? c : cv::Point2d(0, 0);
   }
   return {f.bbox.x + 0.5 * f.bbox.width, f.bbox.y + 0.5 * f.bbox.height};
 }

@@ -38,6 +38,10 @@ bool object_in_view(const ObjectFrame& f, int min_pixels = 12);
 // Centroid of the object's pixels, in pixels (its `position` when set).
 cv::Point2d object_centroid(const ObjectFrame& f);
 
+// Centroid of a mask's set pixels, scanning only `bound` (empty: the whole
+// mask; no set pixel lies outside it). False when none is set.
+bool mask_centroid(const cv::Mat& mask, const cv::Rect& bound, cv::Point2d* centroid);
+
 // Follows the object boxed by `initial_bbox` in frames[start] through all
 // frames (forwards and backwards) with OpenCV's CSRT tracker. Frames where it
 // loses the object get an empty rect. Throws fbd::Error (input) for an empty
