@@ -95,6 +95,52 @@ TEST(OnsetDetector, TwoImpactsThirtyMsApartAreBothFound) {
   EXPECT_NEAR(merged[0].t_onset_s, static_cast<double>(first) / kRateHz, 1e-3);
 }
 
+// Adds white noise from sample `at` whose level climbs steadily, in dB, from
+// `from_db` to `to_db` over the noise power `noise_power` in `ramp_s`, then
+// decays with a 10 ms time constant: a rise no 10 ms median falls behind by
+// 10 dB, as a soft body's thump builds up over its contact.
+void add_climb(std::vector<float>& x, size_t at, double noise_power, double from_db, double to_db,
+               double ramp_s, uint64_t seed) {
+  const std::vector<float> burst = white_noise(static_cast<size_t>(0.1 * kRateHz), 1.0, seed);
+  for (size_t i = 0; i < burst.size() && at + i < x.size(); ++i) {
+    const double t = static_cast<double>(i) / kRateHz;
+    const double db = t < ramp_s ? from_db + (to_db - from_db) * t / ramp_s : to_db;
+    const double decay = t < ramp_s ? 1.0 : std::exp(-(t - ramp_s) / 0.01);
+    x[at + i] += static_cast<float>(std::sqrt(noise_power * db_to_power(db)) * decay * burst[i]);
+  }
+}
+
+TEST(OnsetDetector, ASoundClimbingOutOfTheQuietIsFoundHoweverSlowly) {
+  std::vector<float> x = white_noise(kRateHz, kNoiseRms, 71);
+  const size_t at = 24007;
+  const double ramp_s = 0.02;  // 1 dB per ms up to 20 dB over the noise
+  add_climb(x, at, kNoiseRms * kNoiseRms, -3.0, 20.0, ramp_s, 72);
+  OnsetOptions sudden_only;
+  sudden_only.climb_db = 0;
+  EXPECT_TRUE(detect_impact_onsets(make_track(x), sudden_only).empty())
+      << "no 2 ms window stands 10 dB above the 10 ms before it";
+  const auto onsets = detect_impact_onsets(make_track(x));
+  ASSERT_EQ(onsets.size(), 1u);
+  const double after_ms = 1e3 * (onsets[0].t_onset_s - static_cast<double>(at) / kRateHz);
+  EXPECT_GE(after_ms, 0.0);
+  EXPECT_LE(after_ms, 1e3 * ramp_s);
+  EXPECT_GT(onsets[0].strength_db, 15.0);
+}
+
+TEST(OnsetDetector, AClimbInsideALouderSoundNeedsASuddenRise) {
+  // A steady sound 25 dB over the noise from 0.3 s to 0.6 s (one onset),
+  // and on top of it at 0.45 s the slow climb of the test above.
+  std::vector<float> x = white_noise(kRateHz, kNoiseRms, 81);
+  const size_t begin = 14400, end = 28800, climb_at = 21600;
+  const std::vector<float> steady =
+      white_noise(end - begin, kNoiseRms * std::sqrt(db_to_power(25)), 82);
+  for (size_t i = begin; i < end; ++i) x[i] += steady[i - begin];
+  add_climb(x, climb_at, kNoiseRms * kNoiseRms * db_to_power(25), -3.0, 20.0, 0.02, 83);
+  const auto onsets = detect_impact_onsets(make_track(x));
+  ASSERT_EQ(onsets.size(), 1u);
+  EXPECT_NEAR(onsets[0].t_onset_s, static_cast<double>(begin) / kRateHz, 1e-3);
+}
+
 TEST(OnsetDetector, PureNoiseHasNoOnsets) {
   // White noise, and gusty low-frequency "wind" (integrated noise with a slow swell).
   EXPECT_TRUE(detect_impact_onsets(make_track(white_noise(3 * kRateHz, kNoiseRms, 41))).empty());
@@ -107,6 +153,9 @@ TEST(OnsetDetector, PureNoiseHasNoOnsets) {
     wind[i] = static_cast<float>(2.0 * gust * state) + hiss[i];
   }
   EXPECT_TRUE(detect_impact_onsets(make_track(wind)).empty());
+  OnsetOptions fixed;
+  fixed.highpass = HighpassChoice::kFixed;
+  EXPECT_TRUE(detect_impact_onsets(make_track(wind), fixed).empty());
   // Digital silence, and a track shorter than one analysis window.
   EXPECT_TRUE(detect_impact_onsets(make_track(std::vector<float>(kRateHz, 0.0f))).empty());
   EXPECT_TRUE(detect_impact_onsets(make_track(std::vector<float>(10, 0.5f))).empty());

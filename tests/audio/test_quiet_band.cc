@@ -62,14 +62,28 @@ TEST(QuietBand, AThumpBelowTheFixedCutoffIsFoundAndItsOnsetPlaced) {
   const size_t at = 60011;
   add_thump(x, at, 0.02);
   const io::AudioTrack track = make_track(x);
-  EXPECT_TRUE(detect_impact_onsets(track).empty()) << "the fixed 200 Hz removes the thump";
-  OnsetOptions quiet;
-  quiet.highpass = HighpassChoice::kFromQuietPart;
+  OnsetOptions fixed;
+  fixed.highpass = HighpassChoice::kFixed;
+  EXPECT_TRUE(detect_impact_onsets(track, fixed).empty()) << "the fixed 200 Hz removes the thump";
+  const OnsetOptions quiet;  // the default
+  ASSERT_EQ(quiet.highpass, HighpassChoice::kFromQuietPart);
   const auto found = detect_impact_onsets(track, quiet);
   ASSERT_EQ(found.size(), 1u);
   EXPECT_NEAR(found[0].t_onset_s, track.time_of_sample_s(at), 3e-3);
   EXPECT_LT(chosen_highpass_hz(x, kRateHz, quiet), 60.0);
-  EXPECT_DOUBLE_EQ(chosen_highpass_hz(x, kRateHz, {}), 200.0);
+  EXPECT_DOUBLE_EQ(found[0].highpass_hz, chosen_highpass_hz(x, kRateHz, quiet));
+  EXPECT_DOUBLE_EQ(chosen_highpass_hz(x, kRateHz, fixed), 200.0);
+  // A click both filters find keeps the 200 Hz onset, through the cutoff
+  // chosen beforehand as well (clip::find_impacts chooses it once).
+  std::vector<float> both = x;
+  add_click(both, 2 * kRateHz + 17, kNoiseRms * kNoiseRms * db_to_power(30), 0.004, 11);
+  const double cutoff_hz = chosen_highpass_hz(both, kRateHz, quiet);
+  ASSERT_LT(cutoff_hz, 200.0);
+  const auto two = detect_impact_onsets_below(both, kRateHz, 0.0, quiet, cutoff_hz);
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_LT(two[0].highpass_hz, 200.0);  // the thump
+  EXPECT_DOUBLE_EQ(two[1].highpass_hz, 200.0);
+  EXPECT_NEAR(two[1].t_onset_s, (2.0 * kRateHz + 17) / kRateHz, 1e-3);
   EXPECT_EQ(parse_highpass_choice("quiet-part"), HighpassChoice::kFromQuietPart);
   EXPECT_THROW(parse_highpass_choice("auto"), Error);
   // In wind the cutoff stays at 200 Hz and the wind makes no onset.

@@ -109,6 +109,10 @@ void validate(const OnsetOptions& o, int sample_rate_hz) {
   require(o.onset_gap_ms > 0.0, "onset_gap_ms", "must be positive");
   require(o.rise_window_ms >= o.hop_ms, "rise_window_ms", "must be at least hop_ms");
   require(o.threshold_db > 0.0, "threshold_db", "must be positive");
+  require(o.climb_db == 0.0 || o.climb_db >= o.threshold_db, "climb_db",
+          "must be 0 (off) or at least threshold_db");
+  require(o.climb_window_ms >= o.hop_ms, "climb_window_ms", "must be at least hop_ms");
+  require(o.climb_quiet_db >= 0.0, "climb_quiet_db", "must not be negative");
   require(o.min_highpass_hz > 0.0, "min_highpass_hz", "must be positive");
   require(o.max_noise_gain_db >= 0.0, "max_noise_gain_db", "must not be negative");
   require(o.spread_factor >= 0.0, "spread_factor", "must not be negative");
@@ -183,14 +187,38 @@ std::vector<ImpactOnset> detect_at_cutoff(const std::vector<float>& samples, int
   // one). A slow swell raises that median with it; a sudden impact does not.
   const int64_t rise = std::max<int64_t>(1, std::llround(o.rise_window_ms / o.hop_ms));
   const int64_t overlap = (window + hop - 1) / hop;  // frames sharing samples with this one
-  std::vector<double> novelty_db(frames);
+  // A sound that climbs out of the background to climb_db above it within
+  // climb_window_ms is an impact too, however it climbs: two bodies landing
+  // a few ms apart climb in steps, a soft body's thump rises over its
+  // contact, a low tone's envelope swings on the way up. The background then
+  // is the quietest the level was over that window (a 5-frame running median
+  // of it, so one quiet frame of noise does not count), as long as that was
+  // the background itself: inside a louder sound's ringing only a sudden rise
+  // counts.
+  constexpr int64_t kQuietRun = 5;
+  std::vector<double> settled_db(frames);
   std::vector<double> recent;
+  for (int64_t k = 0; k < frames; ++k) {
+    recent.assign(level_db.begin() + std::max<int64_t>(0, k - kQuietRun + 1),
+                  level_db.begin() + k + 1);
+    settled_db[k] = percentile_of(recent, 50.0);
+  }
+  const int64_t climb = std::max<int64_t>(1, std::llround(o.climb_window_ms / o.hop_ms));
+  std::vector<double> novelty_db(frames);
   for (int64_t k = 0; k < frames; ++k) {
     double reference_db = floor_db[k];
     const int64_t lo = std::max<int64_t>(0, k - overlap - rise + 1), hi = k - overlap + 1;
     if (hi > lo) {
       recent.assign(level_db.begin() + lo, level_db.begin() + hi);
-      reference_db = std::max(reference_db, percentile_of(recent, 50.0));
+      double recent_db = percentile_of(recent, 50.0);
+      if (o.climb_db > 0 && level_db[k] >= floor_db[k] + o.climb_db) {
+        const int64_t from = std::max<int64_t>(0, k - overlap - climb + 1);
+        const double quietest_db =
+            *std::min_element(settled_db.begin() + from, settled_db.begin() + hi);
+        if (quietest_db <= floor_db[k] + o.climb_quiet_db)
+          recent_db = std::min(recent_db, quietest_db);
+      }
+      reference_db = std::max(reference_db, recent_db);
     }
     novelty_db[k] = level_db[k] - reference_db;
   }
@@ -253,6 +281,7 @@ std::vector<ImpactOnset> detect_at_cutoff(const std::vector<float>& samples, int
     c.t_peak_s = sample_time_s(peak_sample, fs, t_start_s);
     c.strength_db = level_db[peak_frame] - floor_here_db;
     c.floor_dbfs = floor_here_db;
+    c.highpass_hz = cutoff_hz;
     const double rise_ms = 1e3 * static_cast<double>(peak_sample - onset) / fs;
     c.confidence = logistic((c.strength_db - run_threshold_db - 6.0) / 3.0) /
                    (1.0 + (rise_ms / o.sharp_rise_ms) * (rise_ms / o.sharp_rise_ms));
@@ -285,7 +314,14 @@ std::vector<ImpactOnset> detect_at_cutoff(const std::vector<float>& samples, int
 std::vector<ImpactOnset> detect_impact_onsets(const std::vector<float>& samples, int sample_rate_hz,
                                               double t_start_s, const OnsetOptions& o) {
   validate(o, sample_rate_hz);
-  const double cutoff_hz = chosen_highpass_hz(samples, sample_rate_hz, o);
+  return detect_impact_onsets_below(samples, sample_rate_hz, t_start_s, o,
+                                    chosen_highpass_hz(samples, sample_rate_hz, o));
+}
+
+std::vector<ImpactOnset> detect_impact_onsets_below(const std::vector<float>& samples,
+                                                    int sample_rate_hz, double t_start_s,
+                                                    const OnsetOptions& o, double cutoff_hz) {
+  validate(o, sample_rate_hz);
   std::vector<ImpactOnset> out = detect_at_cutoff(samples, sample_rate_hz, t_start_s, o, cutoff_hz);
   if (cutoff_hz >= o.highpass_hz) return out;
   // A lower cutoff adds the impacts heard mostly below highpass_hz. Those

@@ -31,7 +31,7 @@ struct OnsetOptions {
   // dull thump under 200 Hz) need a lower cutoff, which costs nothing where
   // the background is quiet down there: kFromQuietPart measures that on the
   // recording itself (audio/quiet_band.h).
-  HighpassChoice highpass = HighpassChoice::kFixed;
+  HighpassChoice highpass = HighpassChoice::kFromQuietPart;
   double highpass_hz = 200.0;      // the cutoff, or the highest one chosen; 0: no filter
   double min_highpass_hz = 35.0;   // the lowest one chosen
   double max_noise_gain_db = 1.0;  // a lower cutoff may raise the quiet part's noise this much
@@ -52,6 +52,14 @@ struct OnsetOptions {
   double rise_window_ms = 10.0;
   // A rise of 10 dB (ten times the power) over the background makes a candidate.
   double threshold_db = 10.0;
+  // ... and so does a climb out of the background (within climb_quiet_db of
+  // the floor) to climb_db above the floor within climb_window_ms, however
+  // slowly or in however many steps it climbs: longer than a soft body's
+  // contact (< 16 ms) and the few ms between two bodies landing together.
+  // 0 turns it off.
+  double climb_db = 15.0;
+  double climb_window_ms = 25.0;
+  double climb_quiet_db = 3.0;
   // ... and at least this many robust standard deviations (1.4826 · MAD) of
   // the fast fluctuation of the level (about its 11 ms running median), so
   // fluctuating noise (wind, babble) must be exceeded by more than steady hiss. Steady white noise
@@ -86,6 +94,7 @@ struct ImpactOnset {
   double floor_dbfs = 0;     // noise floor at the onset, mean power dB re full scale
   double confidence = 0;     // 0..1: strength and sharpness of the rise
   bool clipped = false;      // samples near full scale between onset and peak + 5 ms
+  double highpass_hz = 0;    // the high-pass it was found behind (0: none)
 };
 
 // Candidates sorted by onset time. Throws fbd::Error (input) on a bad sample
@@ -94,6 +103,13 @@ std::vector<ImpactOnset> detect_impact_onsets(const io::AudioTrack& track,
                                               const OnsetOptions& options = {});
 std::vector<ImpactOnset> detect_impact_onsets(const std::vector<float>& samples, int sample_rate_hz,
                                               double t_start_s, const OnsetOptions& options = {});
+
+// The same with the cutoff already chosen (chosen_highpass_hz): filtered at
+// cutoff_hz, and where that is below options.highpass_hz the impacts found
+// at highpass_hz too keep that onset (docs/audio-events.md).
+std::vector<ImpactOnset> detect_impact_onsets_below(const std::vector<float>& samples,
+                                                    int sample_rate_hz, double t_start_s,
+                                                    const OnsetOptions& options, double cutoff_hz);
 
 // Throws fbd::Error (input) naming the first option that makes no sense.
 void validate(const OnsetOptions& options, int sample_rate_hz);

@@ -44,12 +44,10 @@ std::vector<ImpactGroup> group_impacts(std::vector<audio::ImpactOnset> onsets,
 
 Impacts find_impacts(const io::AudioTrack& track, const ImpactOptions& options) {
   Impacts out;
-  // Chosen once, then fixed, so the choice is recorded and not made twice.
-  audio::OnsetOptions onset = options.onset;
-  out.highpass_hz = audio::chosen_highpass_hz(track.samples, track.sample_rate_hz, onset);
-  onset.highpass = audio::HighpassChoice::kFixed;
-  onset.highpass_hz = out.highpass_hz;
-  out.onsets = audio::detect_impact_onsets(track, onset);
+  // Chosen once, so the choice is recorded and not made twice.
+  out.highpass_hz = audio::chosen_highpass_hz(track.samples, track.sample_rate_hz, options.onset);
+  out.onsets = audio::detect_impact_onsets_below(track.samples, track.sample_rate_hz,
+                                                 track.t_start_s, options.onset, out.highpass_hz);
   out.groups = group_impacts(out.onsets, options);
   return out;
 }

@@ -28,7 +28,7 @@ struct BuildConfig {
   double min_window_gap_s = 0.3;  // onsets closer than this share one sequence
   // Impact onsets: the 200 Hz high-pass as is, or lowered where the
   // recording's quiet part allows (finds soft impacts; audio/quiet_band.h).
-  std::string onset_highpass = "fixed";
+  std::string onset_highpass = "quiet-part";
   int full_width = 256;  // full-frame downscale width (height keeps the aspect)
   int crop_size = 128;   // square crop around the moving region
   std::vector<int> fps_variants = {240, 120, 60, 30};
@@ -128,7 +128,7 @@ struct BuildChoices {
   vision::FlowBackend flow = vision::FlowBackend::kDis;
   vision::TrackSource event_track = vision::TrackSource::kAuto;
   vision::FitModel event_fit = vision::FitModel::kAuto;
-  audio::HighpassChoice onset_highpass = audio::HighpassChoice::kFixed;
+  audio::HighpassChoice onset_highpass = audio::HighpassChoice::kFromQuietPart;
 };
 // Throws fbd::Error (input) naming the option and its valid names.
 BuildChoices parse_choices(const BuildConfig& config);

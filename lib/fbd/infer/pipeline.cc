@@ -23,7 +23,9 @@ cv::Rect box_near(const vision::MovingRegion& masks, const clip::FrameWindow& fr
 
 }  // namespace
 
-std::string to_string(MaskMethod m) { return m == MaskMethod::kMavnet ? "mavnet" : "automatic"; }
+std::string to_string(MaskMethod m) {
+  return m == MaskMethod::kMavnet ? "mavnet" : "automatic";
+}
 
 MaskMethod parse_mask_method(const std::string& name) {
   if (name == "mavnet") return MaskMethod::kMavnet;
@@ -48,13 +50,11 @@ Pipeline::Pipeline(PipelineOptions options, std::shared_ptr<const Correspondence
   std::set<std::string> variants;
   for (const auto& d : depth_)
     if (!d || !variants.insert(d->variant()).second)
-      throw_input_error(d ? d->path().string() : "depth model",
-                        d ? "another depth model of the variant '" + d->variant() + "' is given"
-                          : "is missing");
+      throw_input_error(
+          d ? d->path().string() : "depth model",
+          d ? "another depth model of the variant '" + d->variant() + "' is given" : "is missing");
   if (options_.chain.distance_m)
     throw_internal_error("inference", "the pipeline must not be given a distance");
-  // The arrival is picked in the band the onset was detected in.
-  options_.arrival.highpass_hz = options_.chain.impacts.onset.highpass_hz;
   if (options_.masks == MaskMethod::kMavnet && !net_)
     throw_input_error("--masks", "mavnet masks need a MAVNet model");
 }
@@ -66,7 +66,11 @@ audio::FirstArrival Pipeline::first_arrival(const io::AudioTrack& track,
   double earliest_s = -1e300;
   for (const audio::ImpactOnset& o : onsets)
     if (o.t_onset_s < onset.t_onset_s - 1e-9) earliest_s = std::max(earliest_s, o.t_peak_s + 0.005);
-  return audio::pick_first_arrival(track, onset, earliest_s, options_.arrival);
+  // Picked in the band the onset was found in: a thump found below the
+  // fixed high-pass has little above it.
+  audio::FirstArrivalOptions arrival = options_.arrival;
+  arrival.highpass_hz = onset.highpass_hz;
+  return audio::pick_first_arrival(track, onset, earliest_s, arrival);
 }
 
 RecordingEstimate Pipeline::run(io::MediaReader& reader, const io::AudioTrack& track,
@@ -132,7 +136,8 @@ RecordingEstimate Pipeline::run(io::MediaReader& reader, const io::AudioTrack& t
         re.depth_physics_m = options_.chain.speed_of_sound_mps *
                              (e.arrival.t_arrival_s - ev->t_video_s - options_.av_offset_s);
         const auto t = Clock::now();
-        for (const auto& d : depth_) re.learned_depth_m[d->variant()] = d->depth_m(track, ev->t_video_s);
+        for (const auto& d : depth_)
+          re.learned_depth_m[d->variant()] = d->depth_m(track, ev->t_video_s);
         depth_s += seconds_since(t);
       } else {
         re.reason = r.result.found() ? r.choice.reason : r.result.reason;

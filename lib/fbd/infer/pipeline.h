@@ -32,8 +32,8 @@ struct PipelineOptions {
   MaskMethod masks = MaskMethod::kMavnet;
   MavnetMaskOptions mavnet;
   double av_offset_s = 0;  // physics: the audio track runs late by this
-  // Physics: the group's onset refined to its first arrival; its
-  // highpass_hz is always the onset detector's (chain.impacts.onset).
+  // Physics: the group's onset refined to its first arrival, in the band
+  // the onset was found in (its highpass_hz, not this one's).
   audio::FirstArrivalOptions arrival;
 };
 
@@ -41,20 +41,20 @@ struct RateEstimate {
   int fps = 0;
   std::optional<double> t_video_s;  // the chosen contact
   double uncertainty_s = 0;
-  std::string quality;                    // good, fair, poor
+  std::string quality;                            // good, fair, poor
   std::map<std::string, double> learned_depth_m;  // by the depth model's variant
-  std::optional<double> depth_physics_m;  // from the first arrival
-  std::string reason;  // why there is no contact time
-  std::optional<ContactSplit> split;  // with t_video_s: for the drawings
+  std::optional<double> depth_physics_m;          // from the first arrival
+  std::string reason;                             // why there is no contact time
+  std::optional<ContactSplit> split;              // with t_video_s: for the drawings
 };
 
 struct EventEstimate {
-  int group = 0;           // among the recording's impact groups
-  double t_onset_s = 0;    // the group's loudest onset (the detector's, millisecond-level)
+  int group = 0;                // among the recording's impact groups
+  double t_onset_s = 0;         // the group's loudest onset (the detector's, millisecond-level)
   audio::FirstArrival arrival;  // that onset's first arrival, to the sample (physics)
   std::vector<double> onsets_s;
-  bool has_mask = false;   // the mask source found the object
-  std::string mask_reason;  // why not
+  bool has_mask = false;         // the mask source found the object
+  std::string mask_reason;       // why not
   double pair_probability = -1;  // MAVNet's best frame (−1 with automatic masks)
   cv::Rect box;  // the object's box around the contact (source pixels), empty when unknown
   std::vector<RateEstimate> rates;  // in the order of PipelineOptions::chain.fps
