@@ -3,9 +3,12 @@
 # dataset, as recorded and with wind or mains hum added by the ffmpeg
 # command line (a generator other than ours): clips whose impact is not
 # found and false onsets per clip, with the 200 Hz high-pass fixed and with
-# the cutoff chosen from each recording's quiet part (the default).
+# the cutoff chosen from each recording's quiet part (the default), each with
+# the onset detector's climb rule on and off.
 #   scripts/bench-impacts.sh [DATASET=data/quickstart] [CLIPS=all]
-# Writes results/impacts/: summary.md and one onsets.csv per variant.
+# Also runs on 40 clips of tests/independent/make_clips.py (seed 7).
+# Writes results/impacts/: summary.md and, per variant, onsets.csv (per clip)
+# and candidates.csv (per onset).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 data="${1:-data/quickstart}"
@@ -50,6 +53,10 @@ PY
   done < "$work/$variant/videos.txt"
 done
 
+# Clips from the independent generator (its own sounds and room tone, no
+# distractor sounds): the same measures on audio our simulator did not make.
+/usr/bin/python3 tests/independent/make_clips.py --out "$work/independent" --clips 40 --seed 7 --quiet
+
 {
   echo "# Impact sounds found by the clip chain (simulated clips: $data)"
   echo
@@ -57,12 +64,18 @@ done
   echo "within 20 ms of an audible arrival of its main object; a false onset lies near no"
   echo "audible arrival and no distractor sound."
   echo
-  echo "| audio | high-pass | result |"
-  echo "|---|---|---|"
-  for variant in clean wind hum; do
+  echo "The high-pass is fixed at 200 Hz or chosen from the recording's quiet part (auto, the"
+  echo "default); the climb rule (a sound climbing out of the background to 15 dB above it"
+  echo "within 25 ms) is on (15) or off (0)."
+  echo
+  echo "| audio | high-pass | climb | result |"
+  echo "|---|---|---|---|"
+  for variant in clean wind hum independent; do
     for hp in 200 auto; do
-      line=$("$tool" "$work/$variant" "$out/$variant-$hp" "highpass=$hp")
-      echo "| $variant | $hp | $line |"
+      for climb in 0 15; do
+        line=$("$tool" "$work/$variant" "$out/$variant-$hp-climb$climb" "highpass=$hp" "climb_db=$climb")
+        echo "| $variant | $hp | $climb | $line |"
+      done
     done
   done
 } > "$out/summary.md"
