@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Evaluates trained networks on the test split of a store
-# with every experiment under experiments/, then draws each one's plots:
+# with every experiment under experiments/ (less those named in
+# FBD_SKIP_EXPERIMENTS), then draws each one's plots:
 #   scripts/evaluate-experiments.sh STORE RUNS RESULTS
 # RESULTS/eval/<experiment>/ gets per_event.csv, summary.csv, table.md,
 # errors.png and cdf.png; RESULTS/evaluation.md all the tables in one file.
@@ -12,7 +13,11 @@ build="${FBD_BUILD_DIR:-$root/build}"
 store="${1:?usage: evaluate-experiments.sh STORE RUNS RESULTS}"
 runs="${2:?usage: evaluate-experiments.sh STORE RUNS RESULTS}"
 results="${3:?usage: evaluate-experiments.sh STORE RUNS RESULTS}"
-experiments=("$root"/experiments/*.toml)
+# FBD_SKIP_EXPERIMENTS: names (space-separated) to leave out.
+experiments=()
+for e in "$root"/experiments/*.toml; do
+  [[ " ${FBD_SKIP_EXPERIMENTS:-} " == *" $(basename "$e" .toml) "* ]] || experiments+=("$e")
+done
 args=()
 for e in "${experiments[@]}"; do args+=(--experiment "$e"); done
 mkdir -p "$results/eval"

@@ -42,8 +42,12 @@ echo "quickstart: 4/5 training the audio encoder, MAVNet, the depth regressor an
 bash "$root/scripts/train-quickstart.sh" "$store" "$data-runs" "$results" >/dev/null
 stage_done "train"
 
-echo "quickstart: 5/5 evaluating on the test split (every experiment) into $results/eval"
-bash "$root/scripts/evaluate-experiments.sh" "$store" "$data-runs" "$results" >/dev/null
+echo "quickstart: 5/5 evaluating on the test split (every experiment but the design choices) into $results/eval"
+# The video timing's design choices are six more pipeline runs over every
+# test recording: scripts/reproduce-paper.sh runs them, the quickstart's
+# time budget does not.
+FBD_SKIP_EXPERIMENTS="design-choices" \
+  bash "$root/scripts/evaluate-experiments.sh" "$store" "$data-runs" "$results" >/dev/null
 stage_done "evaluate"
 
 echo

@@ -14,6 +14,7 @@
 #include "../support/config_keys.h"
 #include "../support/temp_dir.h"
 #include "../train/tiny_store.h"
+#include "fbd/core/acoustics.h"
 #include "fbd/core/atomic_file.h"
 #include "fbd/core/config_text.h"
 #include "fbd/core/error.h"
@@ -27,6 +28,7 @@
 #include "fbd/io/csv.h"
 #include "fbd/io/h5_store.h"
 #include "fbd/io/manifest.h"
+#include "fbd/io/rig.h"
 #include "fbd/sim/dataset_writer.h"
 #include "fbd/sim/sim_config.h"
 #include "fbd/train/depth_model.h"
@@ -204,6 +206,48 @@ TEST_F(EvaluateTest, EveryShippedExperimentRuns) {
                            (name.rfind("scene-depth", 0) == 0 ? "maps.csv" : "summary.csv")))
         << name;
   }
+}
+
+// The timing's design choices change the video time alone: the same audio,
+// the physics offset, and the rolling shutter's correction moves contacts.
+TEST_F(EvaluateTest, DesignChoicesChangeOnlyTheVideoTime) {
+  testing::TempDir tmp;
+  write_text(tmp / "choices.toml",
+             R"(methods = ["physics", "physics-no-rolling-shutter", "physics-centroid-track"]
+fps = [240, 60]
+)");
+  EvalConfig c = config(tmp / "out");
+  c.experiment = {(tmp / "choices.toml").string()};
+  ASSERT_EQ(evaluate(c).failed, 0);
+  const io::Rig rig = io::read_rig(*root_ / "day" / "rig.toml");
+  ASSERT_GT(rig.cameras.front().rolling_shutter_readout_s, 0.0) << "the rig has a rolling shutter";
+  const double speed = speed_of_sound_mps(rig.temperature_c);
+  // One experiment writes straight into the output folder.
+  std::map<std::tuple<std::string, int>, std::map<std::string, EventRow>> by_event;
+  for (const EventRow& r : read_event_rows(tmp / "out" / "per_event.csv"))
+    if (!r.sequence.empty()) by_event[{r.sequence, r.fps}][r.method] = r;
+  EXPECT_EQ(by_event.size(), test_sequences().size() * 2);
+  int timed = 0, moved = 0;
+  for (const auto& [key, rows] : by_event) {
+    ASSERT_EQ(rows.size(), 3u) << std::get<0>(key);
+    const EventRow& physics = rows.at("physics");
+    for (const auto& [method, r] : rows) {
+      EXPECT_EQ(r.t_audio_est_s.has_value(), physics.t_audio_est_s.has_value()) << method;
+      if (r.t_audio_est_s && physics.t_audio_est_s) {
+        EXPECT_DOUBLE_EQ(*r.t_audio_est_s, *physics.t_audio_est_s) << method;
+      }
+      if (!r.est_m || !physics.est_m) continue;
+      // One offset for all: audio − video − depth / speed is the same.
+      EXPECT_NEAR(*r.t_audio_est_s - *r.t_video_est_s - *r.est_m / speed,
+                  *physics.t_audio_est_s - *physics.t_video_est_s - *physics.est_m / speed, 1e-9)
+          << method;
+      if (method != "physics-no-rolling-shutter") continue;
+      ++timed;
+      moved += std::abs(*r.t_video_est_s - *physics.t_video_est_s) > 1e-7;
+    }
+  }
+  ASSERT_GT(timed, 0) << "no contact timed by both";
+  EXPECT_GT(moved, 0) << "ignoring the readout moved no contact";
 }
 
 TEST_F(EvaluateTest, MonocularBaselinesHaveRowsAndMapMetrics) {

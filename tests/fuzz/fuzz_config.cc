@@ -24,7 +24,13 @@ const std::vector<std::string> kMethods = {"fbdepth",
                                            "indirect-automatic-masks",
                                            "no-highlight-automatic-masks",
                                            "monodepth2",
-                                           "monocular"};
+                                           "monocular",
+                                           "physics-study-timing",
+                                           "physics-centroid-track",
+                                           "physics-linear-fit",
+                                           "physics-quadratic-fit",
+                                           "physics-farneback-flow",
+                                           "physics-no-rolling-shutter"};
 
 // Command::parse prints usage errors itself; keep them out of libFuzzer's log.
 struct QuietStderr {

@@ -205,12 +205,12 @@ EvalOutcome evaluate(const EvalConfig& config) {
   }
   bool need_mavnet = need_pairs;
   std::map<std::string, std::string> depth_variants;  // variant → the first method needing it
-  std::set<infer::MaskMethod> runs;
+  std::map<std::string, const MethodInfo*> runs;      // run name → a method reading it
   for (const std::string& name : wanted) {
     const MethodInfo& m = method_info(name);
     need_mavnet |= m.needs_mavnet;
     if (*m.depth_variant) depth_variants.emplace(m.depth_variant, m.name);
-    if (m.method != Method::kOracle && !m.monocular) runs.insert(m.masks);
+    if (m.method != Method::kOracle && !m.monocular) runs.emplace(run_name(m), &m);
   }
 
   const StoreRecordings store = read_store_recordings(config.data);
@@ -302,9 +302,12 @@ EvalOutcome evaluate(const EvalConfig& config) {
   // The physics rows take the offset calibrated at their rate, where the
   // training split has one (else none). Both sides use the detector's onset
   // (the store holds no first arrivals), so its lag is in the offset.
+  // The timing's design choices keep the store's offset: their rows differ
+  // from the physics row by the choice alone.
   auto physics_offset = [&](EventRow r) {
     const auto off = offsets.physics_s.find(r.fps);
-    if (r.method == method_info("physics").name && r.est_m && r.t_audio_est_s && r.t_video_est_s)
+    if (method_info(r.method).method == Method::kPhysics && r.est_m && r.t_audio_est_s &&
+        r.t_video_est_s)
       r.est_m = speed * (*r.t_audio_est_s - *r.t_video_est_s -
                          (off != offsets.physics_s.end() ? off->second : 0.0));
     return r;
@@ -320,7 +323,7 @@ EvalOutcome evaluate(const EvalConfig& config) {
     const StoreSequence& first = *sequences.front();
     const fs::path video = manifest.resolve(first.source_video);
     const std::optional<io::ClipTruth> truth = read_truth_of(manifest, first.clip_id);
-    std::map<infer::MaskMethod, infer::RecordingEstimate> estimates;
+    std::map<std::string, infer::RecordingEstimate> estimates;  // by run name
     std::string failure;
     try {
       // One reader and one audio track serve every run over the recording.
@@ -337,7 +340,8 @@ EvalOutcome evaluate(const EvalConfig& config) {
                                        store.build.hfov_deg);
       // The runs segment the same windows: once per recording.
       auto segmentations = std::make_shared<infer::SegmentationCache>();
-      for (infer::MaskMethod masks : runs) {
+      for (const auto& [run, method] : runs) {
+        const infer::MaskMethod masks = method->masks;
         infer::PipelineOptions po;
         po.chain = dataset::chain_options(store.build, choices, camera, std::nullopt, speed);
         po.chain.max_distance_m = config.max_distance_m;
@@ -347,12 +351,13 @@ EvalOutcome evaluate(const EvalConfig& config) {
         po.mavnet.impact_lead_s = store.build.impact_lead_s;
         po.mavnet.pair_threshold = config.pair_threshold;
         po.mavnet.flow.backend = choices.flow;
+        method->timing.apply(po);
         const infer::Pipeline pipeline(po, masks == infer::MaskMethod::kMavnet ? net : nullptr,
                                        depth);
         infer::RecordingEstimate est = pipeline.run(reader, track, segmentations);
         stages += est.seconds;
         events += static_cast<int>(est.events.size());
-        estimates[masks] = std::move(est);
+        estimates[run] = std::move(est);
       }
     } catch (const Error& e) {
       log::error(e.what());
@@ -383,9 +388,8 @@ EvalOutcome evaluate(const EvalConfig& config) {
             e = estimate_monocular(*net, *frame, camera);
             // Kept (frame, maps) only for the experiments that anchor them.
             if (need_scene_frames)
-              scene_frames[name].push_back(
-                  {s->id, s->clip_id, s->scene, s->distance_m, *frame, e.network, net->output(),
-                   camera});
+              scene_frames[name].push_back({s->id, s->clip_id, s->scene, s->distance_m, *frame,
+                                            e.network, net->output(), camera});
             if (e.map)
               map_rows.push_back({name, s->id, s->clip_id, s->distance_m, e.alignment, *e.map});
           }
@@ -419,7 +423,7 @@ EvalOutcome evaluate(const EvalConfig& config) {
               r.reason = e.reason;
             }
           } else {
-            const auto it = estimates.find(m.masks);
+            const auto it = estimates.find(run_name(m));
             r = physics_offset(pipeline_row(
                 *s, fps, m, it == estimates.end() ? nullptr : &it->second, failure, tolerance_s));
           }
@@ -429,7 +433,7 @@ EvalOutcome evaluate(const EvalConfig& config) {
     }
     // Impacts the pipeline found that no stored sequence was built around:
     // scored against the recording's distance, with an empty sequence.
-    for (const auto& [masks, est] : estimates)
+    for (const auto& [run, est] : estimates)
       for (const infer::EventEstimate& e : est.events) {
         bool stored = false;
         for (const StoreSequence* s : sequences)
@@ -442,7 +446,7 @@ EvalOutcome evaluate(const EvalConfig& config) {
         for (int fps : rates)
           for (const std::string& name : wanted) {
             const MethodInfo& m = method_info(name);
-            if (m.method == Method::kOracle || m.monocular || m.masks != masks) continue;
+            if (m.method == Method::kOracle || m.monocular || run_name(m) != run) continue;
             EventRow r = physics_offset(pipeline_row(unstored, fps, m, &est, failure, tolerance_s));
             if (heard) r.t_video_true_s = heard->t_contact_s;
             rows.push_back(std::move(r));
@@ -461,7 +465,7 @@ EvalOutcome evaluate(const EvalConfig& config) {
   const std::string speed_line =
       std::to_string(events) + " events in " + fmt(pipeline_s, "%.1f") + " s of pipeline time (" +
       (pipeline_s > 0 ? fmt(events / pipeline_s, "%.2f") : std::string("—")) +
-      " events/s over every mask method run); shares: audio " + share(stages.audio) + ", chain " +
+      " events/s over every pipeline run); shares: audio " + share(stages.audio) + ", chain " +
       share(stages.chain) + " (impacts " + share(stages.impacts) + ", decode " +
       share(stages.decode) + ", masks " + share(stages.masks) + ", contact timing " +
       share(stages.timing) + "), depth regressor " + share(stages.depth);

@@ -4,6 +4,17 @@
 
 namespace fbd::eval {
 
+namespace {
+
+MethodInfo physics_with(const char* name, const char* description, TimingChoice timing) {
+  MethodInfo m{
+      Method::kPhysics, name, description, false, "", infer::MaskMethod::kAutomatic, false};
+  m.timing = timing;
+  return m;
+}
+
+}  // namespace
+
 const std::vector<MethodInfo>& all_methods() {
   static const std::vector<MethodInfo> m = {
       {Method::kFbdepth, "fbdepth",
@@ -38,8 +49,47 @@ const std::vector<MethodInfo>& all_methods() {
        "monodepth2; relative and inverse outputs are aligned per frame to the LiDAR map (an "
        "oracle the table names)",
        false, "", infer::MaskMethod::kAutomatic, true},
+      // Design choices of the video timing, each on the physics delay (no
+      // model between the timing and the depth).
+      physics_with("physics-study-timing",
+                   "physics with the study's video timing: the object's pixels followed by flow, "
+                   "a line fitted on each side",
+                   {vision::TrackSource::kFlow, vision::FitModel::kLinear, {}, true}),
+      physics_with("physics-centroid-track",
+                   "physics with the mask's centroid tracked (no flow) and the automatic fit",
+                   {vision::TrackSource::kCentroid, {}, {}, true}),
+      physics_with("physics-linear-fit", "physics with a line fitted on each side of the contact",
+                   {{}, vision::FitModel::kLinear, {}, true}),
+      physics_with("physics-quadratic-fit",
+                   "physics with a parabola fitted on each side (no shared acceleration)",
+                   {{}, vision::FitModel::kQuadratic, {}, true}),
+      physics_with("physics-farneback-flow",
+                   "physics with the pixels followed by Farneback's flow instead of DIS",
+                   {vision::TrackSource::kFlow, {}, vision::FlowBackend::kFarneback, true}),
+      physics_with("physics-no-rolling-shutter",
+                   "physics with the rig's rolling-shutter readout ignored (taken as zero)",
+                   {{}, {}, {}, false}),
   };
   return m;
+}
+
+void TimingChoice::apply(infer::PipelineOptions& o) const {
+  vision::FineOptions& fine = o.chain.timing.events.fine;
+  if (track) fine.track = *track;
+  if (fit) fine.fit = *fit;
+  if (flow) o.chain.timing.events.flow.backend = *flow;
+  if (!rolling_shutter) fine.readout_s = 0;
+}
+
+std::string run_name(const MethodInfo& m) {
+  std::string name = infer::to_string(m.masks);
+  if (m.timing.is_default()) return name;
+  const TimingChoice& t = m.timing;
+  if (t.track) name += "/track=" + vision::to_string(*t.track);
+  if (t.fit) name += "/fit=" + vision::to_string(*t.fit);
+  if (t.flow) name += "/flow=" + vision::to_string(*t.flow);
+  if (!t.rolling_shutter) name += "/no-rolling-shutter";
+  return name;
 }
 
 std::vector<std::string> method_names() {
