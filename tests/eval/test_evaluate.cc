@@ -213,7 +213,8 @@ TEST_F(EvaluateTest, EveryShippedExperimentRuns) {
 TEST_F(EvaluateTest, DesignChoicesChangeOnlyTheVideoTime) {
   testing::TempDir tmp;
   write_text(tmp / "choices.toml",
-             R"(methods = ["physics", "physics-no-rolling-shutter", "physics-centroid-track"]
+             R"(methods = ["physics", "physics-no-rolling-shutter", "physics-centroid-track",
+           "physics-truth-masks"]
 fps = [240, 60]
 )");
   EvalConfig c = config(tmp / "out");
@@ -229,7 +230,7 @@ fps = [240, 60]
   EXPECT_EQ(by_event.size(), test_sequences().size() * 2);
   int timed = 0, moved = 0;
   for (const auto& [key, rows] : by_event) {
-    ASSERT_EQ(rows.size(), 3u) << std::get<0>(key);
+    ASSERT_EQ(rows.size(), 4u) << std::get<0>(key);
     const EventRow& physics = rows.at("physics");
     for (const auto& [method, r] : rows) {
       EXPECT_EQ(r.t_audio_est_s.has_value(), physics.t_audio_est_s.has_value()) << method;
@@ -248,6 +249,15 @@ fps = [240, 60]
   }
   ASSERT_GT(timed, 0) << "no contact timed by both";
   EXPECT_GT(moved, 0) << "ignoring the readout moved no contact";
+  // The simulator's clips have truth masks: the rows behind them are timed,
+  // with the mask of the body that sounded.
+  int truth_timed = 0;
+  for (const auto& [key, rows] : by_event) {
+    const EventRow& r = rows.at("physics-truth-masks");
+    EXPECT_FALSE(r.no_onset) << r.reason;
+    truth_timed += r.t_video_est_s.has_value();
+  }
+  EXPECT_GT(truth_timed, 0);
 }
 
 TEST_F(EvaluateTest, MonocularBaselinesHaveRowsAndMapMetrics) {

@@ -30,7 +30,8 @@ const std::vector<std::string> kMethods = {"fbdepth",
                                            "physics-linear-fit",
                                            "physics-quadratic-fit",
                                            "physics-farneback-flow",
-                                           "physics-no-rolling-shutter"};
+                                           "physics-no-rolling-shutter",
+                                           "physics-truth-masks"};
 
 // Command::parse prints usage errors itself; keep them out of libFuzzer's log.
 struct QuietStderr {

@@ -8,6 +8,7 @@
 #include <optional>
 #include <set>
 
+#include "fbd/clip/truth_masks.h"
 #include "fbd/core/acoustics.h"
 #include "fbd/core/atomic_file.h"
 #include "fbd/core/error.h"
@@ -324,6 +325,7 @@ EvalOutcome evaluate(const EvalConfig& config) {
     const fs::path video = manifest.resolve(first.source_video);
     const std::optional<io::ClipTruth> truth = read_truth_of(manifest, first.clip_id);
     std::map<std::string, infer::RecordingEstimate> estimates;  // by run name
+    std::map<std::string, std::string> run_failures;            // runs that could not run
     std::string failure;
     try {
       // One reader and one audio track serve every run over the recording.
@@ -343,6 +345,16 @@ EvalOutcome evaluate(const EvalConfig& config) {
       for (const auto& [run, method] : runs) {
         const infer::MaskMethod masks = method->masks;
         infer::PipelineOptions po;
+        if (method->truth_masks) {
+          const fs::path file = truth && !truth->mask_file.empty()
+                                    ? manifest.path.parent_path() / "truth" / truth->mask_file
+                                    : fs::path();
+          if (file.empty() || !fs::exists(file)) {
+            run_failures[run] = "no truth masks for this recording (simulated data only)";
+            continue;
+          }
+          po.mask_source = std::make_shared<clip::TruthMasks>(file, truth->events);
+        }
         po.chain = dataset::chain_options(store.build, choices, camera, std::nullopt, speed);
         po.chain.max_distance_m = config.max_distance_m;
         po.masks = masks;
@@ -423,9 +435,12 @@ EvalOutcome evaluate(const EvalConfig& config) {
               r.reason = e.reason;
             }
           } else {
-            const auto it = estimates.find(run_name(m));
+            const std::string run = run_name(m);
+            const auto it = estimates.find(run);
+            const std::string why =
+                failure.empty() && run_failures.count(run) ? run_failures.at(run) : failure;
             r = physics_offset(pipeline_row(
-                *s, fps, m, it == estimates.end() ? nullptr : &it->second, failure, tolerance_s));
+                *s, fps, m, it == estimates.end() ? nullptr : &it->second, why, tolerance_s));
           }
           if (heard) r.t_video_true_s = heard->t_contact_s;
           rows.push_back(std::move(r));

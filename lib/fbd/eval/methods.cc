@@ -13,6 +13,11 @@ MethodInfo physics_with(const char* name, const char* description, TimingChoice 
   return m;
 }
 
+MethodInfo truth_masked(MethodInfo m) {
+  m.truth_masks = true;
+  return m;
+}
+
 }  // namespace
 
 const std::vector<MethodInfo>& all_methods() {
@@ -69,6 +74,10 @@ const std::vector<MethodInfo>& all_methods() {
       physics_with("physics-no-rolling-shutter",
                    "physics with the rig's rolling-shutter readout ignored (taken as zero)",
                    {{}, {}, {}, false}),
+      truth_masked(physics_with("physics-truth-masks",
+                                "physics behind the generator's truth masks of the body that "
+                                "sounded (simulated data): the timing's error without the masks'",
+                                {})),
   };
   return m;
 }
@@ -82,7 +91,7 @@ void TimingChoice::apply(infer::PipelineOptions& o) const {
 }
 
 std::string run_name(const MethodInfo& m) {
-  std::string name = infer::to_string(m.masks);
+  std::string name = m.truth_masks ? "truth" : infer::to_string(m.masks);
   if (m.timing.is_default()) return name;
   const TimingChoice& t = m.timing;
   if (t.track) name += "/track=" + vision::to_string(*t.track);

@@ -42,6 +42,8 @@ struct MethodInfo {
   // A monocular network on the collision frame: no pipeline run, no audio.
   bool monocular = false;
   TimingChoice timing = {};  // the store's unless the method is a design choice
+  // The generator's truth masks (clip::TruthMasks) instead of `masks`.
+  bool truth_masks = false;
 };
 
 // The pipeline run a method reads: methods with the same masks and timing

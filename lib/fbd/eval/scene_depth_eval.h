@@ -43,7 +43,8 @@ struct SceneDepthResult {
 // camera) per sequence where it has one. The impacts of one recording share
 // its static scene and camera, and so do those of recordings that name one
 // scene: each scene's anchors are fitted together (robustly, when there are
-// several) and the fit scales every one of its frames. Variants: "<method>" (metric networks only, as they are),
+// several) and the fit scales every one of its frames. Variants: "<method>" (metric networks only,
+// as they are),
 // "<method> anchored (<anchor>)", "<method> LiDAR-aligned (oracle)".
 SceneDepthResult evaluate_scene_depth(const std::string& method, const std::string& anchor,
                                       const std::vector<SceneFrame>& frames,

@@ -77,9 +77,11 @@ RecordingEstimate Pipeline::run(io::MediaReader& reader, const io::AudioTrack& t
                                 std::shared_ptr<SegmentationCache> segmentations) const {
   RecordingEstimate out;
   if (!segmentations) segmentations = std::make_shared<SegmentationCache>(options_.mavnet.proposal);
-  std::shared_ptr<clip::MaskSource> masks;
+  std::shared_ptr<const clip::MaskSource> masks;
   MavnetMasks* mavnet = nullptr;
-  if (options_.masks == MaskMethod::kMavnet) {
+  if (options_.mask_source) {
+    masks = options_.mask_source;
+  } else if (options_.masks == MaskMethod::kMavnet) {
     auto m = std::make_shared<MavnetMasks>(net_, track, options_.mavnet, segmentations);
     mavnet = m.get();
     masks = m;

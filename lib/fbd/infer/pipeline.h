@@ -32,6 +32,9 @@ struct PipelineOptions {
   MaskMethod masks = MaskMethod::kMavnet;
   MavnetMaskOptions mavnet;
   double av_offset_s = 0;  // physics: the audio track runs late by this
+  // Masks from this source instead of the method's (the evaluation's truth
+  // masks, clip::TruthMasks); `masks` then says nothing.
+  std::shared_ptr<const clip::MaskSource> mask_source;
   // Physics: the group's onset refined to its first arrival, in the band
   // the onset was found in (its highpass_hz, not this one's).
   audio::FirstArrivalOptions arrival;
