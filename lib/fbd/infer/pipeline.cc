@@ -55,7 +55,7 @@ Pipeline::Pipeline(PipelineOptions options, std::shared_ptr<const Correspondence
           d ? "another depth model of the variant '" + d->variant() + "' is given" : "is missing");
   if (options_.chain.distance_m)
     throw_internal_error("inference", "the pipeline must not be given a distance");
-  if (options_.masks == MaskMethod::kMavnet && !net_)
+  if (!options_.mask_source && options_.masks == MaskMethod::kMavnet && !net_)
     throw_input_error("--masks", "mavnet masks need a MAVNet model");
 }
 
