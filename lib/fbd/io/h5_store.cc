@@ -168,7 +168,8 @@ struct H5Store::State {
     }
   }
 
-  std::string where(const std::string& object) const { return final_path.string() + ":" + object; }
+  // "<file>: <object>", so a message reads "error: <file>: <why>".
+  std::string where(const std::string& object) const { return final_path.string() + ": " + object; }
 
   template <typename Fn>
   void with(const std::string& p, Fn fn) {
