@@ -20,9 +20,14 @@ import numpy as np
 from PIL import Image
 
 
+def text(v):
+    """A string attribute: the store writes fixed-length strings (bytes)."""
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
 def object_mask(g, h, w):
     k = w / g.attrs["source_width"]
-    x, y, bw, bh = [int(v) for v in str(g.attrs["crop_box"]).split(",")]
+    x, y, bw, bh = [int(v) for v in text(g.attrs["crop_box"]).split(",")]
     crop = g["mask_crop"][int(g.attrs["frame_full_index"])]
     X, Y = round(x * k), round(y * k)
     W, H = max(1, round(bw * k)), max(1, round(bh * k))
@@ -47,10 +52,9 @@ def main(argv):
         return 2
     ratios = []
     for raw in f["/index/sequences"][:]:
-        sid = raw.decode() if isinstance(raw, bytes) else str(raw)
+        sid = text(raw)
         g = f["/sequences/" + sid]
-        split = g.attrs["split"]
-        split = split.decode() if isinstance(split, bytes) else str(split)
+        split = text(g.attrs["split"])
         if a.split != "all" and split != a.split:
             continue
         if "depth_map" not in g or "mask_crop" not in g:
