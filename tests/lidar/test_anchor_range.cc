@@ -184,6 +184,57 @@ TEST(LidarAnchor, HintPicksTheOtherBox) {
   }
 }
 
+// An exact hint at an anchor on its tripod, and a small panel far behind it
+// just beside the line of sight (a facade's fragment between a tree and the
+// sky): the legs pull the anchor's centroid off the hint by more than the
+// panel's, but the hint falls on the anchor itself.
+TEST(LidarAnchor, HintPicksTheClusterItFallsOnNotTheNearestCentroid) {
+  sim::ScanScene scene;
+  scene.ground_height_m = kGroundHeightM;
+  scene.anchor = anchor_at(14.0, 0.0, sim::AnchorShape::kBox, 1.3);
+  // 0.3 m square at 40 m, its centre 0.5° beside the anchor's line of sight.
+  sim::ScanPanel fragment;
+  fragment.x_m = 40.0;
+  const double sight_z_m = 40.0 / 14.0 * scene.anchor->center_m[2];
+  const double side_m = -40.0 * std::tan(0.5 * M_PI / 180.0);
+  fragment.y0_m = side_m - 0.15, fragment.y1_m = side_m + 0.15;
+  fragment.z0_m = sight_z_m - 0.15, fragment.z1_m = sight_z_m + 0.15;
+  scene.panels.push_back(fragment);
+  const sim::LidarPose pose = rig_pose();
+  const io::PointCloud cloud = scan_cloud(scene, pose, 11);
+  const sim::SensorDirection d = sim::sensor_direction(pose, scene.anchor->center_m);
+  const double az = d.azimuth_deg * M_PI / 180.0, el = d.elevation_deg * M_PI / 180.0;
+  const Vector3d hint(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+
+  // The premise: the fragment's centroid lies nearer the hint than the
+  // anchor's (with its tripod legs).
+  Vector3d near_sum = Vector3d::Zero(), far_sum = Vector3d::Zero();
+  int near_n = 0, far_n = 0;
+  for (const auto& p : cloud.points) {
+    const Vector3d v(p.x_m, p.y_m, p.z_m);
+    if (v.norm() > 30) {
+      far_sum += v, ++far_n;
+    } else if (v.norm() > 10 && v.norm() < 20 && std::abs(v.y()) < 0.6 &&
+               v.z() > -kGroundHeightM + 0.1) {
+      near_sum += v, ++near_n;
+    }
+  }
+  ASSERT_GT(far_n, 5);
+  ASSERT_GT(near_n, 50);
+  auto angle_deg = [&](const Vector3d& v) {
+    return std::atan2(v.cross(hint).norm(), v.dot(hint)) * 180.0 / M_PI;
+  };
+  ASSERT_LT(angle_deg(far_sum / far_n), angle_deg(near_sum / near_n));
+
+  AnchorRangeOptions o;
+  o.selection = AnchorSelection::kHint;
+  o.hint_azimuth_deg = d.azimuth_deg;
+  o.hint_elevation_deg = d.elevation_deg;
+  const AnchorRange r = estimate_anchor_range(cloud, rig_for(pose), o);
+  EXPECT_EQ(r.cluster_count, 2u);
+  EXPECT_NEAR(r.ground_range_m, true_foot_range(*scene.anchor), 0.05);
+}
+
 TEST(LidarAnchor, HighestReflectivityPicksTheBrightBox) {
   const ClutterScene s = clutter_scene();
   AnchorRangeOptions o;

@@ -163,12 +163,10 @@ std::array<double, 4> fit_ground(const WorkCloud& w, const AnchorRangeOptions& o
 struct Candidate {
   std::vector<size_t> points;  // into WorkCloud
   Vector3d centroid = Vector3d::Zero();
-  Vector3d centroid_lidar = Vector3d::Zero();
   double off_axis_deg = 0;
   double hint_deg = std::numeric_limits<double>::infinity();  // nearest point to the hint
-  double hint_centroid_deg = std::numeric_limits<double>::infinity();
-  double reflectivity = 0;  // median
-  double score = 0;         // larger is better
+  double reflectivity = 0;                                    // median
+  double score = 0;                                           // larger is better
 };
 
 double angle_deg(const Vector3d& a, const Vector3d& b) {
@@ -184,7 +182,7 @@ std::string describe(const Candidate& c, AnchorSelection s) {
       out << c.off_axis_deg << " deg off the optical axis";
       break;
     case AnchorSelection::kHint:
-      out << c.hint_centroid_deg << " deg from the hint";
+      out << "its nearest point " << c.hint_deg << " deg from the hint";
       break;
     case AnchorSelection::kHighestReflectivity:
       out << "reflectivity " << c.reflectivity;
@@ -271,7 +269,6 @@ AnchorRange estimate_anchor_range(const io::PointCloud& cloud, const io::Rig& ri
     refl.reserve(count);
     for (size_t i : c.points) {
       c.centroid += w.p[i];
-      c.centroid_lidar += w.p_lidar[i];
       lo = lo.cwiseMin(w.p[i]);
       hi = hi.cwiseMax(w.p[i]);
       top = std::max(top, height(w.p[i]));
@@ -286,12 +283,9 @@ AnchorRange estimate_anchor_range(const io::PointCloud& cloud, const io::Rig& ri
       continue;
     }
     c.centroid /= static_cast<double>(count);
-    c.centroid_lidar /= static_cast<double>(count);
     c.off_axis_deg = angle_deg(c.centroid, Vector3d::UnitZ());
-    if (hint) {
-      c.hint_centroid_deg = angle_deg(c.centroid_lidar, *hint);
+    if (hint)
       for (size_t i : c.points) c.hint_deg = std::min(c.hint_deg, angle_deg(w.p_lidar[i], *hint));
-    }
     c.reflectivity = median(refl);
     candidates.push_back(std::move(c));
   }
@@ -323,7 +317,10 @@ AnchorRange estimate_anchor_range(const io::PointCloud& cloud, const io::Rig& ri
         c.score = 1.0 / (c.off_axis_deg + kAngleFloorDeg);
         break;
       case AnchorSelection::kHint:
-        c.score = 1.0 / (c.hint_centroid_deg + kAngleFloorDeg);
+        // The cluster the marked direction falls on (or nearest): its
+        // nearest point, not its centroid, which a tripod's legs pull down
+        // by more than a distant fragment behind the anchor lies off.
+        c.score = 1.0 / (c.hint_deg + kAngleFloorDeg);
         break;
       case AnchorSelection::kHighestReflectivity:
         c.score = c.reflectivity + 1.0;
