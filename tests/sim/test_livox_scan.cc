@@ -79,7 +79,7 @@ TEST(LivoxScan, PointRateFramesAndTimestamps) {
 TEST(LivoxScan, ReturnsStayInsideTheConeAndFillIt) {
   ScanScene scene;
   scene.ground_height_m = 1000.0;  // out of the way: only the wall is seen
-  scene.walls.push_back({{20.0, 0.0, 0.0}, {-1.0, 0.0, 0.0}, 80});
+  scene.walls.push_back({{20.0, 0.0, 0.0}, {-1.0, 0.0, 0.0}, 80, {}});
   Rng rng = make_rng(2, 0, RngStream::kLidar);
   LivoxScanOptions options;
   options.duration_s = 1.0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "fbd/core/error.h"
 #include "fbd/core/time_base.h"
@@ -17,6 +18,7 @@
 #include "fbd/sim/renderer.h"
 #include "fbd/sim/rng.h"
 #include "fbd/sim/scene.h"
+#include "fbd/sim/scene_scan.h"
 
 namespace fbd::sim {
 namespace fs = std::filesystem;
@@ -281,11 +283,11 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
   }
 
   // ---- LiDAR anchor scan ----
+  std::optional<SensorDirection> anchor_hint;
   if (c.lidar) {
     Rng lidar_rng = make_rng(c.seed, plan.index, RngStream::kLidar);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    ScanScene scan;
-    scan.ground_height_m = plan.ground_y_m;
+    ScanScene scan = scan_scene_of(scene_params, camera);
     ScanAnchor anchor;
     anchor.shape = u(lidar_rng) < 0.5 ? AnchorShape::kBox : AnchorShape::kCone;
     const double edge = 0.3 + 0.2 * u(lidar_rng);
@@ -297,10 +299,6 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
     anchor.center_m = {centre.x(), centre.y(), centre.z()};
     anchor.yaw_deg = 90.0 * u(lidar_rng);
     scan.anchor = anchor;
-    ScanPlane back;
-    back.point_m = {scene_params.backdrop_depth_m, 0.0, 0.0};
-    back.normal = {-1.0, 0.0, 0.0};
-    scan.walls.push_back(back);
     // The LiDAR is fixed to the phone, as on a real rig: it shares the camera's
     // pitch, and its offset is in camera axes, so rig.toml's one lidar→camera
     // transform holds for every clip whatever its aim.
@@ -319,6 +317,9 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
       rec.frames = result.frames;
       io::write_point_cloud_pcd(root / paths.pcd, io::merge_frames(rec));
     }
+    // Among clutter the anchor is not the cluster nearest the optical axis:
+    // the operator marks it in the scan's viewer, as the study's would have.
+    if (plan.clutter) anchor_hint = sensor_direction(pose, anchor.center_m);
     const Eigen::Vector3d centre_camera = camera.world_to_camera(centre_world);
     truth.anchor_center_m = {centre_camera.x(), centre_camera.y(), centre_camera.z()};
     truth.anchor_range_m = centre_world.norm();
@@ -334,6 +335,11 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
   e.material = material_label(plan);
   e.motion = motion_label(plan);
   e.environment = to_string(plan.environment);
+  if (anchor_hint) {
+    // To a tenth of a degree, as read off a viewer.
+    e.anchor_azimuth_deg = std::round(anchor_hint->azimuth_deg * 10) / 10;
+    e.anchor_elevation_deg = std::round(anchor_hint->elevation_deg * 10) / 10;
+  }
   truth.entry = e;
   truth.fps = plan.fps;
   truth.width = c.width;

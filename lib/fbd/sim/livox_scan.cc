@@ -42,20 +42,26 @@ double hit_plane(const Ray& ray, const Vector3d& point, const Vector3d& normal) 
   return t > kMinT ? t : kNoHit;
 }
 
-// Slab test in the box's own frame.
-double hit_box(const Ray& ray, const ScanAnchor& a) {
-  const Eigen::Matrix3d to_local = rotation(0, 0, a.yaw_deg).transpose();
-  const Vector3d o = to_local * (ray.origin - vec(a.center_m));
-  const Vector3d d = to_local * ray.dir;
+double hit_panel(const Ray& ray, const ScanPanel& p) {
+  if (std::abs(ray.dir.x()) < 1e-12) return kNoHit;
+  const double t = (p.x_m - ray.origin.x()) / ray.dir.x();
+  if (!(t > kMinT)) return kNoHit;
+  const double y = ray.origin.y() + t * ray.dir.y(), z = ray.origin.z() + t * ray.dir.z();
+  const bool inside = p.disc ? std::hypot(y - p.y_m, z - p.z_m) <= p.radius_m
+                             : y >= p.y0_m && y <= p.y1_m && z >= p.z0_m && z <= p.z1_m;
+  return inside ? t : kNoHit;
+}
+
+// Slab test from `lo` to `hi` in the ray's own frame.
+double hit_slabs(const Vector3d& o, const Vector3d& d, const Vector3d& lo, const Vector3d& hi) {
   double t_near = -kNoHit, t_far = kNoHit;
   for (int i = 0; i < 3; ++i) {
-    const double half = 0.5 * a.size_m[i];
     if (std::abs(d[i]) < 1e-12) {
-      if (std::abs(o[i]) > half) return kNoHit;
+      if (o[i] < lo[i] || o[i] > hi[i]) return kNoHit;
       continue;
     }
-    double t0 = (-half - o[i]) / d[i];
-    double t1 = (half - o[i]) / d[i];
+    double t0 = (lo[i] - o[i]) / d[i];
+    double t1 = (hi[i] - o[i]) / d[i];
     if (t0 > t1) std::swap(t0, t1);
     t_near = std::max(t_near, t0);
     t_far = std::min(t_far, t1);
@@ -63,6 +69,13 @@ double hit_box(const Ray& ray, const ScanAnchor& a) {
   }
   if (t_near > kMinT) return t_near;
   return t_far > kMinT ? t_far : kNoHit;  // origin inside the box
+}
+
+// Slab test in the box's own frame.
+double hit_box(const Ray& ray, const ScanAnchor& a) {
+  const Eigen::Matrix3d to_local = rotation(0, 0, a.yaw_deg).transpose();
+  const Vector3d half(0.5 * a.size_m[0], 0.5 * a.size_m[1], 0.5 * a.size_m[2]);
+  return hit_slabs(to_local * (ray.origin - vec(a.center_m)), to_local * ray.dir, -half, half);
 }
 
 // Upright cone: apex on top, base disk at the bottom of its bounding box.
@@ -155,9 +168,18 @@ class SceneCaster {
     offer(hit_plane(ray, Vector3d(0, 0, -scene_.ground_height_m), Vector3d::UnitZ()),
           ScanSurface::kGround, scene_.ground_reflectivity);
     for (const ScanPlane& wall : scene_.walls) {
-      offer(hit_plane(ray, vec(wall.point_m), vec(wall.normal)), ScanSurface::kWall,
-            wall.reflectivity);
+      const double t = hit_plane(ray, vec(wall.point_m), vec(wall.normal));
+      if (t < best.range_m && wall.solid_at) {
+        const Vector3d p = ray.origin + t * ray.dir;
+        if (!wall.solid_at({p.x(), p.y(), p.z()})) continue;
+      }
+      offer(t, ScanSurface::kWall, wall.reflectivity);
     }
+    for (const ScanPanel& panel : scene_.panels)
+      offer(hit_panel(ray, panel), ScanSurface::kScenery, panel.reflectivity);
+    for (const ScanBlock& block : scene_.blocks)
+      offer(hit_slabs(ray.origin, ray.dir, vec(block.min_m), vec(block.max_m)),
+            ScanSurface::kScenery, block.reflectivity);
     if (scene_.anchor) {
       const ScanAnchor& a = *scene_.anchor;
       offer(a.shape == AnchorShape::kBox ? hit_box(ray, a) : hit_cone(ray, a), ScanSurface::kAnchor,
@@ -255,6 +277,13 @@ io::LidarDeviceInfo mid70_device_info(const std::string& serial) {
   info.lidar_sn = serial;
   info.device_type = static_cast<uint8_t>(io::LivoxDeviceType::kMid70);
   return info;
+}
+
+SensorDirection sensor_direction(const LidarPose& pose, const Vec3& p_scene_m) {
+  const Vector3d p = rotation(pose.roll_deg, pose.pitch_deg, pose.yaw_deg).transpose() *
+                     (vec(p_scene_m) - vec(pose.position_m));
+  return {std::atan2(p.y(), p.x()) / kRadPerDeg,
+          std::atan2(p.z(), std::hypot(p.x(), p.y())) / kRadPerDeg};
 }
 
 io::LidarExtrinsic to_extrinsic(const LidarPose& pose) {

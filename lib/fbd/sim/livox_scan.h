@@ -1,8 +1,9 @@
 #pragma once
 // A simulated Livox Mid-70 recording of the anchor scene: the sensor's
-// non-repetitive rosette scan ray-cast against a ground plane, optional walls
-// and the anchor target on its tripod, with range noise and per-surface
-// reflectivity. The output is the frame list write_lvx takes.
+// non-repetitive rosette scan ray-cast against a ground plane, optional walls,
+// the scenery (flat panels facing the sensor, boxes) and the anchor target on
+// its tripod, with range noise and per-surface reflectivity. The output is
+// the frame list write_lvx takes.
 //
 // Frames: the scene frame has its origin at the camera, x forward, y left,
 // z up (Livox axes). LidarPose places the sensor in it the way Livox
@@ -11,6 +12,7 @@
 // Points are returned in the sensor frame, as the real sensor records them.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,10 +24,30 @@ namespace fbd::sim {
 
 using Vec3 = std::array<double, 3>;
 
-// An infinite plane through `point_m` with normal `normal` (any length).
+// A plane through `point_m` with normal `normal` (any length): everywhere,
+// or only where `solid_at` says so (a backdrop of facades with sky between).
 struct ScanPlane {
   Vec3 point_m = {10.0, 0.0, 0.0};
   Vec3 normal = {-1.0, 0.0, 0.0};
+  uint8_t reflectivity = 60;
+  std::function<bool(const Vec3& p_m)> solid_at;  // empty: solid everywhere
+};
+
+// A flat shape at one distance ahead (x = x_m), facing the sensor's forward
+// axis: a rectangle, or a disc of radius_m about (y_m, z_m). The renderer
+// draws trees and poles so.
+struct ScanPanel {
+  double x_m = 10.0;
+  bool disc = false;
+  double y_m = 0.0, z_m = 0.0, radius_m = 0.5;            // disc
+  double y0_m = 0.0, y1_m = 0.0, z0_m = 0.0, z1_m = 0.0;  // rectangle
+  uint8_t reflectivity = 40;
+};
+
+// An axis-aligned box (scene frame) from min_m to max_m.
+struct ScanBlock {
+  Vec3 min_m = {0.0, 0.0, 0.0};
+  Vec3 max_m = {0.0, 0.0, 0.0};
   uint8_t reflectivity = 60;
 };
 
@@ -50,6 +72,8 @@ struct ScanScene {
   double ground_height_m = 1.5;  // the ground is the plane z = -ground_height_m
   uint8_t ground_reflectivity = 25;
   std::vector<ScanPlane> walls;
+  std::vector<ScanPanel> panels;  // scenery
+  std::vector<ScanBlock> blocks;  // scenery
   std::optional<ScanAnchor> anchor;
 };
 
@@ -77,7 +101,7 @@ struct LivoxScanOptions {
 };
 
 // What a beam hit; kNone beams are written as (0, 0, 0) no-returns.
-enum class ScanSurface : uint8_t { kNone, kGround, kWall, kAnchor, kTripod };
+enum class ScanSurface : uint8_t { kNone, kGround, kWall, kAnchor, kTripod, kScenery };
 
 struct LivoxScan {
   std::vector<io::LidarFrame> frames;  // whole 96-point packages per frame
@@ -98,6 +122,15 @@ LivoxScan simulate_livox_scan(const ScanScene& scene, const LidarPose& pose,
 
 // Device info for writing a simulated scan: a Mid-70 with extrinsics off.
 io::LidarDeviceInfo mid70_device_info(const std::string& serial = "3GGDJ6K00100101");
+
+// Where a scene point lies as the sensor at `pose` sees it: azimuth from its
+// x axis towards y and elevation from its x-y plane, in degrees (the
+// manifest's anchor hint).
+struct SensorDirection {
+  double azimuth_deg = 0.0;
+  double elevation_deg = 0.0;
+};
+SensorDirection sensor_direction(const LidarPose& pose, const Vec3& p_scene_m);
 
 // The pose as a Livox extrinsic (enabled), for files that should read back in the scene frame.
 io::LidarExtrinsic to_extrinsic(const LidarPose& pose);

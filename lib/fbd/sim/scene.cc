@@ -222,25 +222,22 @@ bool wall_poster(double x, double h, double fp, uint64_t seed, cv::Vec3f* colour
   return true;
 }
 
-void draw_tree(cv::Mat& img, const CameraModel& cam, double x, double z, double ground_y,
-               double trunk_h, double crown_r, const cv::Vec3f& leaf, uint64_t seed) {
+void draw_tree(cv::Mat& img, const CameraModel& cam, double ground_y, const TreeShape& tree) {
   Eigen::Vector2d base, top;
-  if (!cam.project({x, ground_y, z}, &base) || !cam.project({x, ground_y - trunk_h, z}, &top))
+  if (!cam.project({tree.x_m, ground_y, tree.depth_m}, &base) ||
+      !cam.project({tree.x_m, ground_y - tree.trunk_height_m, tree.depth_m}, &top))
     return;
-  const double px_per_m = cam.focal_px() / z;
-  const int trunk_w = std::max(1, static_cast<int>(0.25 * px_per_m));
+  const double px_per_m = cam.focal_px() / tree.depth_m;
+  const int trunk_w = std::max(1, static_cast<int>(tree.trunk_width_m * px_per_m));
   cv::line(img, cv::Point(cvRound(base.x()), cvRound(base.y())),
            cv::Point(cvRound(top.x()), cvRound(top.y())), cv::Scalar(40, 60, 85), trunk_w,
            cv::LINE_AA);
-  for (int k = 0; k < 7; ++k) {
-    const double ox = (hash01(k, 1, seed) - 0.5) * crown_r * 1.2;
-    const double oy = (hash01(k, 2, seed) - 0.5) * crown_r;
-    const double rr = crown_r * (0.45 + 0.3 * hash01(k, 3, seed));
-    const float shade = static_cast<float>(0.8 + 0.35 * hash01(k, 4, seed));
-    const cv::Vec3f c = leaf * shade;
-    cv::circle(img, cv::Point(cvRound(top.x() + ox * px_per_m), cvRound(top.y() + oy * px_per_m)),
-               std::max(1, static_cast<int>(rr * px_per_m)), cv::Scalar(c[0], c[1], c[2]), -1,
-               cv::LINE_AA);
+  for (const TreeShape::Disc& d : tree.crown) {
+    const cv::Vec3f c = tree.leaf * d.shade;
+    cv::circle(
+        img, cv::Point(cvRound(top.x() + d.dx_m * px_per_m), cvRound(top.y() + d.dy_m * px_per_m)),
+        std::max(1, static_cast<int>(d.radius_m * px_per_m)), cv::Scalar(c[0], c[1], c[2]), -1,
+        cv::LINE_AA);
   }
 }
 
@@ -414,7 +411,8 @@ void Scene::render_static() {
       row[u] = c;
     }
   }
-  if (!indoor) draw_trees(albedo);
+  for (const TreeShape& tree : scene_trees(params_, camera_))
+    draw_tree(albedo, camera_, params_.ground_y_m, tree);
   if (!params_.clutter.empty()) draw_clutter(albedo);
 
   // Illumination map.
@@ -440,20 +438,37 @@ void Scene::render_static() {
   lit.convertTo(background_bgr_, CV_8UC3);
 }
 
-void Scene::draw_trees(cv::Mat& albedo) const {
-  const uint64_t seed = params_.texture_seed;
-  const double D = params_.backdrop_depth_m;
+std::vector<TreeShape> scene_trees(const SceneParams& params, const CameraModel& camera) {
+  std::vector<TreeShape> out;
+  if (is_indoor(params.environment)) return out;
+  const uint64_t seed = params.texture_seed;
+  const double D = params.backdrop_depth_m;
   const int n = 3 + static_cast<int>(hash01(1, 2, seed) * 4);
   for (int i = 0; i < n; ++i) {
-    const double z = D * (0.75 + 0.2 * hash01(i, 10, seed));
-    const double x =
-        (hash01(i, 11, seed) - 0.5) * 1.6 * z * camera_.width_px() / camera_.focal_px();
-    const double trunk = 2.0 + 2.0 * hash01(i, 12, seed);
-    const double crown = 1.3 + 1.5 * hash01(i, 13, seed);
-    draw_tree(albedo, camera_, x, z, params_.ground_y_m, trunk, crown,
-              rgb(50 + 40 * hash01(i, 14, seed), 110 + 50 * hash01(i, 15, seed), 45),
-              hash3(i, 16, seed));
+    TreeShape t;
+    t.depth_m = D * (0.75 + 0.2 * hash01(i, 10, seed));
+    t.x_m = (hash01(i, 11, seed) - 0.5) * 1.6 * t.depth_m * camera.width_px() / camera.focal_px();
+    t.trunk_height_m = 2.0 + 2.0 * hash01(i, 12, seed);
+    const double crown_r = 1.3 + 1.5 * hash01(i, 13, seed);
+    t.leaf = rgb(50 + 40 * hash01(i, 14, seed), 110 + 50 * hash01(i, 15, seed), 45);
+    const uint64_t shape_seed = hash3(i, 16, seed);
+    for (int k = 0; k < 7; ++k) {
+      TreeShape::Disc d;
+      d.dx_m = (hash01(k, 1, shape_seed) - 0.5) * crown_r * 1.2;
+      d.dy_m = (hash01(k, 2, shape_seed) - 0.5) * crown_r;
+      d.radius_m = crown_r * (0.45 + 0.3 * hash01(k, 3, shape_seed));
+      d.shade = static_cast<float>(0.8 + 0.35 * hash01(k, 4, shape_seed));
+      t.crown.push_back(d);
+    }
+    out.push_back(std::move(t));
   }
+  return out;
+}
+
+bool backdrop_is_sky(const SceneParams& params, double x_m, double height_m) {
+  bool sky = false;
+  backdrop_colour(params.environment, x_m, height_m, 1.0, 0.0, params.texture_seed, &sky);
+  return sky;
 }
 
 void Scene::draw_clutter(cv::Mat& albedo) const {

@@ -101,6 +101,30 @@ SceneParams random_scene_params(Environment env, double target_depth_m, double g
 // `seed` only, so the rest of the scene stays as it was drawn.
 void add_clutter(SceneParams* params, double target_depth_m, double tan_half_fov, uint64_t seed);
 
+// A tree as the renderer draws it: flat shapes at one depth facing the
+// camera (world frame: x right, y down, z forward), a trunk and a crown of
+// overlapping discs.
+struct TreeShape {
+  double x_m = 0.0;
+  double depth_m = 10.0;
+  double trunk_height_m = 3.0;  // from the floor to the crown's centre
+  double trunk_width_m = 0.25;
+  struct Disc {
+    double dx_m = 0, dy_m = 0;  // from the trunk's top
+    double radius_m = 1.0;
+    float shade = 1.0f;
+  };
+  std::vector<Disc> crown;
+  cv::Vec3f leaf{45, 130, 70};  // BGR albedo
+};
+
+// The trees of an outdoor scene (none indoors), spread over this camera's view.
+std::vector<TreeShape> scene_trees(const SceneParams& params, const CameraModel& camera);
+
+// Whether the backdrop at `x_m` across and `height_m` above the floor is open
+// sky (outdoors, above and between the buildings) rather than a surface.
+bool backdrop_is_sky(const SceneParams& params, double x_m, double height_m);
+
 class Scene {
  public:
   // Renders the static background for this camera (once).
@@ -120,7 +144,6 @@ class Scene {
 
  private:
   void render_static();
-  void draw_trees(cv::Mat& albedo) const;
   void draw_clutter(cv::Mat& albedo) const;
 
   SceneParams params_;
