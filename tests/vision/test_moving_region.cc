@@ -175,7 +175,8 @@ struct ShakyScene {
   size_t key_frame = 0;
 };
 
-ShakyScene shaky_scene(uint64_t seed, double shake_sigma_px = 1.5, double shake_sigma_deg = 0.25) {
+ShakyScene shaky_scene(uint64_t seed, double shake_sigma_px = 1.5, double shake_sigma_deg = 0.25,
+                       int shake_from_frame = 0) {
   constexpr int kFrames = 36, kWidth = 320, kHeight = 180, kRadius = 8;
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> shake_px(0.0, shake_sigma_px), shake_deg(0.0, shake_sigma_deg);
@@ -202,9 +203,11 @@ ShakyScene shaky_scene(uint64_t seed, double shake_sigma_px = 1.5, double shake_
     cv::circle(w, c, kRadius, cv::Scalar(20, 180, 230), cv::FILLED, cv::LINE_AA);
     cv::circle(ball, c, kRadius, 255, cv::FILLED);
     // The camera: the world warped by this frame's shake.
-    cv::Mat a = cv::getRotationMatrix2D({kWidth / 2.0, kHeight / 2.0}, shake_deg(rng), 1.0);
-    a.at<double>(0, 2) += shake_px(rng);
-    a.at<double>(1, 2) += shake_px(rng);
+    const bool shakes = k >= shake_from_frame;
+    const double deg = shake_deg(rng), dx = shake_px(rng), dy = shake_px(rng);
+    cv::Mat a = cv::getRotationMatrix2D({kWidth / 2.0, kHeight / 2.0}, shakes ? deg : 0.0, 1.0);
+    a.at<double>(0, 2) += shakes ? dx : 0.0;
+    a.at<double>(1, 2) += shakes ? dy : 0.0;
     cv::Mat seen, ball_seen, walker_seen;
     cv::warpAffine(w, seen, a, w.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
     cv::warpAffine(ball, ball_seen, a, w.size(), cv::INTER_NEAREST);
@@ -265,6 +268,21 @@ TEST(MovingRegion, StabilisingIsWhatCopesWithTheShake) {
   const double without = mean_iou(segment_moving_region(s.frames, s.key_frame, off));
   EXPECT_GT(with, 0.6);
   EXPECT_GT(with, without + 0.2);
+}
+
+TEST(MovingRegion, AShakeThatStartsLateIsRemovedToo) {
+  // Still for the first 23 frames, then shaken: the frames probed for
+  // camera motion (every fourth) must catch it, or the camera would pass
+  // for a tripod and the shaken frames' masks would fill with background.
+  const ShakyScene s = shaky_scene(11, 4.0, 0.5, 23);
+  MovingRegionOptions o;
+  o.track = false;
+  const MovingRegion r = segment_moving_region(s.frames, s.key_frame, o);
+  double late_iou = 0;
+  int late = 0;
+  for (size_t k = 23; k < s.frames.size(); ++k, ++late)
+    late_iou += r.masks[k].empty() ? 0.0 : mask_iou(r.masks[k], s.ball_truth[k]);
+  EXPECT_GT(late_iou / late, 0.5);
 }
 
 TEST(MovingRegion, TooFewFramesOrKeyOutsideFindNothing) {

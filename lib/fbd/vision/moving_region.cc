@@ -20,21 +20,23 @@
 namespace fbd::vision {
 namespace {
 
-// The camera's own motion from `gray` to `key_gray`: a similarity (shift,
+// The camera's own motion from `gray` to the key frame (given as its
+// pyramid): a similarity (shift,
 // rotation, zoom — what a shaking hand does over a fraction of a second)
 // fitted with RANSAC to corners of the key frame followed by pyramidal
 // Lucas–Kanade. Moving objects are the outliers. Identity when too few
 // corners agree or the motion is below a tenth of a pixel everywhere (a
 // tripod: resampling would only blur).
-cv::Mat background_motion(const cv::Mat& key_gray, const std::vector<cv::Point2f>& corners,
-                          const cv::Mat& gray, double ransac_px) {
+cv::Mat background_motion(const std::vector<cv::Mat>& key_pyramid,
+                          const std::vector<cv::Point2f>& corners, const cv::Mat& gray,
+                          cv::Size win, int levels, double ransac_px) {
   const cv::Mat identity = cv::Mat::eye(2, 3, CV_64F);
   constexpr size_t kMinCorners = 8;
-  if (corners.size() < kMinCorners || &key_gray == &gray) return identity;
+  if (corners.size() < kMinCorners) return identity;
   std::vector<cv::Point2f> moved;
   std::vector<uint8_t> status;
   std::vector<float> err;
-  cv::calcOpticalFlowPyrLK(key_gray, gray, corners, moved, status, err, {15, 15}, 3);
+  cv::calcOpticalFlowPyrLK(key_pyramid, gray, corners, moved, status, err, win, levels);
   std::vector<cv::Point2f> from, to;
   for (size_t i = 0; i < corners.size(); ++i) {
     if (!status[i]) continue;
@@ -117,6 +119,49 @@ std::vector<cv::Point2f> spread_corners(const cv::Mat& gray) {
   return out;
 }
 
+// The similarity of every frame to the key frame. A still camera (a tripod)
+// needs none: when frames spread over the window all fit the identity, the
+// ones between them are not fitted (a hand's shake is slow next to any frame
+// rate, so it would show in the probes).
+std::vector<cv::Mat> motions_to_key(const std::vector<cv::Mat>& gray, size_t key,
+                                    const MovingRegionOptions& o) {
+  const size_t n = gray.size();
+  std::vector<cv::Mat> to_key(n);
+  const cv::Mat identity = cv::Mat::eye(2, 3, CV_64F);
+  std::vector<cv::Point2f> corners;
+  if (o.stabilize) corners = spread_corners(gray[key]);
+  if (corners.empty()) {
+    for (auto& m : to_key) m = identity;
+    return to_key;
+  }
+  // The key frame's pyramid once, not once a frame.
+  constexpr int kLevels = 3;
+  const cv::Size win(15, 15);
+  std::vector<cv::Mat> key_pyramid;
+  cv::buildOpticalFlowPyramid(gray[key], key_pyramid, win, kLevels);
+  auto fit = [&](size_t k) {
+    to_key[k] = k == key ? identity
+                         : background_motion(key_pyramid, corners, gray[k], win, kLevels,
+                                             o.stabilize_ransac_px);
+  };
+  auto moved = [&](size_t k) { return cv::norm(to_key[k], identity, cv::NORM_INF) > 0; };
+  constexpr size_t kProbeStride = 4;
+  std::vector<int64_t> probes, rest;
+  for (size_t k = 0; k < n; ++k)
+    (k % kProbeStride == 0 || k + 1 == n ? probes : rest).push_back(static_cast<int64_t>(k));
+  parallel_items(static_cast<int64_t>(probes.size()),
+                 [&](int64_t i) { fit(static_cast<size_t>(probes[static_cast<size_t>(i)])); });
+  const bool still = std::none_of(probes.begin(), probes.end(),
+                                  [&](int64_t k) { return moved(static_cast<size_t>(k)); });
+  if (still) {
+    for (int64_t k : rest) to_key[static_cast<size_t>(k)] = identity;
+  } else {
+    parallel_items(static_cast<int64_t>(rest.size()),
+                   [&](int64_t i) { fit(static_cast<size_t>(rest[static_cast<size_t>(i)])); });
+  }
+  return to_key;
+}
+
 // Working-resolution, stabilised copies of the sequence.
 struct Stabilised {
   std::vector<cv::Mat> bgr, gray;                // in the key frame's coordinates
@@ -134,39 +179,49 @@ Stabilised stabilise(const std::vector<cv::Mat>& frames, size_t key, cv::Size wo
   auto each_frame = [n](const std::function<void(size_t)>& body) {
     parallel_items(static_cast<int64_t>(n), [&](int64_t k) { body(static_cast<size_t>(k)); });
   };
+  // Resized in colour, then converted (not the cheaper other way round): a
+  // small object's masks, and its timing, move with a level of gray.
   each_frame([&](size_t k) {
     cv::resize(frames[k], small[k], work, 0, 0, cv::INTER_AREA);
     cv::cvtColor(small[k], gray[k], cv::COLOR_BGR2GRAY);
   });
-  std::vector<cv::Point2f> corners;
-  if (o.stabilize) corners = spread_corners(gray[key]);
+  s.to_key = motions_to_key(gray, key, o);
   s.bgr.resize(n);
   s.gray.resize(n);
-  s.to_key.resize(n);
   s.valid.resize(n);
   const cv::Mat ones(work, CV_8UC1, cv::Scalar(255));
   each_frame([&](size_t k) {
-    s.to_key[k] = background_motion(gray[key], corners, gray[k], o.stabilize_ransac_px);
     const bool moved = cv::norm(s.to_key[k], cv::Mat::eye(2, 3, CV_64F), cv::NORM_INF) > 0;
     if (moved) {
       cv::warpAffine(small[k], s.bgr[k], s.to_key[k], work, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
       cv::warpAffine(ones, s.valid[k], s.to_key[k], work, cv::INTER_NEAREST, cv::BORDER_CONSTANT,
                      0);
       cv::erode(s.valid[k], s.valid[k], cv::Mat(), {-1, -1}, 1);
+      cv::Mat g;
+      cv::cvtColor(s.bgr[k], g, cv::COLOR_BGR2GRAY);
+      cv::GaussianBlur(g, s.gray[k], {3, 3}, 0.8);
     } else {
       s.bgr[k] = small[k];
       s.valid[k] = ones;
+      cv::GaussianBlur(gray[k], s.gray[k], {3, 3}, 0.8);  // the same gray, not converted again
     }
-    cv::Mat g;
-    cv::cvtColor(s.bgr[k], g, cv::COLOR_BGR2GRAY);
-    cv::GaussianBlur(g, s.gray[k], {3, 3}, 0.8);
   });
+  std::vector<cv::Point2f> corners;
+  std::vector<cv::Mat> key_pyramid;
+  const cv::Size win(15, 15);
+  constexpr int kLevels = 3;
   for (const cv::Mat& frame : before) {
     if (frame.size() != frames[key].size()) continue;  // another view
+    if (corners.empty() && o.stabilize) {
+      corners = spread_corners(gray[key]);
+      cv::buildOpticalFlowPyramid(gray[key], key_pyramid, win, kLevels);
+    }
     cv::Mat small_bgr, g, warped;
     cv::resize(frame, small_bgr, work, 0, 0, cv::INTER_AREA);
     cv::cvtColor(small_bgr, g, cv::COLOR_BGR2GRAY);
-    const cv::Mat a = background_motion(gray[key], corners, g, o.stabilize_ransac_px);
+    const cv::Mat a = corners.empty() ? cv::Mat::eye(2, 3, CV_64F)
+                                      : background_motion(key_pyramid, corners, g, win, kLevels,
+                                                          o.stabilize_ransac_px);
     if (cv::norm(a, cv::Mat::eye(2, 3, CV_64F), cv::NORM_INF) > 0)
       cv::warpAffine(small_bgr, warped, a, work, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
     else
@@ -323,9 +378,11 @@ std::vector<double> blob_speeds(const Stabilised& s, const Foreground& f, size_t
   return speed;
 }
 
-// Tracker boxes in working coordinates; all empty when tracking is off or fails.
-std::vector<cv::Rect> tracked_boxes(const Stabilised& s, size_t start, cv::Rect box,
-                                    double speed_px, cv::Size work, const MovingRegionOptions& o) {
+// Tracker boxes in working coordinates over frames [first, last] (which
+// hold `start`); all empty when tracking is off or fails.
+std::vector<cv::Rect> tracked_boxes(const Stabilised& s, size_t start, size_t first, size_t last,
+                                    cv::Rect box, double speed_px, cv::Size work,
+                                    const MovingRegionOptions& o) {
   if (!o.track) return std::vector<cv::Rect>(s.bgr.size());
   // CSRT needs some context around a small object.
   const int min_side = 12;
@@ -342,12 +399,13 @@ std::vector<cv::Rect> tracked_boxes(const Stabilised& s, size_t start, cv::Rect 
   const int steps = static_cast<int>(std::floor(half_size_px / std::max(speed_px, 0.5)));
   const size_t stride = static_cast<size_t>(std::clamp(steps, 1, std::max(1, o.max_track_stride)));
   std::vector<size_t> index;
-  for (size_t i = start % stride; i < n; i += stride) index.push_back(i);
+  const size_t from = start - (start - first) / stride * stride;
+  for (size_t i = from; i <= std::min(last, n - 1); i += stride) index.push_back(i);
   std::vector<cv::Mat> sub;
   for (size_t i : index) sub.push_back(s.bgr[i]);
   std::vector<cv::Rect> sub_boxes;
   try {
-    sub_boxes = vision::track_object(sub, start / stride, box);
+    sub_boxes = vision::track_object(sub, (start - from) / stride, box);
   } catch (const std::exception& e) {
     log::debug("moving region: tracker failed: ", e.what());
     return std::vector<cv::Rect>(n);
@@ -373,6 +431,13 @@ struct MaskWalk {
   std::vector<cv::Mat> masks;
   bool lost = false;         // a run of frames without the object ended the walk early
   int ambiguous_frames = 0;  // frames where another blob lay about as near the prediction
+  // The span of frames where the walk was unsure (ambiguous, or lost and
+  // everything beyond); first > last when it never was.
+  size_t unsure_first = std::numeric_limits<size_t>::max(), unsure_last = 0;
+  void unsure(size_t k) {
+    unsure_first = std::min(unsure_first, k);
+    unsure_last = std::max(unsure_last, k);
+  }
 };
 
 // Where `track` has a box, the tracker says where and the foreground which
@@ -433,12 +498,17 @@ MaskWalk walk_masks(const Foreground& f, size_t start, const Blob& first,
         // Unsure when another blob lies about as near the prediction as the
         // chosen one (feature matching's ratio test: the runner-up less than
         // twice as far, a pixel of slack for a near-perfect prediction).
-        if (next && second_d < 2.0 * best_d + 1.0) ++out.ambiguous_frames;
+        if (next && second_d < 2.0 * best_d + 1.0) {
+          ++out.ambiguous_frames;
+          out.unsure(k);
+        }
         if (next) m = f.labels[k] == next->label;
       }
       if (m.empty()) {
         if (++gap > kMaxGap) {
           out.lost = true;
+          out.unsure(dir > 0 ? n - 1 : 0);
+          out.unsure(k);
           break;
         }
         continue;
@@ -539,8 +609,14 @@ MovingRegion segment_moving_region(const std::vector<cv::Mat>& frames, size_t ke
   if (out.tracked) {
     log::debug("moving region: tracking (walk ", walk.lost ? "lost the object" : "unsure", ", ",
                walk.ambiguous_frames, " ambiguous frames of ", n, ")");
-    walk =
-        walk_masks(f, start, first, tracked_boxes(s, start, first.box, speed[best], work, o), work);
+    // CSRT over the unsure span (and a few frames around it) only: it
+    // starts from the object at `start`, so the span reaches there too.
+    constexpr size_t kTrackMargin = 6;
+    const size_t lo =
+        std::min(start, walk.unsure_first - std::min(walk.unsure_first, kTrackMargin));
+    const size_t hi = std::max(start, std::min(n - 1, walk.unsure_last + kTrackMargin));
+    walk = walk_masks(f, start, first,
+                      tracked_boxes(s, start, lo, hi, first.box, speed[best], work, o), work);
   }
   const std::vector<cv::Mat>& work_masks = walk.masks;
 

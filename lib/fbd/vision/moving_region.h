@@ -2,7 +2,8 @@
 // Masks of the moving object around a collision, made without any labels.
 //  1. Stabilise: each frame's dominant (background) motion to the collision
 //     frame, a similarity fitted with RANSAC to tracked corners, so a hand-held
-//     phone's shake is removed before anything is compared.
+//     phone's shake is removed before anything is compared (fitted on every
+//     fourth frame first: when none of those moved, the camera stood still).
 //  2. Foreground: difference of each stabilised frame to the per-pixel median
 //     background, above a multiple of the noise σ measured in that frame.
 //     Also the difference to the scene before the contact, where the caller
@@ -16,7 +17,8 @@
 //     nearest where its velocity predicts it, holes filled. Only where that
 //     walk is unsure (it loses the object, or another component lies about
 //     as near the prediction) is it walked again with a CSRT tracker,
-//     keeping the foreground inside the tracked box.
+//     keeping the foreground inside the tracked box; the tracker runs from
+//     the collision frame over the unsure frames and a few beyond them.
 #include <opencv2/core.hpp>
 #include <vector>
 
