@@ -144,6 +144,18 @@ TEST(ObjectRegistrationTest, RefineMotionRecoversAShiftAndATurn) {
   EXPECT_NEAR(motion.angle_rad, turn, 0.002);
 }
 
+TEST(ObjectRegistrationTest, ANonFiniteStartIsNoMatchNotACrash) {
+  cv::Mat image(40, 40, CV_32F);
+  cv::randu(image, 0, 100);
+  const cv::Rect box(8, 8, 24, 24);
+  for (const cv::Point2d shift : {cv::Point2d(0, NAN), cv::Point2d(INFINITY, 0)}) {
+    RigidMotion motion{shift, 0};
+    EXPECT_EQ(refine_motion(image, image(box), cv::Mat::ones(box.size(), CV_32F), box.tl(),
+                            {20, 20}, &motion),
+              -1);
+  }
+}
+
 TEST(ObjectRegistrationTest, FramesWithoutTheObjectAreLeftOut) {
   const SyntheticMotion m = slow_disc();
   auto frames = make_synthetic_clip(m);

@@ -106,7 +106,11 @@ double match(const cv::Mat& image, const Reference& ref, const std::vector<cv::P
   if (region.width > ref.box.width && region.height > ref.box.height) {
     cv::Mat score;
     cv::matchTemplate(image(region), ref.templ, score, cv::TM_CCOEFF_NORMED, ref.weight);
+    // A flat patch under the masked template divides by zero: NaN or ±inf,
+    // which the peak's parabola would turn into a NaN position. A
+    // correlation lies in [−1, 1]; anything else is no match.
     cv::patchNaNs(score, -1.0);
+    score.setTo(-1.0, cv::abs(score) > 1.0 + 1e-3);
     double best = 0;
     cv::Point at;
     cv::minMaxLoc(score, nullptr, &best, nullptr, &at);
@@ -136,6 +140,11 @@ double refine_motion(const cv::Mat& image, const cv::Mat& templ, const cv::Mat& 
                      int max_iterations) {
   const int w = templ.cols, h = templ.rows;
   if (w < 2 || h < 2 || image.cols < 2 || image.rows < 2) return -1;
+  const bool finite = std::isfinite(origin.x) && std::isfinite(origin.y) &&
+                      std::isfinite(pivot.x) && std::isfinite(pivot.y) &&
+                      std::isfinite(motion->shift.x) && std::isfinite(motion->shift.y) &&
+                      std::isfinite(motion->angle_rad);
+  if (!finite) return -1;  // sample() would read outside the image
   double gain = 1, offset = 0;
   for (int it = 0; it < max_iterations; ++it) {
     // The image under the template, one pixel wider all round for gradients.
