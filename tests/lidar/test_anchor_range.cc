@@ -235,6 +235,21 @@ TEST(LidarAnchor, HintPicksTheClusterItFallsOnNotTheNearestCentroid) {
   EXPECT_NEAR(r.ground_range_m, true_foot_range(*scene.anchor), 0.05);
 }
 
+// Indoors, far down a hall: the ceiling, 1.2 m above the sensor, is nearer
+// than the floor and holds more returns, but the ground is below the camera.
+TEST(LidarAnchor, TheCeilingIsNotTheGround) {
+  sim::ScanScene scene;
+  scene.ground_height_m = kGroundHeightM;
+  sim::ScanPlane ceiling;
+  ceiling.point_m = {0.0, 0.0, 1.2};
+  ceiling.normal = {0.0, 0.0, -1.0};
+  scene.walls.push_back(ceiling);
+  scene.anchor = anchor_at(30.0, 0.5, sim::AnchorShape::kBox);
+  const sim::LidarPose pose = rig_pose();
+  const AnchorRange r = estimate_anchor_range(scan_cloud(scene, pose, 5), rig_for(pose));
+  EXPECT_NEAR(r.ground_range_m, true_foot_range(*scene.anchor), 0.05);
+}
+
 TEST(LidarAnchor, HighestReflectivityPicksTheBrightBox) {
   const ClutterScene s = clutter_scene();
   AnchorRangeOptions o;

@@ -1,6 +1,7 @@
 #include "fbd/lidar/anchor_range.h"
 
 #include <pcl/ModelCoefficients.h>
+#include <pcl/console/print.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/sample_consensus/method_types.h>
@@ -11,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <unordered_map>
@@ -128,9 +130,20 @@ WorkCloud prepare(const io::PointCloud& cloud, const Transform& x, const AnchorR
 
 // RANSAC for a plane roughly perpendicular to the camera's up axis (−y), so
 // walls and the anchor's faces cannot win. Returns a unit normal pointing up.
-std::array<double, 4> fit_ground(const WorkCloud& w, const AnchorRangeOptions& o) {
-  if (w.voxels->size() < 3)
-    throw_input_error("", "too few points in the range of interest for a ground plane");
+using Plane = std::array<double, 4>;  // unit normal (up) and offset: height = n·p + d
+
+struct LevelPlanes {
+  Plane ground;
+  std::vector<Plane> ceilings;
+};
+
+// The most populated plane of `cloud` within the options' tilt of level,
+// with its normal turned up; false when there is none.
+bool level_plane(const pcl::PointCloud<pcl::PointXYZ>::Ptr& cloud, const AnchorRangeOptions& o,
+                 Plane* plane, std::vector<bool>* on_plane) {
+  if (cloud->size() < 3) return false;
+  // "No model found" is an answer here (no ceiling outdoors), not a message.
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   pcl::SACSegmentation<pcl::PointXYZ> seg;
   seg.setOptimizeCoefficients(true);
   seg.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
@@ -139,15 +152,11 @@ std::array<double, 4> fit_ground(const WorkCloud& w, const AnchorRangeOptions& o
   seg.setEpsAngle(o.ground_max_tilt_deg * kRadPerDeg);
   seg.setDistanceThreshold(o.ground_distance_threshold_m);
   seg.setMaxIterations(o.ground_max_iterations);
-  seg.setInputCloud(w.voxels);
+  seg.setInputCloud(cloud);
   pcl::PointIndices inliers;
   pcl::ModelCoefficients coefficients;
   seg.segment(inliers, coefficients);
-  if (inliers.indices.size() < 3 || coefficients.values.size() != 4) {
-    throw_input_error("", "no ground plane found (nothing level within " +
-                              std::to_string(o.ground_max_tilt_deg) +
-                              " degrees of the camera's down axis)");
-  }
+  if (inliers.indices.size() < 3 || coefficients.values.size() != 4) return false;
   Vector3d n(coefficients.values[0], coefficients.values[1], coefficients.values[2]);
   double d = coefficients.values[3];
   const double len = n.norm();
@@ -157,7 +166,62 @@ std::array<double, 4> fit_ground(const WorkCloud& w, const AnchorRangeOptions& o
     n = -n;
     d = -d;
   }
-  return {n.x(), n.y(), n.z(), d};
+  *plane = {n.x(), n.y(), n.z(), d};
+  on_plane->assign(cloud->size(), false);
+  for (int i : inliers.indices) (*on_plane)[static_cast<size_t>(i)] = true;
+  return true;
+}
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr points_where(const pcl::PointCloud<pcl::PointXYZ>& cloud,
+                                                 const std::function<bool(size_t)>& keep) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr out(new pcl::PointCloud<pcl::PointXYZ>);
+  for (size_t i = 0; i < cloud.size(); ++i)
+    if (keep(i)) out->push_back(cloud[i]);
+  return out;
+}
+
+// The ground: the most populated level plane below the camera. A level plane
+// above the camera is a ceiling: indoors it can hold more returns than the
+// floor (it is nearer), and far down a hall its returns thin out into
+// fragments that would pass for anchors. Both are found and set aside.
+LevelPlanes fit_level_planes(const WorkCloud& w, const AnchorRangeOptions& o) {
+  if (w.voxels->size() < 3)
+    throw_input_error("", "too few points in the range of interest for a ground plane");
+  LevelPlanes out;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud = w.voxels;
+  Plane plane;
+  std::vector<bool> on_plane;
+  constexpr int kMaxPlanesAbove = 2;
+  bool found = false;
+  for (int attempt = 0; attempt <= kMaxPlanesAbove && !found; ++attempt) {
+    if (!level_plane(cloud, o, &plane, &on_plane)) break;
+    if (plane[3] > 0) {  // the camera stands plane[3] above it
+      out.ground = plane;
+      found = true;
+    } else {
+      out.ceilings.push_back(plane);
+      cloud = points_where(*cloud, [&](size_t i) { return !on_plane[i]; });
+    }
+  }
+  if (!found)
+    throw_input_error("", "no ground plane found (nothing level within " +
+                              std::to_string(o.ground_max_tilt_deg) +
+                              " degrees of the camera's down axis, below the camera)");
+  if (out.ceilings.empty()) {
+    // A level surface of at least this many voxels above the camera's own
+    // level (half a square metre at 5 cm) is no anchor.
+    constexpr size_t kMinCeilingVoxels = 200;
+    const Vector3d up(out.ground[0], out.ground[1], out.ground[2]);
+    const pcl::PointCloud<pcl::PointXYZ>::Ptr above = points_where(*w.voxels, [&](size_t i) {
+      return up.dot((*w.voxels)[i].getVector3fMap().cast<double>()) > 0;
+    });
+    if (above->size() >= kMinCeilingVoxels && level_plane(above, o, &plane, &on_plane) &&
+        static_cast<size_t>(std::count(on_plane.begin(), on_plane.end(), true)) >=
+            kMinCeilingVoxels &&
+        plane[3] < 0)
+      out.ceilings.push_back(plane);
+  }
+  return out;
 }
 
 struct Candidate {
@@ -210,9 +274,17 @@ AnchorRange estimate_anchor_range(const io::PointCloud& cloud, const io::Rig& ri
   check_options(o);
   const Transform x = rig_transform(rig);
   const WorkCloud w = prepare(cloud, x, o);
-  const std::array<double, 4> plane = fit_ground(w, o);
+  const LevelPlanes planes = fit_level_planes(w, o);
+  const Plane& plane = planes.ground;
   const Vector3d n(plane[0], plane[1], plane[2]);
   auto height = [&](const Vector3d& p) { return n.dot(p) + plane[3]; };
+  // On or above a ceiling: its far returns thin out into fragments that
+  // would pass for anchors.
+  auto on_a_ceiling = [&](const Vector3d& p) {
+    for (const Plane& c : planes.ceilings)
+      if (Vector3d(c[0], c[1], c[2]).dot(p) + c[3] >= -o.ground_distance_threshold_m) return true;
+    return false;
+  };
 
   // Cluster the voxels that stand above the ground inside the field of view.
   const double cos_fov = std::cos(o.fov_half_angle_deg * kRadPerDeg);
@@ -220,7 +292,7 @@ AnchorRange estimate_anchor_range(const io::PointCloud& cloud, const io::Rig& ri
   std::vector<int> above_of_voxel(w.voxels->size(), -1);
   for (size_t v = 0; v < w.voxels->size(); ++v) {
     const Vector3d c = (*w.voxels)[v].getVector3fMap().cast<double>();
-    if (height(c) <= o.ground_distance_threshold_m) continue;
+    if (height(c) <= o.ground_distance_threshold_m || on_a_ceiling(c)) continue;
     if (o.fov_half_angle_deg > 0 && c.z() < cos_fov * c.norm()) continue;
     above_of_voxel[v] = static_cast<int>(above->size());
     above->push_back((*w.voxels)[v]);
