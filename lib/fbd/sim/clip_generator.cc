@@ -317,9 +317,9 @@ io::ManifestEntry ClipGenerator::generate(const ClipPlan& plan) const {
       rec.frames = result.frames;
       io::write_point_cloud_pcd(root / paths.pcd, io::merge_frames(rec));
     }
-    // Among clutter the anchor is not the cluster nearest the optical axis:
-    // the operator marks it in the scan's viewer, as the study's would have.
-    if (plan.clutter) anchor_hint = sensor_direction(pose, anchor.center_m);
+    // The trees and the clutter of the scan can lie nearer the optical axis
+    // than the anchor: the operator marks it in the scan's viewer.
+    anchor_hint = sensor_direction(pose, anchor.center_m);
     const Eigen::Vector3d centre_camera = camera.world_to_camera(centre_world);
     truth.anchor_center_m = {centre_camera.x(), centre_camera.y(), centre_camera.z()};
     truth.anchor_range_m = centre_world.norm();
