@@ -56,6 +56,11 @@ TEST(SceneScan, OutdoorsTheTreesReturnAndTheSkyDoesNot) {
       EXPECT_FALSE(backdrop_is_sky(params, -r.p_m[1], params.ground_y_m + r.p_m[2]));
       EXPECT_NEAR(r.p_m[0], params.backdrop_depth_m, 1e-3);
     }
+    // The floor ends at the backdrop, as the renderer's does: through the
+    // sky between two facades nothing returns.
+    if (r.surface == ScanSurface::kGround) {
+      EXPECT_LE(r.p_m[0], params.backdrop_depth_m + 1e-3);
+    }
     if (r.surface != ScanSurface::kScenery) continue;
     ++scenery;
     // Every scenery return lies on one of the trees' planes.

@@ -165,8 +165,10 @@ class SceneCaster {
     auto offer = [&](double t, ScanSurface s, uint8_t refl) {
       if (t < best.range_m) best = {t, s, refl};
     };
-    offer(hit_plane(ray, Vector3d(0, 0, -scene_.ground_height_m), Vector3d::UnitZ()),
-          ScanSurface::kGround, scene_.ground_reflectivity);
+    const double t_ground =
+        hit_plane(ray, Vector3d(0, 0, -scene_.ground_height_m), Vector3d::UnitZ());
+    if (ray.origin.x() + t_ground * ray.dir.x() <= scene_.ground_max_x_m)
+      offer(t_ground, ScanSurface::kGround, scene_.ground_reflectivity);
     for (const ScanPlane& wall : scene_.walls) {
       const double t = hit_plane(ray, vec(wall.point_m), vec(wall.normal));
       if (t < best.range_m && wall.solid_at) {

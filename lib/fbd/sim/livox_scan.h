@@ -13,6 +13,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -70,6 +71,8 @@ struct ScanAnchor {
 
 struct ScanScene {
   double ground_height_m = 1.5;  // the ground is the plane z = -ground_height_m
+  // The ground ends this far ahead (x); the renderer's floor stops at its backdrop.
+  double ground_max_x_m = std::numeric_limits<double>::infinity();
   uint8_t ground_reflectivity = 25;
   std::vector<ScanPlane> walls;
   std::vector<ScanPanel> panels;  // scenery

@@ -19,6 +19,7 @@ ScanScene scan_scene_of(const SceneParams& params, const CameraModel& camera) {
   const double gy = params.ground_y_m;
   ScanScene scan;
   scan.ground_height_m = gy;
+  scan.ground_max_x_m = params.backdrop_depth_m;  // seen through the sky between facades: none
   ScanPlane back;
   back.point_m = {params.backdrop_depth_m, 0.0, 0.0};
   back.normal = {-1.0, 0.0, 0.0};
