@@ -39,6 +39,15 @@ def task_of(run):
     return m.group(1) if m else "?"
 
 
+def start_of(run, task):
+    """Monodepth2's start (the study's came from KITTI): its --init file, or scratch."""
+    if task != "monodepth":
+        return ""
+    m = re.search(r'^init = "(.*)"', (run / "config.toml").read_text(), re.M)
+    init = m.group(1) if m else ""
+    return "; started from " + init if init else "; trained from scratch (no --init weights)"
+
+
 def main():
     runs = [Path(p) for p in sys.argv[1:]]
     print("Simulated data (the quick store of scripts/quickstart.sh), fbd-train --profile quick on 2 CPU")
@@ -55,7 +64,7 @@ def main():
         cols = [c for c in COLUMNS.get(task, []) if "val_" + c in best]
         print(f"**{task}** ({run.name}): {len(rows)} epochs in {seconds:.0f} s, "
               f"{fmt(number(rows[-1]['train_samples']))} training rows an epoch; "
-              f"kept epoch {fmt(number(best['epoch']))}.\n")
+              f"kept epoch {fmt(number(best['epoch']))}{start_of(run, task)}.\n")
         print("| | loss | " + " | ".join(cols) + " |")
         print("|---" * (len(cols) + 2) + "|")
         for split in ("train", "val"):
