@@ -45,5 +45,22 @@ TEST(Truth, ShakeAndClutterAreWrittenOnlyWhenSetAndReadBack) {
   EXPECT_EQ(back.frames.at(0).bbox, (std::array<int, 4>{10, 20, 5, 6}));
 }
 
+// A resumed simulation rebuilds its manifest rows from the truth files, so
+// the anchor hint must come back from them.
+TEST(Truth, TheAnchorHintIsWrittenOnlyWhenSetAndReadBack) {
+  fbd::testing::TempDir dir;
+  write_truth(dir / "plain.json", small_truth());
+  EXPECT_EQ(read_text_file(dir / "plain.json").find("anchor_azimuth_deg"), std::string::npos);
+  EXPECT_FALSE(read_truth(dir / "plain.json").entry.anchor_azimuth_deg);
+  ClipTruth t = small_truth();
+  t.entry.anchor_azimuth_deg = -2.3;
+  t.entry.anchor_elevation_deg = 4.6;
+  write_truth(dir / "hinted.json", t);
+  const ClipTruth back = read_truth(dir / "hinted.json");
+  ASSERT_TRUE(back.entry.anchor_azimuth_deg && back.entry.anchor_elevation_deg);
+  EXPECT_EQ(*back.entry.anchor_azimuth_deg, -2.3);
+  EXPECT_EQ(*back.entry.anchor_elevation_deg, 4.6);
+}
+
 }  // namespace
 }  // namespace fbd::io

@@ -9,7 +9,9 @@ namespace fbd::io {
 using nlohmann::json;
 
 namespace {
-json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+json optional_number(const std::optional<double>& v) {
+  return v ? json(*v) : json(nullptr);
+}
 std::optional<double> number_or_null(const json& j) {
   return j.is_null() ? std::nullopt : std::optional<double>(j.get<double>());
 }
@@ -28,8 +30,18 @@ void write_truth(const std::filesystem::path& path, const ClipTruth& t) {
                    {"motion", e.motion},
                    {"environment", e.environment},
                    {"split", e.split}};
-  j["camera"] = {{"fps", t.fps},         {"width", t.width},         {"height", t.height},
-                 {"zoom", t.zoom},       {"pitch_deg", t.pitch_deg}, {"readout_s", t.readout_s},
+  // The anchor hint, where the writer gave one: a resumed simulation rebuilds
+  // its manifest rows from these files.
+  if (e.anchor_azimuth_deg && e.anchor_elevation_deg) {
+    j["manifest"]["anchor_azimuth_deg"] = *e.anchor_azimuth_deg;
+    j["manifest"]["anchor_elevation_deg"] = *e.anchor_elevation_deg;
+  }
+  j["camera"] = {{"fps", t.fps},
+                 {"width", t.width},
+                 {"height", t.height},
+                 {"zoom", t.zoom},
+                 {"pitch_deg", t.pitch_deg},
+                 {"readout_s", t.readout_s},
                  {"exposure_s", t.exposure_s}};
   // Written only when set, so the files of still, plain clips keep their bytes.
   if (t.shake_px > 0) j["camera"]["shake_px"] = t.shake_px;
@@ -54,11 +66,13 @@ void write_truth(const std::filesystem::path& path, const ClipTruth& t) {
   j["events"] = events;
   json distractors = json::array();
   for (const auto& d : t.distractor_sounds)
-    distractors.push_back(
-        {{"kind", d.kind}, {"t_audio_arrival_s", d.t_audio_arrival_s}, {"distance_m", d.distance_m}});
+    distractors.push_back({{"kind", d.kind},
+                           {"t_audio_arrival_s", d.t_audio_arrival_s},
+                           {"distance_m", d.distance_m}});
   j["distractor_sounds"] = distractors;
   json frames = json::array();
-  for (const auto& f : t.frames) frames.push_back({{"t_s", f.t_s}, {"bbox", f.bbox}, {"visible", f.visible}});
+  for (const auto& f : t.frames)
+    frames.push_back({{"t_s", f.t_s}, {"bbox", f.bbox}, {"visible", f.visible}});
   j["track"] = frames;
   j["mask_file"] = t.mask_file;
   write_text_file_atomic(path, j.dump(1) + "\n");
@@ -80,6 +94,10 @@ ClipTruth read_truth(const std::filesystem::path& path) {
     t.entry.motion = m.at("motion").get<std::string>();
     t.entry.environment = m.at("environment").get<std::string>();
     t.entry.split = m.at("split").get<std::string>();
+    if (m.contains("anchor_azimuth_deg") && m.contains("anchor_elevation_deg")) {
+      t.entry.anchor_azimuth_deg = m.at("anchor_azimuth_deg").get<double>();
+      t.entry.anchor_elevation_deg = m.at("anchor_elevation_deg").get<double>();
+    }
     const json& c = j.at("camera");
     t.fps = c.at("fps");
     t.width = c.at("width");
