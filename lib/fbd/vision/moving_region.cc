@@ -20,6 +20,16 @@
 namespace fbd::vision {
 namespace {
 
+// Pyramidal Lucas–Kanade of the background's corners: window and levels.
+constexpr int kLkLevels = 3;
+const cv::Size kLkWindow(15, 15);
+
+std::vector<cv::Mat> lk_pyramid(const cv::Mat& gray) {
+  std::vector<cv::Mat> pyramid;
+  cv::buildOpticalFlowPyramid(gray, pyramid, kLkWindow, kLkLevels);
+  return pyramid;
+}
+
 // The camera's own motion from `gray` to the key frame (given as its
 // pyramid): a similarity (shift,
 // rotation, zoom — what a shaking hand does over a fraction of a second)
@@ -29,14 +39,14 @@ namespace {
 // tripod: resampling would only blur).
 cv::Mat background_motion(const std::vector<cv::Mat>& key_pyramid,
                           const std::vector<cv::Point2f>& corners, const cv::Mat& gray,
-                          cv::Size win, int levels, double ransac_px) {
+                          double ransac_px) {
   const cv::Mat identity = cv::Mat::eye(2, 3, CV_64F);
   constexpr size_t kMinCorners = 8;
   if (corners.size() < kMinCorners) return identity;
   std::vector<cv::Point2f> moved;
   std::vector<uint8_t> status;
   std::vector<float> err;
-  cv::calcOpticalFlowPyrLK(key_pyramid, gray, corners, moved, status, err, win, levels);
+  cv::calcOpticalFlowPyrLK(key_pyramid, gray, corners, moved, status, err, kLkWindow, kLkLevels);
   std::vector<cv::Point2f> from, to;
   for (size_t i = 0; i < corners.size(); ++i) {
     if (!status[i]) continue;
@@ -135,14 +145,10 @@ std::vector<cv::Mat> motions_to_key(const std::vector<cv::Mat>& gray, size_t key
     return to_key;
   }
   // The key frame's pyramid once, not once a frame.
-  constexpr int kLevels = 3;
-  const cv::Size win(15, 15);
-  std::vector<cv::Mat> key_pyramid;
-  cv::buildOpticalFlowPyramid(gray[key], key_pyramid, win, kLevels);
+  const std::vector<cv::Mat> key_pyramid = lk_pyramid(gray[key]);
   auto fit = [&](size_t k) {
     to_key[k] = k == key ? identity
-                         : background_motion(key_pyramid, corners, gray[k], win, kLevels,
-                                             o.stabilize_ransac_px);
+                         : background_motion(key_pyramid, corners, gray[k], o.stabilize_ransac_px);
   };
   auto moved = [&](size_t k) { return cv::norm(to_key[k], identity, cv::NORM_INF) > 0; };
   constexpr size_t kProbeStride = 4;
@@ -208,20 +214,18 @@ Stabilised stabilise(const std::vector<cv::Mat>& frames, size_t key, cv::Size wo
   });
   std::vector<cv::Point2f> corners;
   std::vector<cv::Mat> key_pyramid;
-  const cv::Size win(15, 15);
-  constexpr int kLevels = 3;
   for (const cv::Mat& frame : before) {
     if (frame.size() != frames[key].size()) continue;  // another view
     if (corners.empty() && o.stabilize) {
       corners = spread_corners(gray[key]);
-      cv::buildOpticalFlowPyramid(gray[key], key_pyramid, win, kLevels);
+      key_pyramid = lk_pyramid(gray[key]);
     }
     cv::Mat small_bgr, g, warped;
     cv::resize(frame, small_bgr, work, 0, 0, cv::INTER_AREA);
     cv::cvtColor(small_bgr, g, cv::COLOR_BGR2GRAY);
-    const cv::Mat a = corners.empty() ? cv::Mat::eye(2, 3, CV_64F)
-                                      : background_motion(key_pyramid, corners, g, win, kLevels,
-                                                          o.stabilize_ransac_px);
+    const cv::Mat a = corners.empty()
+                          ? cv::Mat::eye(2, 3, CV_64F)
+                          : background_motion(key_pyramid, corners, g, o.stabilize_ransac_px);
     if (cv::norm(a, cv::Mat::eye(2, 3, CV_64F), cv::NORM_INF) > 0)
       cv::warpAffine(small_bgr, warped, a, work, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
     else
