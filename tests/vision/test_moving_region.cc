@@ -76,10 +76,17 @@ TEST(MovingRegion, KeepsABodyThatStopsDeadWhenGivenTheSceneBefore) {
   };
   MovingRegionOptions off;
   off.rest_aware = false;
+  off.outline.enabled = false;
   const double without = rest_iou(segment_moving_region(frames, key, off));
-  const double with = rest_iou(segment_moving_region(frames, key, {}, before));
+  MovingRegionOptions differences_only;
+  differences_only.outline.enabled = false;
+  const double with = rest_iou(segment_moving_region(frames, key, differences_only, before));
   EXPECT_LT(without, 0.3) << "the window's median alone holds the resting block";
   EXPECT_GT(with, 0.8);
+  // The block's outline, cut while it falls, finds it at rest as well.
+  MovingRegionOptions outline_only;
+  outline_only.rest_aware = false;
+  EXPECT_GT(rest_iou(segment_moving_region(frames, key, outline_only)), 0.8);
 }
 
 // A ball whose cast shadow moves with it on the ground: the shadow darkens

@@ -12,6 +12,7 @@
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
 #include "fbd/core/parallel.h"
+#include "fbd/vision/mask_ops.h"
 #include "fbd/vision/object_track.h"
 #include "fbd/vision/optical_flow.h"
 #include "fbd/vision/pixel_median.h"
@@ -91,23 +92,6 @@ std::vector<Blob> blobs_of(const cv::Mat& fg, cv::Mat* labels, double min_area) 
     out.push_back(b);
   }
   return out;
-}
-
-// Fills the enclosed holes of a binary mask (an object whose inside matches
-// the background is still one solid object).
-void fill_holes(cv::Mat& mask) {
-  cv::Mat padded;
-  cv::copyMakeBorder(mask, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
-  cv::floodFill(padded, cv::Point(0, 0), 255);
-  cv::Mat holes = padded(cv::Rect(1, 1, mask.cols, mask.rows)) == 0;
-  mask |= holes;
-}
-
-cv::Rect grown(const cv::Rect& r, double fraction, int px, const cv::Size& frame) {
-  const int dx = static_cast<int>(std::ceil(fraction * r.width)) + px;
-  const int dy = static_cast<int>(std::ceil(fraction * r.height)) + px;
-  return cv::Rect(r.x - dx, r.y - dy, r.width + 2 * dx, r.height + 2 * dy) &
-         cv::Rect({0, 0}, frame);
 }
 
 // Corners of every part of the frame, each cell ranked on its own: a
@@ -595,7 +579,13 @@ MovingRegion segment_moving_region(const std::vector<cv::Mat>& frames, size_t ke
 
   // The colliding object moves fastest just before contact: rank the blobs of
   // the frame before the collision by their speed against the background.
-  const size_t start = key_frame > 0 && !f.blobs[key_frame - 1].empty() ? key_frame - 1 : key_frame;
+  // A body that stops dead at the key lies in the median background from
+  // there on, and a frame or two before it differs by a sliver: the
+  // nearest earlier frame with anything moving, within a third of the window.
+  size_t start = key_frame > 0 && !f.blobs[key_frame - 1].empty() ? key_frame - 1 : key_frame;
+  for (size_t back = 2;
+       f.blobs[start].empty() && back <= std::max<size_t>(2, n / 3) && back <= key_frame; ++back)
+    start = key_frame - back;
   if (f.blobs[start].empty()) return out;
   const std::vector<double> speed = blob_speeds(s, f, start, std::max(1, o.speed_frames));
   size_t best = 0;
@@ -638,6 +628,13 @@ MovingRegion segment_moving_region(const std::vector<cv::Mat>& frames, size_t ke
     if (full.empty()) continue;
     out.masks[k] = full;
     out.boxes[k] = box;
+  }
+  const OutlineResult outlined = outline_object(frames, key_frame, out.masks, out.boxes, o.outline);
+  if (outlined.outlined)
+    log::debug("moving region: outline cut in frame ", outlined.reference, ", matched in ",
+               outlined.matched, " of ", n, " frames");
+  for (size_t k = 0; k < n; ++k) {
+    if (out.boxes[k].empty()) continue;
     out.union_box = out.found_frames == 0 ? out.boxes[k] : (out.union_box | out.boxes[k]);
     ++out.found_frames;
   }

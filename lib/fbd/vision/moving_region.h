@@ -22,6 +22,8 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "fbd/vision/object_outline.h"
+
 namespace fbd::vision {
 
 struct MovingRegionOptions {
@@ -47,6 +49,9 @@ struct MovingRegionOptions {
   bool track = true;         // CSRT where the blob-to-blob walk is unsure (else never)
   int max_track_stride = 4;  // CSRT on every n-th frame (boxes interpolated) while the
                              // object moves less than half its size in n frames
+  // 5. The whole object where the difference masks hold part of it
+  // (vision/object_outline.h).
+  OutlineOptions outline;
 };
 
 struct MovingRegion {
