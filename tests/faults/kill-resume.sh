@@ -92,7 +92,9 @@ same_tree "$work/ref_build" "$work/out" "shards and merge after kills"
 echo "  shards and merge: the whole build's store, byte for byte"
 
 # ---- fbd-train ----
-train=(depth --data "$work/ref_build/store.h5" --out "$work/run" --epochs 12 --batch-size 2
+# Batches of one: three tiny clips give a handful of depth rows, and how many
+# land in training moves with the video stage; what is tested is the resume.
+train=(depth --data "$work/ref_build/store.h5" --out "$work/run" --epochs 12 --batch-size 1
   --encoder-channels 8 --residual-channels 8 --residual-blocks 2 --read-block-rows 4
   --patience 0 --threads 1 --quiet)
 # metrics.csv without its two timing columns (seconds, val_seconds).
