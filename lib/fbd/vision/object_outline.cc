@@ -6,17 +6,12 @@
 
 #include "fbd/core/log.h"
 #include "fbd/vision/mask_ops.h"
+#include "fbd/vision/object_track.h"
 #include "fbd/vision/untouched_zeros.h"
 
 namespace fbd::vision {
 
 namespace {
-
-cv::Point2d centroid_of(const cv::Mat& mask, const cv::Rect& box) {
-  const cv::Moments m = cv::moments(mask(box), true);
-  if (m.m00 <= 0) return {-1, -1};
-  return cv::Point2d(box.x + m.m10 / m.m00, box.y + m.m01 / m.m00);
-}
 
 // The reference: of the frames within three of the key, the one whose mask
 // holds the most pixels (the body's image least hidden by its own place in
@@ -134,7 +129,8 @@ OutlineResult outline_object(const std::vector<cv::Mat>& frames, size_t key,
   cv::Mat weight;
   cv::dilate(shape, weight, cv::Mat());
   const cv::Mat templ = frames[ref](tbox).clone();
-  const cv::Point2d ref_centroid = centroid_of(masks[ref], boxes[ref]);
+  cv::Point2d ref_centroid;
+  const bool have_centroid = mask_centroid(masks[ref], boxes[ref], &ref_centroid);
 
   std::vector<cv::Point> shift(n, cv::Point(0, 0));
   std::vector<bool> matched(n, false);
@@ -159,12 +155,10 @@ OutlineResult outline_object(const std::vector<cv::Mat>& frames, size_t key,
       std::vector<cv::Point> guesses{last_shift +
                                      cv::Point(static_cast<int>(std::lround(step.x * gap)),
                                                static_cast<int>(std::lround(step.y * gap)))};
-      if (!masks[k].empty() && !boxes[k].empty() && ref_centroid.x >= 0) {
-        const cv::Point2d c = centroid_of(masks[k], boxes[k]);
-        if (c.x >= 0)
-          guesses.emplace_back(static_cast<int>(std::lround(c.x - ref_centroid.x)),
-                               static_cast<int>(std::lround(c.y - ref_centroid.y)));
-      }
+      cv::Point2d c;
+      if (have_centroid && !boxes[k].empty() && mask_centroid(masks[k], boxes[k], &c))
+        guesses.emplace_back(static_cast<int>(std::lround(c.x - ref_centroid.x)),
+                             static_cast<int>(std::lround(c.y - ref_centroid.y)));
       cv::Rect search;
       for (const cv::Point& g : guesses) search |= tbox + g;
       search = grown(search, 0.0, o.search_px, size);
