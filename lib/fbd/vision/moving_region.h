@@ -19,6 +19,9 @@
 //     as near the prediction) is it walked again with a CSRT tracker,
 //     keeping the foreground inside the tracked box; the tracker runs from
 //     the collision frame over the unsure frames and a few beyond them.
+//  5. Outline: where those masks hold only slivers of a body that moves
+//     less than its size (it lies in the median where it stays longest),
+//     its outline is cut once and found in every frame (object_outline.h).
 #include <opencv2/core.hpp>
 #include <vector>
 
