@@ -8,6 +8,9 @@ jobs="${FBD_JOBS:-$(nproc)}"
 mkdir -p "$build"
 # ccache keys on paths relative to the checkout, so clean clones (CI) hit the cache.
 export CCACHE_BASEDIR="$root"
+# A precompiled LibTorch header is about 570 MB, and ccache hashes it for
+# every source that uses it (3 s each) unless it may remember the hash.
+export CCACHE_INODECACHE="${CCACHE_INODECACHE:-true}"
 log="$build/configure.log"
 if ! cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release "$@" >"$log" 2>&1; then
   cat "$log" >&2
