@@ -19,6 +19,7 @@
 #include "fbd/core/config_text.h"
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
+#include "fbd/core/threads.h"
 #include "fbd/dataset/builder.h"
 #include "fbd/eval/evaluate.h"
 #include "fbd/eval/experiment.h"
@@ -448,6 +449,39 @@ TEST_F(EvaluateTest, BadExperimentFilesAreRefusedBeforeAnyWork) {
   m = message_of([&] { evaluate(c); });
   EXPECT_NE(m.find("sonar"), std::string::npos) << m;
   EXPECT_FALSE(fs::exists(tmp / "out"));
+}
+
+// Recordings run two at a time; one at a time must give the same rows in the
+// same order. The rows of the networks may differ in their last bits with
+// LibTorch's thread count, so the rows compared are the physics delay's and
+// the oracle's, and every row's identity.
+TEST_F(EvaluateTest, OneRecordingAtATimeGivesTheSameRowsInTheSameOrder) {
+  ASSERT_GE(num_threads(), 2) << "the suite's run must have had two workers";
+  ASSERT_GE(test_sequences().size(), 2u);
+  testing::TempDir tmp;
+  EvalConfig c = config(tmp / "out");
+  const int threads = num_threads();
+  set_num_threads(1);
+  const EvalOutcome o = evaluate(c);
+  set_num_threads(threads);
+  EXPECT_EQ(o.recordings, outcome_->recordings);
+  EXPECT_EQ(o.failed, outcome_->failed);
+  for (const std::string name : {"frame-rate", "distance"}) {
+    const auto one = read_event_rows(tmp / "out" / name / "per_event.csv");
+    const auto two = read_event_rows(*root_ / "results" / name / "per_event.csv");
+    ASSERT_EQ(one.size(), two.size()) << name;
+    int compared = 0;
+    for (size_t i = 0; i < one.size(); ++i) {
+      ASSERT_EQ(std::tie(one[i].clip_id, one[i].sequence, one[i].fps, one[i].method),
+                std::tie(two[i].clip_id, two[i].sequence, two[i].fps, two[i].method))
+          << name << " row " << i;
+      if (one[i].method != "physics" && one[i].method != "oracle") continue;
+      EXPECT_EQ(one[i].est_m, two[i].est_m) << name << " row " << i;
+      EXPECT_EQ(one[i].t_video_est_s, two[i].t_video_est_s) << name << " row " << i;
+      compared += one[i].est_m.has_value();
+    }
+    EXPECT_GT(compared, 0) << name;
+  }
 }
 
 TEST_F(EvaluateTest, AnUnreadableRecordingCostsOnlyItsRows) {

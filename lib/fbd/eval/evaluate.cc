@@ -13,9 +13,11 @@
 #include "fbd/core/atomic_file.h"
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
+#include "fbd/core/parallel.h"
 #include "fbd/core/progress.h"
 #include "fbd/core/stats.h"
 #include "fbd/core/stopwatch.h"
+#include "fbd/core/threads.h"
 #include "fbd/dataset/chain_settings.h"
 #include "fbd/eval/correspondence_eval.h"
 #include "fbd/eval/experiment.h"
@@ -151,6 +153,19 @@ EventRow pipeline_row(const StoreSequence& s, int fps, const MethodInfo& m,
   }
   return r;
 }
+
+// What every pipeline run gave one recording.
+struct RecordingRuns {
+  std::optional<io::ClipTruth> truth;
+  std::map<std::string, infer::RecordingEstimate> estimates;  // by run name
+  std::map<std::string, std::string> run_failures;            // runs that could not run
+  std::string failure;                                        // the recording could not be read
+  infer::StageSeconds stages;
+  int events = 0;
+};
+
+// Recordings evaluated at once (at most the thread count).
+constexpr int kRecordingWorkers = 2;
 
 std::string fmt(double v, const char* f = "%.3f") {
   char buf[64];
@@ -313,20 +328,15 @@ EvalOutcome evaluate(const EvalConfig& config) {
                          (off != offsets.physics_s.end() ? off->second : 0.0));
     return r;
   };
-  std::vector<EventRow> rows;
-  EvalOutcome outcome;
-  infer::StageSeconds stages;
-  int events = 0;
-  Progress progress("evaluating", static_cast<int64_t>(wanted.empty() ? 0 : clips.size()),
-                    "recordings");
-  for (const auto& sequences : clips) {
-    if (wanted.empty()) break;  // only correspondence experiments
+  // Phase 1, a worker per recording: decode, segment, time and regress with
+  // every run. The recordings are independent and the chain alone fills
+  // little more than one core (its stages are serial between the parallel
+  // segmentation), so two recordings at a time nearly halve the stage.
+  auto run_recording = [&](const std::vector<const StoreSequence*>& sequences) {
+    RecordingRuns out;
     const StoreSequence& first = *sequences.front();
     const fs::path video = manifest.resolve(first.source_video);
-    const std::optional<io::ClipTruth> truth = read_truth_of(manifest, first.clip_id);
-    std::map<std::string, infer::RecordingEstimate> estimates;  // by run name
-    std::map<std::string, std::string> run_failures;            // runs that could not run
-    std::string failure;
+    out.truth = read_truth_of(manifest, first.clip_id);
     try {
       // One reader and one audio track serve every run over the recording.
       const auto t_audio = Clock::now();
@@ -334,7 +344,7 @@ EvalOutcome evaluate(const EvalConfig& config) {
       if (!reader.has_audio())
         throw_input_error(video.string(), "has no audio stream (the collision sound is needed)");
       const io::AudioTrack track = reader.read_audio(store.build.audio_rate_hz);
-      stages.audio += seconds_since(t_audio);
+      out.stages.audio += seconds_since(t_audio);
       const io::CameraIntrinsics camera =
           rig && !rig->cameras.empty()
               ? rig->camera_for(first.clip_id)
@@ -346,14 +356,14 @@ EvalOutcome evaluate(const EvalConfig& config) {
         const infer::MaskMethod masks = method->masks;
         infer::PipelineOptions po;
         if (method->truth_masks) {
-          const fs::path file = truth && !truth->mask_file.empty()
-                                    ? manifest.path.parent_path() / "truth" / truth->mask_file
+          const fs::path file = out.truth && !out.truth->mask_file.empty()
+                                    ? manifest.path.parent_path() / "truth" / out.truth->mask_file
                                     : fs::path();
           if (file.empty() || !fs::exists(file)) {
-            run_failures[run] = "no truth masks for this recording (simulated data only)";
+            out.run_failures[run] = "no truth masks for this recording (simulated data only)";
             continue;
           }
-          po.mask_source = std::make_shared<clip::TruthMasks>(file, truth->events);
+          po.mask_source = std::make_shared<clip::TruthMasks>(file, out.truth->events);
         }
         po.chain = dataset::chain_options(store.build, choices, camera, std::nullopt, speed);
         po.chain.max_distance_m = config.max_distance_m;
@@ -367,16 +377,50 @@ EvalOutcome evaluate(const EvalConfig& config) {
         const infer::Pipeline pipeline(po, masks == infer::MaskMethod::kMavnet ? net : nullptr,
                                        depth);
         infer::RecordingEstimate est = pipeline.run(reader, track, segmentations);
-        stages += est.seconds;
-        events += static_cast<int>(est.events.size());
-        estimates[run] = std::move(est);
+        out.stages += est.seconds;
+        out.events += static_cast<int>(est.events.size());
+        out.estimates[run] = std::move(est);
       }
     } catch (const Error& e) {
       log::error(e.what());
-      failure = e.what();
-      ++outcome.failed;
-      estimates.clear();
+      out.failure = e.what();
+      out.estimates.clear();
     }
+    return out;
+  };
+  std::vector<RecordingRuns> ran(clips.size());
+  const int workers = std::min(num_threads(), kRecordingWorkers);
+  const auto t_recordings = Clock::now();
+  if (!wanted.empty()) {  // else only correspondence experiments
+    Progress progress("evaluating", static_cast<int64_t>(clips.size()), "recordings");
+    const std::vector<std::exception_ptr> errors = parallel_for(
+        static_cast<int64_t>(clips.size()),
+        [&](int64_t i) {
+          ran[static_cast<size_t>(i)] = run_recording(clips[static_cast<size_t>(i)]);
+          progress.advance();
+        },
+        workers);
+    progress.finish();
+    for (const std::exception_ptr& e : errors)
+      if (e) std::rethrow_exception(e);  // not a bad recording: a bug or no memory
+  }
+  const double recordings_s = seconds_since(t_recordings);
+
+  // Phase 2, in order: the rows (the monocular networks read the store).
+  std::vector<EventRow> rows;
+  EvalOutcome outcome;
+  infer::StageSeconds stages;
+  int events = 0;
+  for (size_t clip = 0; clip < clips.size() && !wanted.empty(); ++clip) {
+    const std::vector<const StoreSequence*>& sequences = clips[clip];
+    const StoreSequence& first = *sequences.front();
+    const std::optional<io::ClipTruth>& truth = ran[clip].truth;
+    const std::map<std::string, infer::RecordingEstimate>& estimates = ran[clip].estimates;
+    const std::map<std::string, std::string>& run_failures = ran[clip].run_failures;
+    const std::string& failure = ran[clip].failure;
+    stages += ran[clip].stages;
+    events += ran[clip].events;
+    if (!failure.empty()) ++outcome.failed;
     ++outcome.recordings;
 
     for (const StoreSequence* s : sequences) {
@@ -467,9 +511,7 @@ EvalOutcome evaluate(const EvalConfig& config) {
             rows.push_back(std::move(r));
           }
       }
-    progress.advance();
   }
-  progress.finish();
 
   outcome.rows = static_cast<int>(rows.size());
   outcome.seconds = seconds_since(start);
@@ -477,10 +519,13 @@ EvalOutcome evaluate(const EvalConfig& config) {
   auto share = [&](double s) {
     return pipeline_s > 0 ? fmt(100 * s / pipeline_s, "%.0f %%") : "—";
   };
+  // The stages' seconds add up over the workers; the rate is of the wall.
   const std::string speed_line =
-      std::to_string(events) + " events in " + fmt(pipeline_s, "%.1f") + " s of pipeline time (" +
-      (pipeline_s > 0 ? fmt(events / pipeline_s, "%.2f") : std::string("—")) +
-      " events/s over every pipeline run); shares: audio " + share(stages.audio) + ", chain " +
+      std::to_string(events) + " events in " + fmt(recordings_s, "%.1f") + " s (" +
+      (recordings_s > 0 ? fmt(events / recordings_s, "%.2f") : std::string("—")) +
+      " events/s over every pipeline run, " + std::to_string(workers) +
+      " recording(s) at a time; " + fmt(pipeline_s, "%.1f") +
+      " s of pipeline time summed over them); shares: audio " + share(stages.audio) + ", chain " +
       share(stages.chain) + " (impacts " + share(stages.impacts) + ", decode " +
       share(stages.decode) + ", masks " + share(stages.masks) + ", contact timing " +
       share(stages.timing) + "), depth regressor " + share(stages.depth);
