@@ -19,9 +19,12 @@
 #include "fbd/models/mavnet.h"
 #include "fbd/models/parameter_count.h"
 #include "fbd/models/resnet.h"
+#include "fbd/models/transposed_conv2x.h"
 
 namespace fbd::models {
 namespace {
+
+namespace nn = torch::nn;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kSampleRateHz = 48000;
@@ -283,6 +286,50 @@ TEST(LogMel, SineAtAFilterCentrePeaksInThatFilter) {
 }
 
 // ---- determinism -----------------------------------------------------------------------------
+
+// The sub-pixel form of the up blocks' transposed convolution must give
+// ConvTranspose2d's values and gradients, start from its initial weights and
+// keep its parameter names, so that either loads the other's model files.
+TEST(TransposedConv2x, EqualsConvTranspose2dInValuesGradientsAndParameters) {
+  for (const bool bias : {false, true}) {
+    torch::manual_seed(3);
+    nn::ConvTranspose2d reference(
+        nn::ConvTranspose2dOptions(6, 3, 4).stride(2).padding(1).bias(bias));
+    torch::manual_seed(3);
+    TransposedConv2x ours(6, 3, bias);
+    EXPECT_TRUE(torch::equal(ours->weight, reference->weight)) << "the same initial draw";
+    std::vector<std::string> names, reference_names;
+    for (const auto& p : ours->named_parameters()) names.push_back(p.key());
+    for (const auto& p : reference->named_parameters()) reference_names.push_back(p.key());
+    EXPECT_EQ(names, reference_names);
+
+    // Another weight than the initial one, so that no symmetry of the draw helps.
+    torch::manual_seed(4);
+    {
+      torch::NoGradGuard no_grad;
+      reference->weight.copy_(torch::randn_like(reference->weight));
+      ours->weight.copy_(reference->weight);
+      if (bias) {
+        reference->bias.copy_(torch::randn_like(reference->bias));
+        ours->bias.copy_(reference->bias);
+      }
+    }
+    // Odd sizes and a non-square map: every phase and border is used.
+    const torch::Tensor x = torch::randn({2, 6, 5, 7}).requires_grad_();
+    const torch::Tensor want = reference->forward(x);
+    const torch::Tensor got = ours->forward(x);
+    ASSERT_EQ(shape(got), (Shape{2, 3, 10, 14}));
+    EXPECT_LT((got - want).abs().max().item<float>(), 1e-5);
+
+    const torch::Tensor upstream = torch::randn_like(want);
+    const auto g_want = torch::autograd::grad({want}, {x, reference->weight}, {upstream});
+    const auto g_got = torch::autograd::grad({got}, {x, ours->weight}, {upstream});
+    for (size_t i = 0; i < 2; ++i)
+      EXPECT_LT((g_got[i] - g_want[i]).abs().max().item<float>(),
+                1e-5 * std::max(1.0f, g_want[i].abs().max().item<float>()))
+          << (i == 0 ? "input" : "weight") << " gradient";
+  }
+}
 
 TEST(Models, SameSeedSameNetwork) {
   torch::NoGradGuard no_grad;

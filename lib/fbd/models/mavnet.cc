@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "fbd/core/error.h"
+#include "fbd/models/transposed_conv2x.h"
 
 namespace fbd::models {
 
@@ -29,8 +30,7 @@ nn::Sequential down_block(int64_t in, int64_t out) {
 // Transposed 4x4 convolution: doubles H and W. The outermost block outputs
 // the mask logits, so it has neither a norm nor an activation.
 nn::Sequential up_block(int64_t in, int64_t out, bool outermost) {
-  nn::Sequential block(nn::ConvTranspose2d(
-      nn::ConvTranspose2dOptions(in, out, 4).stride(2).padding(1).bias(outermost)));
+  nn::Sequential block(TransposedConv2x(in, out, /*bias=*/outermost));
   if (!outermost) {
     block->push_back(nn::BatchNorm2d(out));
     block->push_back(nn::ReLU());
