@@ -23,10 +23,12 @@ for e in "${experiments[@]}"; do args+=(--experiment "$e"); done
 mkdir -p "$results/eval"
 "$build/bin/fbd-eval" --config "$root/configs/fbd-eval.toml" --data "$store" --models "$runs" \
   "${args[@]}" --out "$results/eval"
+dirs=()
+for e in "${experiments[@]}"; do dirs+=("$results/eval/$(basename "$e" .toml)"); done
+/usr/bin/python3 "$root/scripts/plot-eval.py" --simulated "${dirs[@]}"
 : >"$results/evaluation.md.tmp"
 for e in "${experiments[@]}"; do
   name="$(basename "$e" .toml)"
-  /usr/bin/python3 "$root/scripts/plot-eval.py" --simulated "$results/eval/$name"
   cat "$results/eval/$name/table.md" >>"$results/evaluation.md.tmp"
   echo >>"$results/evaluation.md.tmp"
 done

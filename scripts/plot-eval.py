@@ -1,9 +1,10 @@
 #!/usr/bin/python3
 """Plots an evaluation's results: errors.png and cdf.png beside the CSVs.
 
-Usage: /usr/bin/python3 scripts/plot-eval.py [--simulated] RESULTS_DIR
+Usage: /usr/bin/python3 scripts/plot-eval.py [--simulated] RESULTS_DIR [RESULTS_DIR ...]
 
-Reads RESULTS_DIR/summary.csv (write_summary_csv) and RESULTS_DIR/per_event.csv
+For each folder (the rest still run where one lacks a file), reads
+RESULTS_DIR/summary.csv (write_summary_csv) and RESULTS_DIR/per_event.csv
 (write_event_rows) and writes
   errors.png  median error per group, one bar per method, p25-p75 error bars
               (the study's bar charts);
@@ -226,39 +227,49 @@ def plot_maps(rows, simulated, path):
     plt.close(fig)
 
 
-def main(argv):
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("results_dir", help="folder with summary.csv and per_event.csv")
-    p.add_argument("--simulated", action="store_true",
-                   help="say in the titles that the data are simulated")
-    args = p.parse_args(argv)
-    summary_path = os.path.join(args.results_dir, "summary.csv")
+def plot_results_dir(results_dir, simulated_flag):
+    """Draws one experiment's plots; returns 0, or 2 for a missing file."""
+    summary_path = os.path.join(results_dir, "summary.csv")
     if os.path.exists(summary_path):
         summary = read_csv(summary_path)
         # Per-pair tables have a set column; per-event ones of the same metric
         # (an fbd-eval that does not score pairs yet) are plotted as below.
         if metric_of(summary) == "correspondence" and summary and "set" in summary[0]:
-            plot_precision_recall(summary, args.simulated,
-                                  os.path.join(args.results_dir, "precision_recall.png"))
+            plot_precision_recall(summary, simulated_flag,
+                                  os.path.join(results_dir, "precision_recall.png"))
             return 0
-    maps_path = os.path.join(args.results_dir, "maps.csv")
+    maps_path = os.path.join(results_dir, "maps.csv")
     if not os.path.exists(summary_path) and os.path.exists(maps_path):
         rows = read_csv(maps_path)
         if rows:
-            plot_maps(rows, args.simulated, os.path.join(args.results_dir, "maps.png"))
+            plot_maps(rows, simulated_flag, os.path.join(results_dir, "maps.png"))
         return 0
-    paths = {n: os.path.join(args.results_dir, n) for n in ("summary.csv", "per_event.csv")}
+    paths = {n: os.path.join(results_dir, n) for n in ("summary.csv", "per_event.csv")}
     for path in paths.values():
         if not os.path.exists(path):
             print(f"error: {path}: no such file", file=sys.stderr)
             return 2
     summary = read_csv(paths["summary.csv"])
     events = read_csv(paths["per_event.csv"])
-    simulated = args.simulated or any(truthy(r.get("simulated")) for r in summary)
+    simulated = simulated_flag or any(truthy(r.get("simulated")) for r in summary)
     metric = metric_of(summary)
-    plot_errors(summary, metric, simulated, os.path.join(args.results_dir, "errors.png"))
-    plot_cdf(summary, events, metric, simulated, os.path.join(args.results_dir, "cdf.png"))
+    plot_errors(summary, metric, simulated, os.path.join(results_dir, "errors.png"))
+    plot_cdf(summary, events, metric, simulated, os.path.join(results_dir, "cdf.png"))
     return 0
+
+
+def main(argv):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("results_dir", nargs="+",
+                   help="folders with summary.csv and per_event.csv (one per experiment)")
+    p.add_argument("--simulated", action="store_true",
+                   help="say in the titles that the data are simulated")
+    args = p.parse_args(argv)
+    # One process for every folder: matplotlib's import is most of a plot's time.
+    code = 0
+    for results_dir in args.results_dir:
+        code = max(code, plot_results_dir(results_dir, args.simulated))
+    return code
 
 
 if __name__ == "__main__":
