@@ -18,37 +18,37 @@ mkdir -p "$runs" "$results"
 common=(--config "$root/configs/fbd-train.toml" --profile quick --data "$store")
 
 # Two chains side by side, because neither fills both cores alone: MAVNet's
-# small convolutions run no faster on two threads than on one, while
-# Monodepth2 gains about 1.5x from the second. The audio encoder and MAVNet
-# (which starts from it) run in the background on one thread, logging to
-# RUNS/audio-mavnet.log; the depth regressors and Monodepth2 run here.
+# and the depth regressors' small networks gain little from a second thread,
+# while Monodepth2 gains about 1.5x from it. The audio encoder, MAVNet (which
+# starts from it) and the depth regressors run in the background on one
+# thread, logging to RUNS/background.log; Monodepth2 runs here.
 export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"  # no spinning while the other chain runs
-log="$runs/audio-mavnet.log"
-echo "train: audio encoder, then MAVNet from it, on one thread in the background (log: $log)"
+log="$runs/background.log"
+echo "train: the audio encoder, MAVNet and the depth regressors on one thread in the background (log: $log)"
 (
   child=
   trap 'kill $child 2>/dev/null; exit 143' TERM  # take the running fbd-train along
-  "$train" audio "${common[@]}" --threads 1 --out "$runs/audio" &
-  child=$!
-  wait "$child"
-  "$train" mavnet "${common[@]}" --threads 1 --out "$runs/mavnet" \
-    --audio-model "$runs/audio/model.pt" &
-  child=$!
-  wait "$child"
+  one() {
+    echo "train: $1 into $runs/$2"
+    "$train" "$1" "${common[@]}" --threads 1 --out "$runs/$2" "${@:3}" &
+    child=$!
+    wait "$child"
+  }
+  one audio audio
+  one mavnet mavnet --audio-model "$runs/audio/model.pt"
+  one depth depth
+  # The study's audio-learning ablation: onset labels, and no highlight.
+  one depth depth-indirect --target indirect
+  one depth depth-no-highlight --highlight=false
 ) >"$log" 2>&1 &
 background=$!
 trap 'kill "$background" 2>/dev/null || true' EXIT
 echo "train: the monocular baseline (Monodepth2 from scratch on the LiDAR depth maps) into $runs/monodepth"
 "$train" monodepth "${common[@]}" --out "$runs/monodepth"
-echo "train: depth regressor into $runs/depth"
-"$train" depth "${common[@]}" --out "$runs/depth"
-echo "train: the ablations: depth regressor on onset labels, and without the highlight"
-"$train" depth "${common[@]}" --out "$runs/depth-indirect" --target indirect
-"$train" depth "${common[@]}" --out "$runs/depth-no-highlight" --highlight=false
-echo "train: waiting for the audio encoder and MAVNet"
+echo "train: waiting for the background chain"
 if ! wait "$background"; then
   tail -n 20 "$log" >&2
-  echo "error: $log: the audio encoder or MAVNet failed (its last lines above)" >&2
+  echo "error: $log: a run of the background chain failed (its last lines above)" >&2
   exit 1
 fi
 trap - EXIT

@@ -60,7 +60,9 @@ TrainConfig train_profile(const std::string& name, const std::string& task) {
       c.read_block_rows = 32;
       break;
     case Task::kMonodepth:  // ~2 GFLOP a 256x160 frame for a step; ~200 frames an epoch
-      c.epochs = 8;
+      // On a quick store the validation loss moves little after epoch 3
+      // (0.60 at 3, 0.58 at 8), and an epoch costs 20-35 s of the quickstart.
+      c.epochs = 6;
       c.batch_size = 8;
       break;
     case Task::kDepth:  // the 2-D blocks over [64 x 1000] maps dominate
