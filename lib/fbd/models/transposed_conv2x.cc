@@ -32,11 +32,12 @@ torch::Tensor phase_taps() {
 }  // namespace
 
 torch::Tensor TransposedConv2xImpl::forward(const torch::Tensor& x) {
-  static const torch::Tensor taps = phase_taps();
   const int64_t in = weight.size(0), out = weight.size(1);
   // [out, row phase, column phase, in, 3, 3] → the 4*out kernels in pixel
-  // shuffle's channel order (c * 4 + row phase * 2 + column phase).
-  const torch::Tensor t = taps.to(weight.options());
+  // shuffle's channel order (c * 4 + row phase * 2 + column phase). The
+  // taps are 24 numbers: made per call rather than kept in a static tensor
+  // that would outlive LibTorch's allocator at exit.
+  const torch::Tensor t = phase_taps().to(weight.options());
   const torch::Tensor kernels =
       torch::einsum("icyx,pay,qbx->cpqiab", {weight, t, t}).reshape({out * 4, in, 3, 3});
   torch::Tensor y = torch::pixel_shuffle(torch::conv2d(x, kernels, {}, /*stride=*/1, /*padding=*/1),
