@@ -7,6 +7,7 @@
 #include "fbd/audio/highpass.h"
 #include "fbd/audio/lowpass.h"
 #include "fbd/core/error.h"
+#include "fbd/core/strprintf.h"
 
 namespace fbd::audio {
 namespace {
@@ -92,12 +93,6 @@ double added_power(const std::vector<float>& x, size_t begin, size_t end, size_t
     bg = pieces[pieces.size() / 2];
   }
   return std::max(0.0, power(begin, end) - bg);
-}
-
-std::string fmt(const char* f, double a, double b = 0, double c = 0) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, f, a, b, c);
-  return buf;
 }
 
 }  // namespace
@@ -218,12 +213,12 @@ BangResult search_bang(const io::AudioTrack& track, double t0_s, double t1_s,
   for (const Bang& b : result.candidates)
     if (!result.bang || b.snr_db > result.bang->snr_db) result.bang = b;
   if (!result.bang) {
-    result.reason =
-        fmt("no rise in %.0f-%.0f Hz %.0f dB above its background", o.band_low_hz, o.band_high_hz,
-            o.min_snr_db) +
-        fmt(" in %.2f-%.2f s", t0_s, t1_s) +
-        (std::isfinite(largest_db) ? fmt(" (largest %.1f dB at %.2f s)", largest_db, largest_t_s)
-                                   : std::string());
+    result.reason = strprintf("no rise in %.0f-%.0f Hz %.0f dB above its background", o.band_low_hz,
+                              o.band_high_hz, o.min_snr_db) +
+                    strprintf(" in %.2f-%.2f s", t0_s, t1_s) +
+                    (std::isfinite(largest_db)
+                         ? strprintf(" (largest %.1f dB at %.2f s)", largest_db, largest_t_s)
+                         : std::string());
     if (result.voice_like)
       result.reason += "; " + std::to_string(result.voice_like) + " voice-like";
     if (result.slow) result.reason += "; " + std::to_string(result.slow) + " too slow (wind)";

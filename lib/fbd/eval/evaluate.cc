@@ -17,6 +17,7 @@
 #include "fbd/core/progress.h"
 #include "fbd/core/stats.h"
 #include "fbd/core/stopwatch.h"
+#include "fbd/core/strprintf.h"
 #include "fbd/core/threads.h"
 #include "fbd/dataset/chain_settings.h"
 #include "fbd/eval/correspondence_eval.h"
@@ -166,12 +167,6 @@ struct RecordingRuns {
 
 // Recordings evaluated at once (at most the thread count).
 constexpr int kRecordingWorkers = 2;
-
-std::string fmt(double v, const char* f = "%.3f") {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 }  // namespace
 
@@ -517,14 +512,14 @@ EvalOutcome evaluate(const EvalConfig& config) {
   outcome.seconds = seconds_since(start);
   const double pipeline_s = stages.audio + stages.chain + stages.depth;
   auto share = [&](double s) {
-    return pipeline_s > 0 ? fmt(100 * s / pipeline_s, "%.0f %%") : "—";
+    return pipeline_s > 0 ? strprintf("%.0f %%", 100 * s / pipeline_s) : "—";
   };
   // The stages' seconds add up over the workers; the rate is of the wall.
   const std::string speed_line =
-      std::to_string(events) + " events in " + fmt(recordings_s, "%.1f") + " s (" +
-      (recordings_s > 0 ? fmt(events / recordings_s, "%.2f") : std::string("—")) +
+      std::to_string(events) + " events in " + strprintf("%.1f", recordings_s) + " s (" +
+      (recordings_s > 0 ? strprintf("%.2f", events / recordings_s) : std::string("—")) +
       " events/s over every pipeline run, " + std::to_string(workers) +
-      " recording(s) at a time; " + fmt(pipeline_s, "%.1f") +
+      " recording(s) at a time; " + strprintf("%.1f", pipeline_s) +
       " s of pipeline time summed over them); shares: audio " + share(stages.audio) + ", chain " +
       share(stages.chain) + " (impacts " + share(stages.impacts) + ", decode " +
       share(stages.decode) + ", masks " + share(stages.masks) + ", contact timing " +

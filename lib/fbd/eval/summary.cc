@@ -9,16 +9,11 @@
 #include <tuple>
 
 #include "fbd/core/stats.h"
+#include "fbd/core/strprintf.h"
 #include "fbd/io/csv.h"
 
 namespace fbd::eval {
 namespace {
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 // CSV cells: the shortest exact text; empty when there is nothing to report.
 std::string cell(double v, int n) {
@@ -38,13 +33,13 @@ const StudyValue* study_for(const Experiment& e, const std::string& method,
 }
 
 std::string metres(const std::optional<double>& v) {
-  return v ? fmt("%.2f", *v) : kDash;
+  return v ? strprintf("%.2f", *v) : kDash;
 }
 std::string percent(const std::optional<double>& v) {
-  return v ? fmt("%.1f", 100 * *v) + " %" : kDash;
+  return v ? strprintf("%.1f", 100 * *v) + " %" : kDash;
 }
 std::string millis(const std::optional<double>& v) {
-  return v ? fmt("%.1f", *v) : kDash;
+  return v ? strprintf("%.1f", *v) : kDash;
 }
 
 std::optional<double> median_of(const Spread& s) {
@@ -53,7 +48,7 @@ std::optional<double> median_of(const Spread& s) {
 
 std::string range(const Spread& s, const char* f) {
   if (s.n == 0) return kDash;
-  return fmt(f, s.p25) + "\u2013" + fmt(f, s.p75);
+  return strprintf(f, s.p25) + "\u2013" + strprintf(f, s.p75);
 }
 
 // A study that published only a mean still gets its number shown, marked.
@@ -235,7 +230,8 @@ std::string summary_table_markdown(const Experiment& e, const std::vector<Summar
     const auto& c = s.video_vs_240_ms;
     std::string ratio = kDash;
     const int fps = e.group_by == GroupBy::kFps ? std::atoi(s.group.c_str()) : 0;
-    if (fps > 0 && c.n > 0 && c.median > 0) ratio = fmt("%.1f", 1000.0 / fps / c.median) + "\u00d7";
+    if (fps > 0 && c.n > 0 && c.median > 0)
+      ratio = strprintf("%.1f", 1000.0 / fps / c.median) + "\u00d7";
     out += table_row({s.group, s.method, counts(s), millis(median_of(s.video_err_ms)),
                       range(s.video_err_ms, "%.1f"), millis(median_of(c)), ratio,
                       st ? millis(st->median_ms) : kDash});

@@ -7,5 +7,4 @@ fbd_add_module(infer
   SOURCES ${FBD_INFER_SOURCES}
   PUBLIC_LINKS fbd::train fbd::clip fbd::io fbd::core
   PRIVATE_LINKS nlohmann_json::nlohmann_json opencv_imgcodecs)
-target_precompile_headers(fbd_infer PRIVATE <torch/torch.h>)
-fbd_use_pch_with_ccache(fbd_infer)
+fbd_precompile_header(fbd_infer <torch/torch.h>)

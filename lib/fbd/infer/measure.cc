@@ -11,6 +11,7 @@
 #include "fbd/core/atomic_file.h"
 #include "fbd/core/error.h"
 #include "fbd/core/stopwatch.h"
+#include "fbd/core/strprintf.h"
 #include "fbd/infer/flash_measure.h"
 #include "fbd/infer/model_folder.h"
 #include "fbd/infer/monocular_depth.h"
@@ -22,12 +23,6 @@
 namespace fbd::infer {
 namespace fs = std::filesystem;
 namespace {
-
-std::string fmt(double v, const char* f) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 struct Window {
   double t0_s = -1e300, t1_s = 1e300;
@@ -78,7 +73,7 @@ void check_against_clip(const MeasureConfig& config, const Window& w, const io::
   for (int fps : config.fps)
     if (fps > capture_fps * 1.01)
       throw_input_error(clip, "--fps " + std::to_string(fps) + ": the clip was captured at " +
-                                  fmt(capture_fps, "%.4g") + " fps; it has no faster rate");
+                                  strprintf("%.4g", capture_fps) + " fps; it has no faster rate");
 }
 
 // Flash events: each flash seen with the bang heard seconds later
@@ -423,12 +418,15 @@ void write_measurement_json(const fs::path& path, const Measurement& m) {
 void write_measurement_csv(const fs::path& path, const Measurement& m) {
   io::CsvWriter csv({"event", "index", "fps", "method", "t_video_s", "t_audio_s", "depth_m",
                      "uncertainty_m", "box_x", "box_y", "box_w", "box_h", "quality", "reason"});
-  auto opt = [](const std::optional<double>& v) { return v ? fmt(*v, "%.9g") : std::string(); };
+  auto opt = [](const std::optional<double>& v) {
+    return v ? strprintf("%.9g", *v) : std::string();
+  };
   for (const MeasuredEvent& e : m.events)
     csv.add_row({e.event, std::to_string(e.index), std::to_string(e.fps), e.method,
-                 opt(e.t_video_s), opt(e.t_audio_s), opt(e.depth_m), fmt(e.uncertainty_m, "%.6g"),
-                 std::to_string(e.box[0]), std::to_string(e.box[1]), std::to_string(e.box[2]),
-                 std::to_string(e.box[3]), e.quality, e.reason});
+                 opt(e.t_video_s), opt(e.t_audio_s), opt(e.depth_m),
+                 strprintf("%.6g", e.uncertainty_m), std::to_string(e.box[0]),
+                 std::to_string(e.box[1]), std::to_string(e.box[2]), std::to_string(e.box[3]),
+                 e.quality, e.reason});
   csv.save(path);
 }
 
@@ -436,16 +434,17 @@ std::string measurement_table(const Measurement& m) {
   std::ostringstream o;
   o << m.clip << ": " << m.impacts << " impact(s)";
   if (m.flashes > 0) o << ", " << m.flashes << " flash(es)";
-  o << "; temperature " << fmt(m.temperature_c, "%.1f") << " °C (" << m.temperature_source
-    << "), speed of sound " << fmt(m.speed_of_sound_mps, "%.1f") << " m/s; audio-video offset "
-    << fmt(m.av_offset_s * 1e3, "%.2f") << " ms (" << m.offset_source << ")\n";
+  o << "; temperature " << strprintf("%.1f", m.temperature_c) << " °C (" << m.temperature_source
+    << "), speed of sound " << strprintf("%.1f", m.speed_of_sound_mps)
+    << " m/s; audio-video offset " << strprintf("%.2f", m.av_offset_s * 1e3) << " ms ("
+    << m.offset_source << ")\n";
   if (m.scene && m.scene->ok()) {
     const SceneDepth& s = *m.scene;
     o << "scene depth: " << s.depth_m.cols << "x" << s.depth_m.rows << " map of the frame at "
-      << fmt(s.t_frame_s, "%.4f") << " s, anchored on " << s.fit.anchors_used << " impact(s)"
+      << strprintf("%.4f", s.t_frame_s) << " s, anchored on " << s.fit.anchors_used << " impact(s)"
       << (s.fit.outliers ? " (" + std::to_string(s.fit.outliers) + " outlier(s))" : "")
       << (s.fit.anchors_used > 1
-              ? ", median misfit " + fmt(100 * s.fit.median_rel_residual, "%.1f") + " %"
+              ? ", median misfit " + strprintf("%.1f", 100 * s.fit.median_rel_residual) + " %"
               : "")
       << "\n";
   }
@@ -453,7 +452,7 @@ std::string measurement_table(const Measurement& m) {
   o << "event   index  fps  method   t_video_s  t_audio_s  depth_m   ±m     quality  box / "
        "reason\n";
   auto cell = [](const std::optional<double>& v, const char* f) {
-    return v ? fmt(*v, f) : std::string("—");
+    return v ? strprintf(f, *v) : std::string("—");
   };
   for (const MeasuredEvent& e : m.events) {
     char line[256];
@@ -461,7 +460,7 @@ std::string measurement_table(const Measurement& m) {
                   e.event.c_str(), e.index, e.fps, e.method.c_str(),
                   cell(e.t_video_s, "%.4f").c_str(), cell(e.t_audio_s, "%.4f").c_str(),
                   cell(e.depth_m, "%.2f").c_str(),
-                  e.depth_m ? fmt(e.uncertainty_m, "%.2f").c_str() : "—",
+                  e.depth_m ? strprintf("%.2f", e.uncertainty_m).c_str() : "—",
                   e.quality.empty() ? "—" : e.quality.c_str());
     o << line;
     if (e.depth_m)

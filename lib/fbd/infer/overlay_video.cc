@@ -9,7 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "fbd/core/strprintf.h"
 #include "fbd/core/time_base.h"
+#include "fbd/infer/drawing_style.h"
 #include "fbd/infer/output_path.h"
 #include "fbd/io/media_reader.h"
 #include "fbd/io/media_writer.h"
@@ -18,14 +20,7 @@ namespace fbd::infer {
 namespace {
 
 const cv::Scalar kBox{0, 220, 0}, kContact{40, 40, 230}, kOnset{0, 220, 255};
-const cv::Scalar kWhite{255, 255, 255}, kShade{30, 30, 30};
-constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
+const cv::Scalar kShade{30, 30, 30};
 
 // One impact as drawn: the first of its events (highest rate) places the
 // contact; every event of it gets a line of text.
@@ -67,7 +62,8 @@ std::vector<Shown> shown_events(const Measurement& m, const std::vector<double>&
       it->t_onset_frame_s = nearest(frame_times, *e.t_audio_s);
     }
     std::string line = "impact " + std::to_string(e.index) + ": ";
-    line += e.depth_m ? fmt("%.2f", *e.depth_m) + " +/- " + fmt("%.2f", e.uncertainty_m) + " m"
+    line += e.depth_m ? strprintf("%.2f", *e.depth_m) + " +/- " +
+                            strprintf("%.2f", e.uncertainty_m) + " m"
                       : std::string("no depth");
     line += "  " + e.method + ", " + std::to_string(e.fps) + " fps";
     if (!e.quality.empty()) line += ", " + e.quality;
@@ -190,13 +186,13 @@ void write_overlay(const std::filesystem::path& path, const Measurement& m,
         paint.box(box, contact ? kContact : kBox);
         const cv::Rect b = paint.to_out(box);
         if (contact)
-          paint.label("CONTACT t=" + fmt("%.4f", s.t_contact_s) + " s",
+          paint.label("CONTACT t=" + strprintf("%.4f", s.t_contact_s) + " s",
                       {b.x, b.y - paint.line_height() - 2}, kContact);
       }
       if (contact) paint.border(kContact);
       if (onset) {
         paint.border(kOnset);
-        paint.label("SOUND t=" + fmt("%.4f", *s.t_onset_s) + " s",
+        paint.label("SOUND t=" + strprintf("%.4f", *s.t_onset_s) + " s",
                     {out.cols / 2, out.rows - 2 * paint.line_height() - 8}, kOnset);
       }
       for (const std::string& line : s.lines) {
@@ -204,7 +200,8 @@ void write_overlay(const std::filesystem::path& path, const Measurement& m,
         text_y += paint.line_height();
       }
     }
-    paint.label("t=" + fmt("%.4f", f.t_s) + " s", {8, out.rows - paint.line_height() - 8}, kWhite);
+    paint.label("t=" + strprintf("%.4f", f.t_s) + " s", {8, out.rows - paint.line_height() - 8},
+                kWhite);
     const double t_out_s = f.t_s - t_shift_s;
     audio_until(std::lround((t_out_s + 0.1) * wc.sample_rate_hz));
     writer.write_frame(out, t_out_s);

@@ -9,24 +9,19 @@
 
 #include "fbd/core/atomic_file.h"
 #include "fbd/core/error.h"
+#include "fbd/core/strprintf.h"
+#include "fbd/infer/drawing_style.h"
 #include "fbd/infer/output_path.h"
 #include "fbd/io/media_reader.h"
 
 namespace fbd::infer {
 namespace {
 
-const cv::Scalar kWhite{255, 255, 255}, kBlack{0, 0, 0}, kGrid{225, 225, 225};
+const cv::Scalar kBlack{0, 0, 0}, kGrid{225, 225, 225};
 const cv::Scalar kWave{110, 110, 110}, kSample{70, 70, 70}, kText{30, 30, 30};
-constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 constexpr double kSmall = 0.42, kTitle = 0.55;
 constexpr int kLeft = 80, kRight = 20;
 constexpr int kLegend = 300;  // right of an event's panel
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 void text(cv::Mat& img, const std::string& s, cv::Point at, double scale = kSmall,
           const cv::Scalar& colour = kText, int thickness = 1) {
@@ -66,7 +61,7 @@ std::string tick_label(double v, double step) {
   const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
   char f[16];
   std::snprintf(f, sizeof f, "%%.%df", decimals);
-  return fmt(f, std::abs(v) < step * 1e-6 ? 0.0 : v);
+  return strprintf(f, std::abs(v) < step * 1e-6 ? 0.0 : v);
 }
 
 void x_ticks(cv::Mat& img, const Axes& a, const std::string& unit, bool labels) {
@@ -186,9 +181,10 @@ void draw_event(cv::Mat& img, cv::Rect track_area, cv::Rect wave_area, const Mea
   std::string title =
       "impact " + std::to_string(e.index) + "  " + e.method + "  " + std::to_string(e.fps) + " fps";
   if (e.depth_m)
-    title += "   depth " + fmt("%.2f", *e.depth_m) + " +/- " + fmt("%.2f", e.uncertainty_m) + " m";
+    title += "   depth " + strprintf("%.2f", *e.depth_m) + " +/- " +
+             strprintf("%.2f", e.uncertainty_m) + " m";
   if (!e.quality.empty()) title += "  (" + e.quality + ")";
-  if (t_o) title += "   delay " + fmt("%.2f", (*t_o - t_c) * 1e3) + " ms";
+  if (t_o) title += "   delay " + strprintf("%.2f", (*t_o - t_c) * 1e3) + " ms";
   text(img, title, {kLeft, track_area.y - 10}, kTitle, kBlack, 1);
 
   // Time span: the contact and onset with a few of the rate's frames each side.
@@ -304,13 +300,13 @@ void draw_event(cv::Mat& img, cv::Rect track_area, cv::Rect wave_area, const Mea
     entry(kPlotFitAfter, "fit after it", 0);
     text(img, "(model: " + model_name(split->fit) + ")", {lx + 24, ly});
     ly += 15;
-    entry(kPlotMeeting, "paths meet t=" + fmt("%.4f", fit.t_meet_s) + " s", 1);
+    entry(kPlotMeeting, "paths meet t=" + strprintf("%.4f", fit.t_meet_s) + " s", 1);
   } else {
     text(img, "too few frames to fit paths", {lx, ly});
     ly += 15;
   }
-  if (e.t_video_s) entry(kPlotContact, "contact (measured) t=" + fmt("%.4f", t_c) + " s", 3);
-  if (t_o) entry(kPlotOnset, "sound onset t=" + fmt("%.4f", *t_o) + " s", 3);
+  if (e.t_video_s) entry(kPlotContact, "contact (measured) t=" + strprintf("%.4f", t_c) + " s", 3);
+  if (t_o) entry(kPlotOnset, "sound onset t=" + strprintf("%.4f", *t_o) + " s", 3);
 }
 
 }  // namespace
@@ -332,9 +328,9 @@ cv::Mat draw_timeline_plot(const Measurement& m, const io::AudioTrack& track,
                      " measured event(s)";
   if (panels < static_cast<int>(m.events.size()))
     line += " (the first " + std::to_string(panels) + " drawn)";
-  line += "   speed of sound " + fmt("%.1f", m.speed_of_sound_mps) + " m/s at " +
-          fmt("%.1f", m.temperature_c) + " C   audio-video offset " +
-          fmt("%.2f", m.av_offset_s * 1e3) + " ms (" + m.offset_source + ")";
+  line += "   speed of sound " + strprintf("%.1f", m.speed_of_sound_mps) + " m/s at " +
+          strprintf("%.1f", m.temperature_c) + " C   audio-video offset " +
+          strprintf("%.2f", m.av_offset_s * 1e3) + " ms (" + m.offset_source + ")";
   text(img, line, {kLeft, 44});
 
   const int plot_w = width - kLeft - kRight;

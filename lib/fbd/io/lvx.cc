@@ -10,11 +10,11 @@
 #include "fbd/core/atomic_file.h"
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
+#include "fbd/core/math_constants.h"
 #include "fbd/io/lvx_internal.h"
 
 namespace fbd::io {
 namespace fs = std::filesystem;
-constexpr double kPi = 3.14159265358979323846;
 
 namespace lvx_detail {
 

@@ -12,15 +12,14 @@
 
 #include "fbd/core/atomic_file.h"
 #include "fbd/core/error.h"
+#include "fbd/core/math_constants.h"
 #include "fbd/io/lvx.h"
 
 namespace fbd::io {
 namespace fs = std::filesystem;
-constexpr double kPi = 3.14159265358979323846;
 
 LidarPoint apply_extrinsic(const LidarExtrinsic& e, const LidarPoint& p) {
   if (is_no_return(p)) return p;
-  constexpr double kRadPerDeg = kPi / 180.0;
   const double cr = std::cos(e.roll_deg * kRadPerDeg), sr = std::sin(e.roll_deg * kRadPerDeg);
   const double cp = std::cos(e.pitch_deg * kRadPerDeg), sp = std::sin(e.pitch_deg * kRadPerDeg);
   const double cy = std::cos(e.yaw_deg * kRadPerDeg), sy = std::sin(e.yaw_deg * kRadPerDeg);

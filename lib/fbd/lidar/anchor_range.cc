@@ -19,6 +19,7 @@
 
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
+#include "fbd/core/math_constants.h"
 #include "fbd/core/stats.h"
 #include "fbd/lidar/anchor_centre.h"
 #include "fbd/lidar/euclidean_clusters.h"
@@ -28,8 +29,6 @@ namespace {
 
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kRadPerDeg = kPi / 180.0;
 // Angular scores get this floor so two clusters a hair off the axis (or the
 // hint) are not told apart by a ratio of tiny angles.
 constexpr double kAngleFloorDeg = 1.0;

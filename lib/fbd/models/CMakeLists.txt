@@ -7,5 +7,4 @@ fbd_add_module(models
   PUBLIC_LINKS fbd::core ${TORCH_LIBRARIES})
 # Every source includes LibTorch's module API; parsing it once per target instead
 # of once per file is most of this module's compile time.
-target_precompile_headers(fbd_models PRIVATE <torch/nn.h>)
-fbd_use_pch_with_ccache(fbd_models)
+fbd_precompile_header(fbd_models <torch/nn.h>)

@@ -4,11 +4,10 @@
 #include <cmath>
 
 #include "fbd/core/error.h"
+#include "fbd/core/math_constants.h"
 
 namespace fbd::sim {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 double one_pole_alpha(double cutoff_hz, double fs) {
   return 1.0 - std::exp(-2 * kPi * std::min(cutoff_hz, 0.45 * fs) / fs);

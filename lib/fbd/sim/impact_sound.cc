@@ -5,11 +5,11 @@
 #include <string>
 
 #include "fbd/core/error.h"
+#include "fbd/core/math_constants.h"
 
 namespace fbd::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kMaxAutoDurationS = 2.0;
 constexpr double kMinAutoDurationS = 0.05;
 
@@ -85,10 +85,6 @@ void require_positive(double value, const char* field, const char* what) {
 double lognormal(Rng& rng, double sigma) {
   std::normal_distribution<double> n(0.0, sigma);
   return std::exp(n(rng));
-}
-
-double uniform(Rng& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
 }
 
 double auto_duration_s(const ModalRecipe& r) {

@@ -7,13 +7,12 @@
 #include <random>
 
 #include "fbd/core/error.h"
+#include "fbd/core/math_constants.h"
 
 namespace fbd::sim {
 namespace {
 
 using Eigen::Vector3d;
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kRadPerDeg = kPi / 180.0;
 constexpr double kNoHit = std::numeric_limits<double>::infinity();
 constexpr double kMinT = 1e-9;
 constexpr size_t kPointsPerPackage = 96;

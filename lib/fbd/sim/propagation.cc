@@ -6,11 +6,10 @@
 #include <string>
 
 #include "fbd/core/error.h"
+#include "fbd/core/math_constants.h"
 
 namespace fbd::sim {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 using Complex = std::complex<double>;
 

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "fbd/core/error.h"
+#include "fbd/core/math_constants.h"
 
 namespace fbd::sim {
 
@@ -32,7 +33,6 @@ struct VideoRenderer::Primitive {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 using Prim = VideoRenderer::Primitive;
 
 cv::Vec3f to_vec(const Bgr& c) {

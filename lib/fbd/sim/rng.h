@@ -33,6 +33,11 @@ inline uint64_t stream_seed(uint64_t seed, uint64_t clip_index, RngStream stream
                     static_cast<uint64_t>(stream));
 }
 
+// A draw in [lo, hi): libstdc++ computes lo + (hi - lo) * u for u in [0, 1).
+inline double uniform(Rng& rng, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
+
 inline Rng make_rng(uint64_t seed, uint64_t clip_index, RngStream stream) {
   return Rng(stream_seed(seed, clip_index, stream));
 }

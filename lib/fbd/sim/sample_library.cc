@@ -6,13 +6,12 @@
 
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
+#include "fbd/core/math_constants.h"
 #include "fbd/io/audio_file.h"
 
 namespace fbd::sim {
 namespace fs = std::filesystem;
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 bool is_audio_file(const fs::path& p) {
   std::string ext = p.extension().string();

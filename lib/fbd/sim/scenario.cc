@@ -5,18 +5,16 @@
 #include <cstdio>
 
 #include "fbd/core/error.h"
+#include "fbd/core/math_constants.h"
 #include "fbd/sim/camera_model.h"
 #include "fbd/sim/rng.h"
 
 namespace fbd::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-double uniform(Rng& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
+bool chance(Rng& rng, double p) {
+  return uniform(rng, 0.0, 1.0) < p;
 }
-bool chance(Rng& rng, double p) { return uniform(rng, 0.0, 1.0) < p; }
 template <typename T>
 const T& pick(Rng& rng, const std::vector<T>& v) {
   return v[std::uniform_int_distribution<size_t>(0, v.size() - 1)(rng)];
@@ -25,14 +23,15 @@ const T& pick(Rng& rng, const std::vector<T>& v) {
 std::vector<const ObjectSpec*> allowed_objects(const SimulationConfig& c) {
   std::vector<const ObjectSpec*> out;
   for (const ObjectSpec& s : object_catalog()) {
-    const bool material_ok = c.materials.empty() ||
-                             std::find(c.materials.begin(), c.materials.end(), to_string(s.material)) !=
-                                 c.materials.end();
-    const bool object_ok =
-        c.objects.empty() || std::find(c.objects.begin(), c.objects.end(), s.name) != c.objects.end();
+    const bool material_ok =
+        c.materials.empty() || std::find(c.materials.begin(), c.materials.end(),
+                                         to_string(s.material)) != c.materials.end();
+    const bool object_ok = c.objects.empty() ||
+                           std::find(c.objects.begin(), c.objects.end(), s.name) != c.objects.end();
     if (material_ok && object_ok) out.push_back(&s);
   }
-  if (out.empty()) throw_input_error("objects", "no object matches the chosen materials and objects");
+  if (out.empty())
+    throw_input_error("objects", "no object matches the chosen materials and objects");
   return out;
 }
 
@@ -62,7 +61,9 @@ double half_height_m(const SimulationConfig& c, double zoom, double z) {
 
 }  // namespace
 
-std::string motion_label(const ClipPlan& plan) { return to_string(plan.bodies.at(0).motion); }
+std::string motion_label(const ClipPlan& plan) {
+  return to_string(plan.bodies.at(0).motion);
+}
 
 std::string object_label(const ClipPlan& plan) {
   const BodyPlan& b = plan.bodies.at(0);
@@ -120,11 +121,13 @@ ClipPlan plan_clip(const SimulationConfig& c, int index) {
 
   // Distances uniform in log space: the study's clips spread over 2–50 m with
   // many near ones; log-uniform keeps both ends populated.
-  p.target_distance_m = std::exp(uniform(rng, std::log(c.distance_min_m), std::log(c.distance_max_m)));
+  p.target_distance_m =
+      std::exp(uniform(rng, std::log(c.distance_min_m), std::log(c.distance_max_m)));
   if (c.distance_min_m == c.distance_max_m) p.target_distance_m = c.distance_min_m;
   p.ground_y_m = uniform(rng, 1.2, 1.6);
   p.temperature_c = c.temperature_c + uniform(rng, -c.temperature_spread_c, c.temperature_spread_c);
-  p.av_offset_s = 1e-3 * std::normal_distribution<double>(c.av_offset_mean_ms, c.av_offset_std_ms)(rng);
+  p.av_offset_s =
+      1e-3 * std::normal_distribution<double>(c.av_offset_mean_ms, c.av_offset_std_ms)(rng);
   p.snr_db = uniform(rng, c.snr_db_min, c.snr_db_max);
   const bool indoor = is_indoor(p.environment);
   p.exposure_s = c.auto_exposure ? auto_exposure_s(c.exposure_ms * 1e-3, p.fps, indoor, u_exposure)
@@ -141,7 +144,8 @@ ClipPlan plan_clip(const SimulationConfig& c, int index) {
   const bool fall_ok = motion_allowed(c, "free_fall");
   BodyPlan main;
   if ((walk_ok || hammer_ok) && (!fall_ok || chance(rng, c.human_motion_share))) {
-    main.motion = (walk_ok && (!hammer_ok || chance(rng, 0.5))) ? MotionKind::kWalking : MotionKind::kHammer;
+    main.motion =
+        (walk_ok && (!hammer_ok || chance(rng, 0.5))) ? MotionKind::kWalking : MotionKind::kHammer;
     main.object = main.motion == MotionKind::kWalking ? "walking" : "hammer";
   } else {
     main.motion = MotionKind::kFreeFall;
@@ -268,7 +272,8 @@ namespace {
 // Concatenation of several single-motion trajectories.
 class CompositeModel : public TrajectoryModel {
  public:
-  explicit CompositeModel(std::vector<std::pair<Trajectory, int>> parts) : parts_(std::move(parts)) {}
+  explicit CompositeModel(std::vector<std::pair<Trajectory, int>> parts)
+      : parts_(std::move(parts)) {}
   Pose pose(double t_s, int body) const override {
     const auto& [traj, local] = parts_.at(static_cast<size_t>(body));
     return traj.pose(t_s, local);

@@ -7,11 +7,10 @@
 #include <random>
 
 #include "fbd/core/error.h"
+#include "fbd/core/math_constants.h"
 
 namespace fbd::sim {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 uint64_t hash3(int64_t a, int64_t b, uint64_t seed) {
   return splitmix64(splitmix64(static_cast<uint64_t>(a) * 0x9E3779B1ull + seed) ^

@@ -5,19 +5,14 @@
 #include <random>
 
 #include "fbd/core/error.h"
+#include "fbd/core/math_constants.h"
 
 namespace fbd::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 double smoothstep(double u) {
   u = std::clamp(u, 0.0, 1.0);
   return u * u * (3.0 - 2.0 * u);
-}
-
-double uniform(Rng& rng, double lo, double hi) {
-  return lo + (hi - lo) * std::uniform_real_distribution<double>(0.0, 1.0)(rng);
 }
 
 // Offset of the lowest point from the centre (x, y; y down) at a roll angle.

@@ -11,5 +11,4 @@ fbd_add_module(train
   PUBLIC_LINKS fbd::models fbd::clip fbd::dataset fbd::io ${TORCH_LIBRARIES}
   PRIVATE_LINKS nlohmann_json::nlohmann_json gloo)
 target_compile_definitions(fbd_train PRIVATE USE_C10D_GLOO)
-target_precompile_headers(fbd_train PRIVATE <torch/torch.h>)
-fbd_use_pch_with_ccache(fbd_train)
+fbd_precompile_header(fbd_train <torch/torch.h>)

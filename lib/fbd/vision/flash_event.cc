@@ -7,6 +7,7 @@
 
 #include "fbd/core/error.h"
 #include "fbd/core/stats.h"
+#include "fbd/core/strprintf.h"
 
 namespace fbd::vision {
 namespace {
@@ -16,12 +17,6 @@ struct Step {
   size_t first_bright = 0;  // frame index
   double step_levels = 0, snr = 0;
 };
-
-std::string fmt(const char* f, double a, double b = 0) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, f, a, b);
-  return buf;
-}
 
 }  // namespace
 
@@ -147,14 +142,15 @@ FlashResult FlashDetector::detect() const {
   }
   if (result.flashes.empty()) {
     if (!stayed_up_s.empty())
-      result.reason =
-          fmt("a luminance step at %.3f s stayed up for %.1f s (a light or the scene "
-              "changed, not a flash)",
-              *std::min_element(stayed_up_s.begin(), stayed_up_s.end()), options_.max_flash_s);
+      result.reason = strprintf(
+          "a luminance step at %.3f s stayed up for %.1f s (a light or the scene "
+          "changed, not a flash)",
+          *std::min_element(stayed_up_s.begin(), stayed_up_s.end()), options_.max_flash_s);
     else
-      result.reason = "no luminance step above " + fmt("%.0f", options_.min_step_sigmas) +
+      result.reason = "no luminance step above " + strprintf("%.0f", options_.min_step_sigmas) +
                       " sigma of the frame-to-frame noise in " + std::to_string(n) +
-                      " frames (largest " + fmt("%.1f sigma at %.3f s)", largest_snr, largest_t_s);
+                      " frames (largest " +
+                      strprintf("%.1f sigma at %.3f s)", largest_snr, largest_t_s);
   }
   return result;
 }

@@ -1,0 +1,18 @@
+#pragma once
+// printf-style formatting into a std::string (std::format is C++20), for the
+// numbers of log lines, tables and plot labels.
+#include <cstdio>
+#include <string>
+
+namespace fbd {
+
+template <typename... Args>
+std::string strprintf(const char* format, Args... args) {
+  const int n = std::snprintf(nullptr, 0, format, args...);
+  if (n <= 0) return {};
+  std::string out(static_cast<size_t>(n), '\0');
+  std::snprintf(out.data(), out.size() + 1, format, args...);
+  return out;
+}
+
+}  // namespace fbd
