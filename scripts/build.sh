@@ -11,8 +11,15 @@ export CCACHE_BASEDIR="$root"
 # A precompiled LibTorch header is about 570 MB, and ccache hashes it for
 # every source that uses it (3 s each) unless it may remember the hash.
 export CCACHE_INODECACHE="${CCACHE_INODECACHE:-true}"
+# Ninja where it is installed (install-deps.sh installs it): it schedules the
+# whole build at once, where Make waits on each folder's targets. A build
+# folder keeps the generator it was first configured with.
+generator=()
+if [ ! -f "$build/CMakeCache.txt" ] && command -v ninja >/dev/null 2>&1; then
+  generator=(-G Ninja)
+fi
 log="$build/configure.log"
-if ! cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release "$@" >"$log" 2>&1; then
+if ! cmake -S "$root" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release "$@" >"$log" 2>&1; then
   cat "$log" >&2
   echo "error: CMake configure failed (log: $log)" >&2
   exit 1

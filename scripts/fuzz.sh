@@ -35,7 +35,7 @@ mkdir -p "$build"
 export CCACHE_BASEDIR="$root"
 log="$build/configure.log"
 if ! CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DFBD_FUZZ=ON \
-  -DCMAKE_BUILD_TYPE=RelWithDebInfo >"$log" 2>&1; then
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFBD_UNITY_BUILD=OFF >"$log" 2>&1; then
   cat "$log" >&2
   echo "error: CMake configure of the fuzzing build failed (log: $log)" >&2
   exit 1

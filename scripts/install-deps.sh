@@ -5,6 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake pkg-config ccache git
+  ninja-build  # scripts/build.sh: keeps both cores busy to the end of a build
   clang libclang-rt-14-dev  # scripts/fuzz.sh: libFuzzer and the sanitizer runtimes (tests/fuzz)
   libtorch-dev
   libgloo-dev  # headers c10d's ProcessGroupGloo.hpp includes (lib/fbd/train/distributed.cc)

@@ -18,11 +18,12 @@ bash "$root/scripts/install-deps.sh"
 if [[ $sanitize == 1 ]]; then
   # The suites of the modules that read files and run the clip chain; the
   # networks' suites run LibTorch's kernels, which the sanitizers cannot see
-  # into, for many minutes.
+  # into, for many minutes. Their sources are compiled one by one here
+  # (unity off), which also proves each includes what it uses.
   suites="${FBD_SANITIZE_SUITES:-test_core test_io test_audio test_lidar test_vision test_clip}"
   build="${FBD_BUILD_DIR:-$root/build-sanitize}"
   FBD_BUILD_DIR="$build" FBD_BUILD_TARGETS="$suites" bash "$root/scripts/build.sh" \
-    -DFBD_SANITIZE=ON -DFBD_BUILD_BENCHMARKS=OFF
+    -DFBD_SANITIZE=ON -DFBD_BUILD_BENCHMARKS=OFF -DFBD_UNITY_BUILD=OFF
   export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:halt_on_error=1}"
   export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/tests/support/lsan.supp:print_suppressions=0}"
   export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
