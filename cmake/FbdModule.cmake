@@ -1,11 +1,12 @@
 # Batched ("unity") compilation of the library modules. LibTorch's headers take
 # about 14 s to parse (6 s to load as a precompiled header) in every source that
-# includes them, OpenCV's and PCL's a few seconds more; compiling a module's
-# sources a batch at a time pays that once per batch, which halves a first
-# build. -DFBD_UNITY_BUILD=OFF compiles each source on its own (a check that
-# every source includes what it uses).
+# includes them, OpenCV's and PCL's a few seconds more, and each source emits
+# its own copy of the inline code they instantiate; compiling a module's
+# sources a batch at a time pays that once per batch, and a first build takes
+# about 40 % of the time. -DFBD_UNITY_BUILD=OFF compiles each source on its
+# own (a check that every source includes what it uses).
 option(FBD_UNITY_BUILD "Compile each library module's sources in batches" ON)
-set(FBD_UNITY_BATCH_SIZE 8 CACHE STRING "Sources per batch of a unity build")
+set(FBD_UNITY_BATCH_SIZE 16 CACHE STRING "Sources per batch of a unity build")
 
 # fbd_unity_batches(OUT_VAR NAME SOURCES...): writes the batch files of module
 # NAME into the build folder and returns their paths. A batch includes its

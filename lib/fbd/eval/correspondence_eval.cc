@@ -13,6 +13,7 @@
 #include "fbd/core/progress.h"
 #include "fbd/dataset/store_schema.h"
 #include "fbd/eval/summary.h"
+#include "fbd/eval/table_cells.h"
 #include "fbd/io/csv.h"
 #include "fbd/train/training_store.h"
 
@@ -25,8 +26,6 @@ namespace schema = dataset::schema;
 // Rows read and scored at once: their crops, flow and audio are a few MB
 // for the study's 128 px crops, whatever the store's size.
 constexpr uint64_t kBlockRows = 256;
-
-const char* kDash = "\u2014";
 
 // One pair set of the store (/pairs/test or /multi/test): what is needed to
 // choose rows and name them, read whole (a few ints per row); the images,
@@ -199,17 +198,6 @@ std::string cell(T v) {
   char buf[32];
   const auto res = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, res.ptr);
-}
-
-std::string percent(double v) {
-  if (std::isnan(v)) return kDash;
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f %%", 100 * v);
-  return buf;
-}
-
-std::string percent(const std::optional<double>& v) {
-  return v ? percent(*v) : kDash;
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include "fbd/core/stats.h"
 #include "fbd/core/strprintf.h"
+#include "fbd/eval/table_cells.h"
 #include "fbd/io/csv.h"
 
 namespace fbd::eval {
@@ -23,8 +24,6 @@ std::string cell(double v, int n) {
   return std::string(buf, res.ptr);
 }
 
-const char* kDash = "\u2014";
-
 const StudyValue* study_for(const Experiment& e, const std::string& method,
                             const std::string& group) {
   for (const auto& s : e.study)
@@ -34,9 +33,6 @@ const StudyValue* study_for(const Experiment& e, const std::string& method,
 
 std::string metres(const std::optional<double>& v) {
   return v ? strprintf("%.2f", *v) : kDash;
-}
-std::string percent(const std::optional<double>& v) {
-  return v ? strprintf("%.1f", 100 * *v) + " %" : kDash;
 }
 std::string millis(const std::optional<double>& v) {
   return v ? strprintf("%.1f", *v) : kDash;

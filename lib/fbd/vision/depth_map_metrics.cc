@@ -7,13 +7,12 @@
 #include <vector>
 
 #include "fbd/core/error.h"
+#include "fbd/core/math_constants.h"
 #include "fbd/core/stats.h"
 
 namespace fbd::vision {
 
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string size_text(const cv::Mat& m) {
   return std::to_string(m.cols) + "x" + std::to_string(m.rows);

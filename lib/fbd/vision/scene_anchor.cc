@@ -9,6 +9,7 @@
 
 #include "fbd/core/enum_names.h"
 #include "fbd/core/error.h"
+#include "fbd/core/math_constants.h"
 #include "fbd/core/stats.h"
 
 namespace fbd::vision {
@@ -49,8 +50,6 @@ cv::Mat anchor_region_pixels(const cv::Mat& object_mask, AnchorRegion region) {
 }
 
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 bool positive_finite(double v) {
   return std::isfinite(v) && v > 0;
