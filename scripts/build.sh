@@ -8,8 +8,9 @@ jobs="${FBD_JOBS:-$(nproc)}"
 mkdir -p "$build"
 # ccache keys on paths relative to the checkout, so clean clones (CI) hit the cache.
 export CCACHE_BASEDIR="$root"
-# A precompiled LibTorch header is about 570 MB, and ccache hashes it for
-# every source that uses it (3 s each) unless it may remember the hash.
+# A precompiled LibTorch header (-DFBD_UNITY_BUILD=OFF) is about 570 MB, and
+# ccache hashes it for every source that uses it (3 s each) unless it may
+# remember the hash.
 export CCACHE_INODECACHE="${CCACHE_INODECACHE:-true}"
 # Ninja where it is installed (install-deps.sh installs it): it schedules the
 # whole build at once, where Make waits on each folder's targets. A build
