@@ -179,6 +179,7 @@ TEST(MovingRegion, TracksWhereAnotherBlobIsAboutAsNearThePrediction) {
 // each frame, with sensor noise.
 struct ShakyScene {
   std::vector<cv::Mat> frames, ball_truth, walker_truth;
+  std::vector<cv::Matx23d> world_to_frame;  // each frame's shake
   size_t key_frame = 0;
 };
 
@@ -217,6 +218,7 @@ ShakyScene shaky_scene(uint64_t seed, double shake_sigma_px = 1.5, double shake_
     a.at<double>(1, 2) += shakes ? dy : 0.0;
     cv::Mat seen, ball_seen, walker_seen;
     cv::warpAffine(w, seen, a, w.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
+    s.world_to_frame.push_back(cv::Matx23d(a.ptr<double>()));
     cv::warpAffine(ball, ball_seen, a, w.size(), cv::INTER_NEAREST);
     cv::warpAffine(walker, walker_seen, a, w.size(), cv::INTER_NEAREST);
     cv::Mat noise(seen.size(), CV_16SC3);
@@ -275,6 +277,41 @@ TEST(MovingRegion, StabilisingIsWhatCopesWithTheShake) {
   const double without = mean_iou(segment_moving_region(s.frames, s.key_frame, off));
   EXPECT_GT(with, 0.6);
   EXPECT_GT(with, without + 0.2);
+}
+
+cv::Point2d apply(const cv::Matx23d& a, const cv::Point2d& p) {
+  return {a(0, 0) * p.x + a(0, 1) * p.y + a(0, 2), a(1, 0) * p.x + a(1, 1) * p.y + a(1, 2)};
+}
+
+TEST(MovingRegion, GivesTheCameraMotionToTheKeyFrameInSourcePixels) {
+  // The timing compares the object's positions with the camera's motion
+  // taken out, so the stabilisation's similarities come back at the source
+  // size (segmented here at half of it): a background point of each frame
+  // lands where the key frame saw it.
+  const ShakyScene s = shaky_scene(11, 4.0, 0.5);
+  MovingRegionOptions o;
+  o.track = false;
+  o.work_width = 160;
+  const MovingRegion r = segment_moving_region(s.frames, s.key_frame, o);
+  ASSERT_EQ(r.camera_to_key.size(), s.frames.size());
+  double worst = 0;
+  for (size_t k = 0; k < s.frames.size(); ++k) {
+    cv::Matx23d world_from_k;
+    cv::invertAffineTransform(s.world_to_frame[k], world_from_k);
+    for (double x = 60; x <= 260; x += 50)
+      for (double y = 40; y <= 140; y += 50) {
+        const cv::Point2d world = apply(world_from_k, {x, y});
+        const cv::Point2d in_key = apply(s.world_to_frame[s.key_frame], world);
+        worst = std::max(worst, cv::norm(apply(r.camera_to_key[k], {x, y}) - in_key));
+      }
+  }
+  EXPECT_LT(worst, 0.3);
+  // A camera on a tripod: none, or mappings that move nothing.
+  const ShakyScene still = shaky_scene(11, 4.0, 0.5, 1000);
+  for (const cv::Matx23d& a : segment_moving_region(still.frames, still.key_frame, o).camera_to_key)
+    for (double x = 60; x <= 260; x += 50)
+      for (double y = 40; y <= 140; y += 50)
+        EXPECT_LT(cv::norm(apply(a, {x, y}) - cv::Point2d(x, y)), 0.2);
 }
 
 TEST(MovingRegion, AShakeThatStartsLateIsRemovedToo) {

@@ -50,6 +50,42 @@ TEST(VideoEventsTest, LinearBounceAt240FpsIsSubMillisecond) {
   }
 }
 
+TEST(VideoEventsTest, AShakingCameraIsTakenOutByEachFramesMotionToTheReference) {
+  // A hand-held phone: every frame shifted by a smooth shake of a few pixels
+  // (more than a far object moves a frame). Each frame's motion to the reference
+  // (what the segmenter's stabilisation gives) puts the positions back where
+  // a still camera would have seen them, on both tracks.
+  SyntheticMotion m;  // a far ball at 60 fps: 0.6 px a frame in, 0.4 out
+  m.fps = 60;
+  m.frames = 24;
+  m.t_contact_s = 0.2013;
+  m.v_in_px_s = {6, 36};
+  m.v_out_px_s = {6, -24};
+  m.noise_dn = 1.0;
+  auto frames = make_synthetic_clip(m);
+  std::vector<ObjectFrame> unknown = frames;
+  for (size_t k = 0; k < frames.size(); ++k) {
+    const double phase = static_cast<double>(k);  // about 3 Hz
+    const cv::Matx23d shake(1, 0, 2.5 * std::sin(0.33 * phase), 0, 1,
+                            2.0 * std::cos(0.29 * phase + 1.0));
+    cv::warpAffine(frames[k].bgr, frames[k].bgr, shake, frames[k].bgr.size(), cv::INTER_LINEAR,
+                   cv::BORDER_REFLECT);
+    cv::warpAffine(frames[k].mask, frames[k].mask, shake, frames[k].mask.size(), cv::INTER_NEAREST);
+    unknown[k].bgr = frames[k].bgr;
+    unknown[k].mask = frames[k].mask;
+    frames[k].to_reference = cv::Matx23d(1, 0, -shake(0, 2), 0, 1, -shake(1, 2));
+  }
+  for (const auto& [name, o] : trackers()) {
+    const VideoEventResult r = detect_video_events(frames, o);
+    EXPECT_LT(std::abs(error_ms(r, m.t_contact_s)), 0.6) << name;  // of a 16.7 ms frame
+    const VideoEventResult shaken = detect_video_events(unknown, o);
+    // Measured without it: the shake raises the noise level past the
+    // contact's change of motion, and nothing is found.
+    EXPECT_FALSE(shaken.found() && std::abs(shaken.events.front().t_video_s - m.t_contact_s) < 1e-3)
+        << name;
+  }
+}
+
 TEST(VideoEventsTest, ContactTimeIsFoundAnywhereBetweenFrames) {
   // Different sub-frame phases of the contact: a detector that snaps to
   // frames or to mid-interval would miss most of them by > 1 ms.

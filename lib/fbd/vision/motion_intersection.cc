@@ -77,11 +77,14 @@ class MaskMoments {
     }
     return *m_[j];
   }
-  cv::Point2d centroid(int j) {
+  // In frame j's own pixels (its rows are when it was read out).
+  cv::Point2d raw_centroid(int j) {
     if (frames_[j].has_position()) return frames_[j].position;
     const cv::Moments& mo = at(j);
     return mo.m00 > 0 ? cv::Point2d(mo.m10 / mo.m00, mo.m01 / mo.m00) : object_centroid(frames_[j]);
   }
+  // In the reference frame's pixels: the camera's own motion taken out.
+  cv::Point2d centroid(int j) { return in_reference(frames_[j], raw_centroid(j)); }
   // The edge that leads along `dir` (unit): the centroid plus two standard
   // deviations along dir (an ellipse's semi-axis). Sub-pixel, unlike the
   // outermost mask pixel.
@@ -105,11 +108,11 @@ SplitSamples centroid_samples(MaskMoments& moments, const std::vector<int>& befo
   SplitSamples pts;
   for (int j : before) {
     pts.pb.push_back(moments.centroid(j));
-    pts.tb.push_back(sample_tau(j, pts.pb.back().y));
+    pts.tb.push_back(sample_tau(j, moments.raw_centroid(j).y));
   }
   for (int j : after) {
     pts.pa.push_back(moments.centroid(j));
-    pts.ta.push_back(sample_tau(j, pts.pa.back().y));
+    pts.ta.push_back(sample_tau(j, moments.raw_centroid(j).y));
   }
   return pts;
 }
@@ -131,7 +134,7 @@ double dwell_contact_tau(MaskMoments& moments, int mid, const std::vector<int>& 
   const Meeting m = meet(pts, options.fit, 0, 0, period);
   if (!m.ok) return nan;
   const cv::Point2d p_mid = moments.centroid(mid);
-  const double tau_mid = sample_tau(mid, p_mid.y);
+  const double tau_mid = sample_tau(mid, moments.raw_centroid(mid).y);
   cv::Point2d out = m.after.velocity(tau_mid) - m.before.velocity(tau_mid);  // off the surface
   if (cv::norm(out) <= 0) return nan;
   out *= 1.0 / cv::norm(out);
@@ -389,7 +392,9 @@ FineResult intersect_with(const std::vector<ObjectFrame>& frames, const Collisio
   std::vector<cv::Mat> flows(n);
   for (int j : others) flows[j] = flow.compute_roi(frames[e].bgr, frames[j].bgr, roi);
 
-  auto position = [&](int j, const cv::Point& p) {
+  // Where anchor pixel p is in frame j, in j's own pixels (its row gives the
+  // sample time) and in the reference frame's (the camera's motion out).
+  auto raw_position = [&](int j, const cv::Point& p) {
     cv::Point2d q(p.x + roi.x, p.y + roi.y);
     if (j != e) {
       const cv::Vec2f f = flows[j].at<cv::Vec2f>(p);
@@ -410,12 +415,14 @@ FineResult intersect_with(const std::vector<ObjectFrame>& frames, const Collisio
   for (const cv::Point& p : pixels) {
     Track tr;
     for (int j : before) {
-      tr.pb.push_back(position(j, p));
-      tr.tb.push_back(sample_tau(j, tr.pb.back().y));
+      const cv::Point2d q = raw_position(j, p);
+      tr.pb.push_back(in_reference(frames[j], q));
+      tr.tb.push_back(sample_tau(j, q.y));
     }
     for (int j : after) {
-      tr.pa.push_back(position(j, p));
-      tr.ta.push_back(sample_tau(j, tr.pa.back().y));
+      const cv::Point2d q = raw_position(j, p);
+      tr.pa.push_back(in_reference(frames[j], q));
+      tr.ta.push_back(sample_tau(j, q.y));
     }
     if (!fit_path(tr.tb, tr.pb, degree_b, &tr.path_b)) continue;
     tr.speed_b = cv::norm(tr.path_b.velocity(tr.tb.front()));

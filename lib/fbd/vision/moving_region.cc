@@ -222,6 +222,29 @@ Stabilised stabilise(const std::vector<cv::Mat>& frames, size_t key, cv::Size wo
   return s;
 }
 
+// The stabilisation's frame → key similarities, fitted at the working size,
+// in source pixels: W⁻¹·A·W with W the resize's own mapping of pixel centres
+// (x_w = s·(x + ½) − ½). Empty when every frame kept the identity.
+std::vector<cv::Matx23d> camera_motion_at_source(const std::vector<cv::Mat>& to_key_work,
+                                                 cv::Size src, cv::Size work) {
+  const cv::Mat identity = cv::Mat::eye(2, 3, CV_64F);
+  if (std::all_of(to_key_work.begin(), to_key_work.end(),
+                  [&](const cv::Mat& a) { return cv::norm(a, identity, cv::NORM_INF) == 0; }))
+    return {};
+  const double sx = static_cast<double>(work.width) / src.width;
+  const double sy = static_cast<double>(work.height) / src.height;
+  const cv::Matx33d w(sx, 0, 0.5 * sx - 0.5, 0, sy, 0.5 * sy - 0.5, 0, 0, 1);
+  std::vector<cv::Matx23d> out;
+  out.reserve(to_key_work.size());
+  for (const cv::Mat& a : to_key_work) {
+    const cv::Matx33d aw(a.at<double>(0, 0), a.at<double>(0, 1), a.at<double>(0, 2),
+                         a.at<double>(1, 0), a.at<double>(1, 1), a.at<double>(1, 2), 0, 0, 1);
+    const cv::Matx33d m = w.inv() * aw * w;
+    out.emplace_back(m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2));
+  }
+  return out;
+}
+
 // Clears the pixels of `fg` where `frame` (BGR) is the background of
 // `references` (their per-channel median there) darkened by one factor in
 // every channel: a cast shadow (or brightened alike: the references held
@@ -575,6 +598,7 @@ MovingRegion segment_moving_region(const std::vector<cv::Mat>& frames, size_t ke
                       std::max(1, static_cast<int>(std::lround(src.height * scale))));
 
   const Stabilised s = stabilise(frames, key_frame, work, o, before);
+  out.camera_to_key = camera_motion_at_source(s.to_key, src, work);
   const Foreground f = foreground(s, work, o);
 
   // The colliding object moves fastest just before contact: rank the blobs of

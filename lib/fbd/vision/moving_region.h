@@ -64,6 +64,9 @@ struct MovingRegion {
   // mask lies outside its box (every maker of a MovingRegion keeps this).
   std::vector<cv::Rect> boxes;
   cv::Rect union_box;  // of all found boxes
+  // The camera's motion from each frame to the key frame in source pixels
+  // (ObjectFrame::to_reference); empty when the camera stood still.
+  std::vector<cv::Matx23d> camera_to_key;
   int found_frames = 0;
   bool tracked = false;  // the walk was unsure and the tracker was used
 };

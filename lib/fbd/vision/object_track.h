@@ -22,7 +22,18 @@ struct ObjectFrame {
   cv::Point2d position{std::numeric_limits<double>::quiet_NaN(),
                        std::numeric_limits<double>::quiet_NaN()};
   bool has_position() const { return std::isfinite(position.x) && std::isfinite(position.y); }
+  // The camera's own motion: maps this frame's pixels onto a reference
+  // frame's (the segmenter's key frame). A hand-held phone shakes by as much
+  // as a far object moves, so the timing compares positions in these
+  // coordinates. Identity for a still camera or where it is not known.
+  cv::Matx23d to_reference{1, 0, 0, 0, 1, 0};
 };
+
+// A point of frame `f` in the reference frame's pixels (f.to_reference).
+inline cv::Point2d in_reference(const ObjectFrame& f, const cv::Point2d& p) {
+  const cv::Matx23d& a = f.to_reference;
+  return {a(0, 0) * p.x + a(0, 1) * p.y + a(0, 2), a(1, 0) * p.x + a(1, 1) * p.y + a(1, 2)};
+}
 
 // The object's pixels in frame `f`: its mask, else a filled ellipse inscribed
 // in its bbox; empty when neither is set.

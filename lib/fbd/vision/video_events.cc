@@ -61,7 +61,9 @@ VideoEventResult detect_events(const std::vector<ObjectFrame>& frames,
   std::vector<double> t_s(frames.size());
   for (size_t i = 0; i < frames.size(); ++i)
     if (valid[i]) positions[i] = object_centroid(frames[i]);
-  t_s = object_sample_times(frames, positions, valid, options.fine);
+  t_s = object_sample_times(frames, positions, valid, options.fine);  // rows as read out
+  for (size_t i = 0; i < frames.size(); ++i)
+    if (valid[i]) positions[i] = in_reference(frames[i], positions[i]);
   if (frames.size() < 4) {
     result.reason = "too few frames (" + std::to_string(frames.size()) + ")";
     return result;
