@@ -35,6 +35,8 @@
 #include <map>
 #include <sstream>
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include "fbd/clip/clip_chain.h"
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
@@ -45,8 +47,6 @@
 #include "fbd/io/media_reader.h"
 #include "fbd/io/truth.h"
 #include "fbd/vision/optical_flow.h"
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 namespace fs = std::filesystem;
 using namespace fbd;
@@ -145,7 +145,7 @@ int main(int argc, char** argv) {
                  "usage: %s <dataset> <out_dir> [prior=max|known] [camera=none|truth] "
                  "[refine=0|1] [sides=3,6,12] [window_s=S] [work_width=PX] [close_px=PX] "
                  "[noise_sigmas=K] [rest_aware=0|1] [shadows=keep|drop] [dump=DIR] "
-                 "[match_ms=5]\n",
+                 "[match_ms=5] [layers=N] [static_ratio=R]\n",
                  argv[0]);
     return 2;
   }
@@ -158,6 +158,8 @@ int main(int argc, char** argv) {
   region.rest_aware = false;  // the chain decodes no earlier frames unless asked
   double window_s = clip::ClipChainOptions{}.window_before_s;
   double match_s = 0.005;
+  int layer_rounds = vision::RegistrationOptions{}.layer_rounds;
+  double static_ratio = vision::RegistrationOptions{}.static_ratio;
   for (int i = 3; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "prior=max" || a == "prior=known") {
@@ -185,6 +187,10 @@ int main(int argc, char** argv) {
       region.drop_shadows = a == "shadows=drop";
     } else if (a.rfind("noise_sigmas=", 0) == 0) {
       region.noise_sigmas = std::stod(a.substr(13));
+    } else if (a.rfind("layers=", 0) == 0) {  // registration: rounds keeping the moving pixels
+      layer_rounds = std::stoi(a.substr(7));
+    } else if (a.rfind("static_ratio=", 0) == 0) {
+      static_ratio = std::stod(a.substr(13));
     } else if (a.rfind("match_ms=", 0) == 0) {
       match_s = std::stod(a.substr(9)) / 1e3;
     } else {
@@ -218,6 +224,8 @@ int main(int argc, char** argv) {
       o.window_before_s = o.window_after_s = window_s;
       if (region.rest_aware) o.earlier_span_s = 0.6;  // the scene before each window
       o.timing.events.refine_positions = refine;
+      o.timing.events.registration.layer_rounds = layer_rounds;
+      o.timing.events.registration.static_ratio = static_ratio;
       if (camera) {
         o.timing.events.fine.readout_s = truth.readout_s;
         o.timing.events.fine.exposure_s = truth.exposure_s;
@@ -280,10 +288,10 @@ int main(int argc, char** argv) {
           reason = r.windows[wi].rates.empty() ? "" : r.windows[wi].rates[0].choice.reason;
         else if (!found)
           reason = "event more than a frame away";
-        contacts << entry.clip_id << ',' << fps << ',' << truth.readout_s << ','
-                 << truth.exposure_s << ',' << entry.object << ',' << entry.material << ','
-                 << entry.motion << ',' << te.distance_m << ',' << e << ',' << te.body << ','
-                 << te.kind << ',' << te.t_contact_s << ',' << (wi >= 0) << ',' << found << ','
+        contacts << entry.clip_id << ',' << fps << ',' << truth.readout_s << ',' << truth.exposure_s
+                 << ',' << entry.object << ',' << entry.material << ',' << entry.motion << ','
+                 << te.distance_m << ',' << e << ',' << te.body << ',' << te.kind << ','
+                 << te.t_contact_s << ',' << (wi >= 0) << ',' << found << ','
                  << (ev ? ev->t_video_s : NAN) << ','
                  << (ev ? 1e3 * (ev->t_video_s - te.t_contact_s) : NAN) << ','
                  << io::CsvWriter::quote(reason) << '\n';
@@ -295,8 +303,8 @@ int main(int argc, char** argv) {
     }
   }
   std::ofstream md(out / "summary.md");
-  md << "# Clip chain on " << data.filename().string() << " (prior: "
-     << (known ? "known distance" : "largest distance, no distance given")
+  md << "# Clip chain on " << data.filename().string()
+     << " (prior: " << (known ? "known distance" : "largest distance, no distance given")
      << "; automatic masks; " << (camera ? "true readout and exposure" : "no rig") << ")\n\n"
      << "| fps | contacts | heard | found (of heard) | median err ms | p75 err ms | windows | "
         "false events | mean mask IoU |\n|---|---|---|---|---|---|---|---|---|\n";

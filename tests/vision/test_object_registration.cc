@@ -80,6 +80,73 @@ TEST(ObjectRegistrationTest, FollowsASubPixelMotionThatJitteryMasksBury) {
   EXPECT_GT(spread_px(centroids, truth), 0.5);  // the masks bury a step of 0.3 px
 }
 
+// A plain bright disc (a ball in one strong colour) on ground with strong
+// fine texture, moving by `step` px a frame; masks empty (set by the caller).
+std::vector<ObjectFrame> plain_disc_on_texture(int frames, double radius_px, cv::Point2d start,
+                                               cv::Point2d step) {
+  cv::theRNG().state = 5;
+  cv::Mat ground(120, 160, CV_8UC3);
+  cv::randu(ground, 0, 255);
+  cv::GaussianBlur(ground, ground, cv::Size(0, 0), 1.2);
+  std::vector<ObjectFrame> out;
+  for (int k = 0; k < frames; ++k) {
+    ObjectFrame f;
+    f.t_s = k / 240.0;
+    f.bgr = ground.clone();
+    const cv::Point2d c = start + step * k;
+    for (int y = 0; y < f.bgr.rows; ++y)
+      for (int x = 0; x < f.bgr.cols; ++x) {
+        const double cover = std::clamp(radius_px + 0.5 - std::hypot(x - c.x, y - c.y), 0.0, 1.0);
+        cv::Vec3b& px = f.bgr.at<cv::Vec3b>(y, x);
+        const cv::Vec3d ball(40, 200, 230);
+        for (int ch = 0; ch < 3; ++ch)
+          px[ch] = cv::saturate_cast<uchar>(cover * ball[ch] + (1 - cover) * px[ch]);
+      }
+    cv::Mat noise(f.bgr.size(), CV_16SC3);
+    cv::randn(noise, 0, 2.0);
+    cv::Mat img;
+    f.bgr.convertTo(img, CV_16SC3);
+    img += noise;
+    img.convertTo(f.bgr, CV_8UC3);
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+TEST(ObjectRegistrationTest, FollowsTheBodyNotTheGroundItsMaskSweeps) {
+  // A body that moves less than its size over the window: an automatic mask
+  // then covers the whole stretch it sweeps, the same in every frame. With
+  // that mask as the template the textured ground in it holds the match
+  // back; keeping only the pixels that move with the body follows it.
+  // (On the independent generator's far balls and blocks the whole mask's
+  // track moved a fifth of the truth.)
+  const cv::Point2d start(70, 50), step(0.05, 0.15);  // 6 px down over 40 frames
+  auto frames = plain_disc_on_texture(40, 6.0, start, step);
+  cv::Mat swept = cv::Mat::zeros(frames[0].bgr.size(), CV_8UC1);
+  for (size_t k = 0; k < frames.size(); ++k)
+    cv::circle(swept, start + step * static_cast<double>(k), 8, 255, cv::FILLED);
+  std::vector<bool> valid;
+  std::vector<cv::Point2d> truth;
+  for (size_t k = 0; k < frames.size(); ++k) {
+    frames[k].mask = swept.clone();
+    valid.push_back(object_in_view(frames[k]));
+    truth.push_back(start + step * static_cast<double>(k));
+  }
+  auto travelled = [&](const RegisteredTrack& t) {
+    return cv::norm(t.positions.back() - t.positions.front());
+  };
+  const double truth_px = cv::norm(truth.back() - truth.front());
+  const RegisteredTrack track = register_object(frames, valid);
+  EXPECT_NEAR(travelled(track), truth_px, 0.1 * truth_px);
+  EXPECT_LT(spread_px(track.positions, truth), 0.35);
+  RegistrationOptions whole_mask;
+  whole_mask.layer_rounds = 0;
+  const RegisteredTrack held = register_object(frames, valid, whole_mask);
+  // Measured: the whole mask follows 81 % of the way, 0.6 px off at worst.
+  EXPECT_LT(travelled(held), 0.9 * truth_px);
+  EXPECT_GT(spread_px(held.positions, truth), 0.5);
+}
+
 // The error of the event nearest the contact (infinite when there is none).
 double nearest_error_s(const VideoEventResult& r, double t_s) {
   double best = std::numeric_limits<double>::infinity();

@@ -207,6 +207,131 @@ double refine_motion(const cv::Mat& image, const cv::Mat& templ, const cv::Mat& 
   return vt > 0 && vp > 0 ? c / std::sqrt(vt * vp) : -1;
 }
 
+namespace {
+
+// Where the anchor mask's template went in every frame (working
+// coordinates), matched forwards and backwards from the anchor.
+struct Followed {
+  std::vector<cv::Point2d> point;  // the first reference's centre
+  std::vector<bool> registered;
+  std::vector<double> correlation, angle_rad;
+};
+
+Followed follow(const std::vector<cv::Mat>& gray, const std::vector<cv::Point2d>& centroid,
+                int anchor, const cv::Mat& anchor_mask, const RegistrationOptions& o) {
+  const int n = static_cast<int>(gray.size());
+  Followed f;
+  f.point.assign(n, cv::Point2d(0, 0));
+  f.registered.assign(n, false);
+  f.correlation.assign(n, 0.0);
+  f.angle_rad.assign(n, 0.0);
+  const Reference first =
+      make_reference(gray, anchor, anchor_mask, centroid[anchor], 0.0, o.margin_px);
+  const cv::Rect anchor_box = cv::boundingRect(anchor_mask);
+  const double size_px = std::min(anchor_box.width, anchor_box.height);
+  const double max_shift = o.max_shift_ratio * size_px;
+  const double max_gap = std::max(2.0, o.max_centroid_gap_ratio * size_px);
+  // Per frame, where the first reference's centre went (working coordinates).
+  f.point[anchor] = centroid[anchor];
+  f.registered[anchor] = true;
+  f.correlation[anchor] = 1.0;
+
+  for (int dir : {+1, -1}) {
+    Reference ref = first;
+    int last = anchor;            // the last frame matched
+    RigidMotion last_motion;      // its motion from `ref`
+    cv::Point2d last_step(0, 0);  // the centre's step per frame there
+    for (int k = anchor + dir; k >= 0 && k < n; k += dir) {
+      if (gray[k].empty()) continue;
+      // Guesses: the masks' centroids (off by their jitter, but never by the
+      // motion's change at a contact) and the last step carried on.
+      auto register_k = [&](const Reference& r, RigidMotion* motion) {
+        const cv::Point2d by_centroid = centroid[k] - centroid[r.frame];
+        const cv::Point2d by_motion = last_motion.shift + last_step * std::abs(k - last);
+        return match(gray[k], r, {by_centroid, by_motion}, last_motion.angle_rad, o, motion);
+      };
+      RigidMotion motion;
+      double corr = register_k(ref, &motion);
+      if ((corr < o.reanchor_correlation || cv::norm(motion.shift) > max_shift) &&
+          last != ref.frame) {
+        // Move the reference to the last frame matched (the first mask carried
+        // along with the object) and try again.
+        const cv::Matx22d r = rotation(f.angle_rad[last]);
+        const cv::Vec2d t = cv::Vec2d(f.point[last].x, f.point[last].y) -
+                            r * cv::Vec2d(first.pivot.x, first.pivot.y);
+        const cv::Matx23d carry(r(0, 0), r(0, 1), t[0], r(1, 0), r(1, 1), t[1]);
+        cv::Mat mask;
+        cv::warpAffine(anchor_mask, mask, carry, anchor_mask.size(), cv::INTER_NEAREST);
+        if (cv::countNonZero(mask) == 0) continue;
+        ref = make_reference(gray, last, mask, f.point[last], f.angle_rad[last], o.margin_px);
+        last_motion = RigidMotion{};
+        corr = register_k(ref, &motion);
+      }
+      // Below the floor, or away from where the mask says the object is: the
+      // frame keeps its centroid.
+      if (corr < o.min_correlation || cv::norm(ref.pivot + motion.shift - centroid[k]) > max_gap)
+        continue;
+      f.point[k] = ref.pivot + motion.shift;
+      f.angle_rad[k] = ref.angle_rad + motion.angle_rad;
+      f.registered[k] = true;
+      f.correlation[k] = corr;
+      last_step = (f.point[k] - f.point[last]) / std::abs(k - last);
+      last = k;
+      last_motion = motion;
+    }
+  }
+  return f;
+}
+
+// The template's pixels that move with the object. An automatic mask of a
+// body that moves less than its size over the window holds the ground it
+// sweeps or rests on as well; those pixels match best where they are, and
+// in the template they pull every shift towards zero. Each mask pixel is
+// kept where the frames, moved by the registered shifts, explain it better
+// than the frames unmoved (only frames the object moved ≥ 0.3 px in tell).
+// Empty when no frame tells.
+cv::Mat moving_part(const std::vector<cv::Mat>& gray, int anchor, const cv::Mat& mask,
+                    const Followed& f, double static_ratio) {
+  constexpr double kMinShiftPx = 0.3;
+  const cv::Mat& ref = gray[anchor];
+  std::vector<int> telling;
+  for (int k = 0; k < static_cast<int>(gray.size()); ++k)
+    if (k != anchor && f.registered[k] && !gray[k].empty() &&
+        cv::norm(f.point[k] - f.point[anchor]) >= kMinShiftPx)
+      telling.push_back(k);
+  if (telling.empty()) return {};
+  cv::Mat kept = cv::Mat::zeros(mask.size(), CV_8UC1);
+  const double max_x = ref.cols - 1.001, max_y = ref.rows - 1.001;
+  for (int y = 0; y < mask.rows; ++y) {
+    const uint8_t* m = mask.ptr<uint8_t>(y);
+    for (int x = 0; x < mask.cols; ++x) {
+      if (!m[x]) continue;
+      const double t = ref.at<float>(y, x);
+      double still = 0, moved = 0;
+      for (int k : telling) {
+        // Where the pixel went: turned with the object about its centre.
+        const cv::Point2d d = f.point[k] - f.point[anchor];
+        const cv::Vec2d arm = rotation(f.angle_rad[k] - f.angle_rad[anchor]) *
+                              cv::Vec2d(x - f.point[anchor].x, y - f.point[anchor].y);
+        const double u = std::clamp(f.point[anchor].x + d.x + arm[0], 0.0, max_x);
+        const double v = std::clamp(f.point[anchor].y + d.y + arm[1], 0.0, max_y);
+        const int x0 = static_cast<int>(u), y0 = static_cast<int>(v);
+        const double fx = u - x0, fy = v - y0;
+        const cv::Mat& g = gray[k];
+        const double at =
+            (1 - fy) * ((1 - fx) * g.at<float>(y0, x0) + fx * g.at<float>(y0, x0 + 1)) +
+            fy * ((1 - fx) * g.at<float>(y0 + 1, x0) + fx * g.at<float>(y0 + 1, x0 + 1));
+        still += (g.at<float>(y, x) - t) * (g.at<float>(y, x) - t);
+        moved += (at - t) * (at - t);
+      }
+      if (still >= static_ratio * moved) kept.at<uint8_t>(y, x) = 255;
+    }
+  }
+  return kept;
+}
+
+}  // namespace
+
 RegisteredTrack register_object(const std::vector<ObjectFrame>& frames,
                                 const std::vector<bool>& valid, const RegistrationOptions& o) {
   const int n = static_cast<int>(frames.size());
@@ -246,62 +371,20 @@ RegisteredTrack register_object(const std::vector<ObjectFrame>& frames,
   const int anchor = by_area[by_area.size() / 2].second;
   cv::Mat anchor_mask;
   cv::dilate(frames[anchor].mask(area), anchor_mask, cv::Mat());
-  const Reference first =
-      make_reference(gray, anchor, anchor_mask, centroid[anchor], 0.0, o.margin_px);
-  const cv::Rect anchor_box = cv::boundingRect(anchor_mask);
-  const double size_px = std::min(anchor_box.width, anchor_box.height);
-  const double max_shift = o.max_shift_ratio * size_px;
-  const double max_gap = std::max(2.0, o.max_centroid_gap_ratio * size_px);
-  // Per frame, where the first reference's centre went (working coordinates).
-  std::vector<cv::Point2d> point(n);
-  point[anchor] = centroid[anchor];
-  out.registered[anchor] = true;
-  out.correlation[anchor] = 1.0;
-
-  for (int dir : {+1, -1}) {
-    Reference ref = first;
-    int last = anchor;            // the last frame matched
-    RigidMotion last_motion;      // its motion from `ref`
-    cv::Point2d last_step(0, 0);  // the centre's step per frame there
-    for (int k = anchor + dir; k >= 0 && k < n; k += dir) {
-      if (gray[k].empty()) continue;
-      // Guesses: the masks' centroids (off by their jitter, but never by the
-      // motion's change at a contact) and the last step carried on.
-      auto register_k = [&](const Reference& r, RigidMotion* motion) {
-        const cv::Point2d by_centroid = centroid[k] - centroid[r.frame];
-        const cv::Point2d by_motion = last_motion.shift + last_step * std::abs(k - last);
-        return match(gray[k], r, {by_centroid, by_motion}, last_motion.angle_rad, o, motion);
-      };
-      RigidMotion motion;
-      double corr = register_k(ref, &motion);
-      if ((corr < o.reanchor_correlation || cv::norm(motion.shift) > max_shift) &&
-          last != ref.frame) {
-        // Move the reference to the last frame matched (the first mask carried
-        // along with the object) and try again.
-        const cv::Matx22d r = rotation(out.angle_rad[last]);
-        const cv::Vec2d t =
-            cv::Vec2d(point[last].x, point[last].y) - r * cv::Vec2d(first.pivot.x, first.pivot.y);
-        const cv::Matx23d carry(r(0, 0), r(0, 1), t[0], r(1, 0), r(1, 1), t[1]);
-        cv::Mat mask;
-        cv::warpAffine(anchor_mask, mask, carry, anchor_mask.size(), cv::INTER_NEAREST);
-        if (cv::countNonZero(mask) == 0) continue;
-        ref = make_reference(gray, last, mask, point[last], out.angle_rad[last], o.margin_px);
-        last_motion = RigidMotion{};
-        corr = register_k(ref, &motion);
-      }
-      // Below the floor, or away from where the mask says the object is: the
-      // frame keeps its centroid.
-      if (corr < o.min_correlation || cv::norm(ref.pivot + motion.shift - centroid[k]) > max_gap)
-        continue;
-      point[k] = ref.pivot + motion.shift;
-      out.angle_rad[k] = ref.angle_rad + motion.angle_rad;
-      out.registered[k] = true;
-      out.correlation[k] = corr;
-      last_step = (point[k] - point[last]) / std::abs(k - last);
-      last = k;
-      last_motion = motion;
-    }
+  Followed f = follow(gray, centroid, anchor, anchor_mask, o);
+  for (int round = 0; round < o.layer_rounds; ++round) {
+    const cv::Mat moving = moving_part(gray, anchor, anchor_mask, f, o.static_ratio);
+    const int kept = moving.empty() ? 0 : cv::countNonZero(moving);
+    const int had = cv::countNonZero(anchor_mask);
+    // Too little left to register with: the mask stands as it is.
+    if (kept == had || kept < std::max(12, had / 4)) break;
+    anchor_mask = moving;
+    f = follow(gray, centroid, anchor, anchor_mask, o);
   }
+  const std::vector<cv::Point2d>& point = f.point;
+  out.registered = f.registered;
+  out.correlation = f.correlation;
+  out.angle_rad = f.angle_rad;
   // The followed point is the first mask's centroid, off the object's centre
   // by that mask's error, and a turning object carries it round the centre.
   // The centre, in the first reference's frame: where the masks' centroids

@@ -38,6 +38,12 @@ struct RegistrationOptions {
   int fallback_frames = 4;
   double blur_sigma_px = 0.8;  // pre-smoothing: encoder noise, and a wider basin for the fit
   int max_iterations = 15;
+  // Rounds of keeping only the template's pixels that move with the object
+  // (an automatic mask also holds the ground a slow body sweeps); 0: off.
+  int layer_rounds = 2;
+  // A pixel is left out when the unmoved frames explain it this much better
+  // (their squared residuals this share of the moved frames').
+  double static_ratio = 0.5;
 };
 
 struct RegisteredTrack {
