@@ -3,6 +3,7 @@
 #include <H5Cpp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -21,6 +22,11 @@ namespace {
 std::recursive_mutex& h5_mutex() {
   static std::recursive_mutex m;
   return m;
+}
+
+std::atomic<bool>& left_open() {
+  static std::atomic<bool> flag{false};
+  return flag;
 }
 
 const H5::PredType& mem_type(H5Type t) {
@@ -164,6 +170,7 @@ struct H5Store::State {
       file_ptr->close();
     } catch (...) {
       (void)file_ptr.release();
+      left_open() = true;
       throw;
     }
   }
@@ -261,6 +268,10 @@ H5Store H5Store::open_read(const fs::path& path, H5Checks checks) {
   });
   s->open = true;
   return H5Store(std::move(s));
+}
+
+bool h5_store_left_open() {
+  return left_open();
 }
 
 const fs::path& H5Store::path() const {

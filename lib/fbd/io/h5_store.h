@@ -147,4 +147,10 @@ class H5Store {
   std::unique_ptr<State> state_;
 };
 
+// True once a store's close failed (a full disk). HDF5 keeps such a file
+// open however it is let go, and its own teardown at exit closes it again
+// and crashes: a program that saw this ends without that teardown
+// (tool::Command does).
+bool h5_store_left_open();
+
 }  // namespace fbd::io

@@ -1,10 +1,12 @@
 #include "fbd/tool/command.h"
 
 #include <cstdio>
+#include <cstdlib>
 
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
 #include "fbd/core/threads.h"
+#include "fbd/io/h5_store.h"
 #include "fbd/io/versions.h"
 #include "fbd/tool/memory_policy.h"
 #include "fbd/tool/non_negative.h"
@@ -70,10 +72,21 @@ int Command::run(int argc, const char* const* argv, const std::function<void()>&
                                      : log::Level::kInfo);
     set_num_threads(common_.threads);
     body();
-    return 0;
+    return finish(0);
   } catch (...) {
-    return report_current_exception();
+    return finish(report_current_exception());
   }
+}
+
+int Command::finish(int code) {
+  // An HDF5 file whose close failed stays open in the library, and its
+  // teardown at exit would crash closing it again: every output of ours is
+  // closed or removed by now, so end here without it.
+  if (io::h5_store_left_open()) {
+    std::fflush(nullptr);
+    std::_Exit(code);
+  }
+  return code;
 }
 
 }  // namespace fbd::tool

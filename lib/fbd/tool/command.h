@@ -33,6 +33,10 @@ class Command {
   int run(int argc, const char* const* argv, const std::function<void()>& body);
 
  private:
+  // The exit code, or the end of the process where a library cannot be
+  // torn down (see io::h5_store_left_open).
+  static int finish(int code);
+
   CLI::App app_;
   CommonOptions common_;
 };
