@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "fbd/vision/camera_motion.h"
 #include "fbd/vision/moving_region.h"
 
 namespace fbd::vision {
@@ -306,6 +307,15 @@ TEST(MovingRegion, GivesTheCameraMotionToTheKeyFrameInSourcePixels) {
       }
   }
   EXPECT_LT(worst, 0.3);
+  // The same fit on its own, for masks that come without it (the truth's,
+  // MAVNet's).
+  CameraMotionOptions alone;
+  alone.work_width = 160;
+  const std::vector<cv::Matx23d> fitted = camera_motion_to_key(s.frames, s.key_frame, alone);
+  ASSERT_EQ(fitted.size(), s.frames.size());
+  for (size_t k = 0; k < s.frames.size(); ++k)
+    for (double x = 60; x <= 260; x += 100)
+      EXPECT_LT(cv::norm(apply(fitted[k], {x, 90}) - apply(r.camera_to_key[k], {x, 90})), 1e-9);
   // A camera on a tripod: none, or mappings that move nothing.
   const ShakyScene still = shaky_scene(11, 4.0, 0.5, 1000);
   for (const cv::Matx23d& a : segment_moving_region(still.frames, still.key_frame, o).camera_to_key)

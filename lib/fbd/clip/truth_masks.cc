@@ -7,6 +7,7 @@
 
 #include "fbd/core/error.h"
 #include "fbd/io/h5_store.h"
+#include "fbd/vision/camera_motion.h"
 
 namespace fbd::clip {
 
@@ -72,6 +73,11 @@ vision::MovingRegion TruthMasks::masks(const FrameWindow& window, const ContactP
     out.union_box = out.found_frames == 0 ? box : (out.union_box | box);
     ++out.found_frames;
   }
+  // The truth draws the object, not the camera: the timing still needs the
+  // camera's motion taken out of the positions (a hand-held clip).
+  if (out.found_frames > 0)
+    out.camera_to_key =
+        vision::camera_motion_to_key(window.bgr, window.nearest_frame(prior.t_key_s()));
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -12,6 +13,7 @@
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
 #include "fbd/core/parallel.h"
+#include "fbd/vision/camera_motion.h"
 #include "fbd/vision/mask_ops.h"
 #include "fbd/vision/object_track.h"
 #include "fbd/vision/optical_flow.h"
@@ -20,54 +22,6 @@
 
 namespace fbd::vision {
 namespace {
-
-// Pyramidal Lucas–Kanade of the background's corners: window and levels.
-constexpr int kLkLevels = 3;
-const cv::Size kLkWindow(15, 15);
-
-std::vector<cv::Mat> lk_pyramid(const cv::Mat& gray) {
-  std::vector<cv::Mat> pyramid;
-  cv::buildOpticalFlowPyramid(gray, pyramid, kLkWindow, kLkLevels);
-  return pyramid;
-}
-
-// The camera's own motion from `gray` to the key frame (given as its
-// pyramid): a similarity (shift,
-// rotation, zoom — what a shaking hand does over a fraction of a second)
-// fitted with RANSAC to corners of the key frame followed by pyramidal
-// Lucas–Kanade. Moving objects are the outliers. Identity when too few
-// corners agree or the motion is below a tenth of a pixel everywhere (a
-// tripod: resampling would only blur).
-cv::Mat background_motion(const std::vector<cv::Mat>& key_pyramid,
-                          const std::vector<cv::Point2f>& corners, const cv::Mat& gray,
-                          double ransac_px) {
-  const cv::Mat identity = cv::Mat::eye(2, 3, CV_64F);
-  constexpr size_t kMinCorners = 8;
-  if (corners.size() < kMinCorners) return identity;
-  std::vector<cv::Point2f> moved;
-  std::vector<uint8_t> status;
-  std::vector<float> err;
-  cv::calcOpticalFlowPyrLK(key_pyramid, gray, corners, moved, status, err, kLkWindow, kLkLevels);
-  std::vector<cv::Point2f> from, to;
-  for (size_t i = 0; i < corners.size(); ++i) {
-    if (!status[i]) continue;
-    from.push_back(moved[i]);
-    to.push_back(corners[i]);
-  }
-  if (from.size() < kMinCorners) return identity;
-  std::vector<uint8_t> inliers;
-  cv::Mat a = cv::estimateAffinePartial2D(from, to, inliers, cv::RANSAC, ransac_px);
-  const size_t n_in = static_cast<size_t>(std::count(inliers.begin(), inliers.end(), 1));
-  if (a.empty() || n_in < std::max(kMinCorners, from.size() / 3)) return identity;
-  double largest_px = 0;
-  for (cv::Point2d c : {cv::Point2d(0, 0), cv::Point2d(gray.cols, 0), cv::Point2d(0, gray.rows),
-                        cv::Point2d(gray.cols, gray.rows)}) {
-    const double x = a.at<double>(0, 0) * c.x + a.at<double>(0, 1) * c.y + a.at<double>(0, 2);
-    const double y = a.at<double>(1, 0) * c.x + a.at<double>(1, 1) * c.y + a.at<double>(1, 2);
-    largest_px = std::max(largest_px, std::hypot(x - c.x, y - c.y));
-  }
-  return largest_px < 0.1 ? identity : a;
-}
 
 struct Blob {
   cv::Rect box;
@@ -94,64 +48,6 @@ std::vector<Blob> blobs_of(const cv::Mat& fg, cv::Mat* labels, double min_area) 
   return out;
 }
 
-// Corners of every part of the frame, each cell ranked on its own: a
-// high-contrast moving object must not own most of the corners, or its motion
-// would pass for the camera's.
-std::vector<cv::Point2f> spread_corners(const cv::Mat& gray) {
-  constexpr int kCols = 8, kRows = 6, kPerCell = 6;
-  std::vector<cv::Point2f> out;
-  const int cw = gray.cols / kCols, ch = gray.rows / kRows;
-  if (cw < 8 || ch < 8) return out;
-  for (int r = 0; r < kRows; ++r) {
-    for (int c = 0; c < kCols; ++c) {
-      const cv::Rect cell(c * cw, r * ch, cw, ch);
-      std::vector<cv::Point2f> found;
-      cv::goodFeaturesToTrack(gray(cell), found, kPerCell, 0.05, 3.0);
-      for (const auto& p : found) out.emplace_back(p.x + cell.x, p.y + cell.y);
-    }
-  }
-  return out;
-}
-
-// The similarity of every frame to the key frame. A still camera (a tripod)
-// needs none: when frames spread over the window all fit the identity, the
-// ones between them are not fitted (a hand's shake is slow next to any frame
-// rate, so it would show in the probes).
-std::vector<cv::Mat> motions_to_key(const std::vector<cv::Mat>& gray, size_t key,
-                                    const MovingRegionOptions& o) {
-  const size_t n = gray.size();
-  std::vector<cv::Mat> to_key(n);
-  const cv::Mat identity = cv::Mat::eye(2, 3, CV_64F);
-  std::vector<cv::Point2f> corners;
-  if (o.stabilize) corners = spread_corners(gray[key]);
-  if (corners.empty()) {
-    for (auto& m : to_key) m = identity;
-    return to_key;
-  }
-  // The key frame's pyramid once, not once a frame.
-  const std::vector<cv::Mat> key_pyramid = lk_pyramid(gray[key]);
-  auto fit = [&](size_t k) {
-    to_key[k] = k == key ? identity
-                         : background_motion(key_pyramid, corners, gray[k], o.stabilize_ransac_px);
-  };
-  auto moved = [&](size_t k) { return cv::norm(to_key[k], identity, cv::NORM_INF) > 0; };
-  constexpr size_t kProbeStride = 4;
-  std::vector<int64_t> probes, rest;
-  for (size_t k = 0; k < n; ++k)
-    (k % kProbeStride == 0 || k + 1 == n ? probes : rest).push_back(static_cast<int64_t>(k));
-  parallel_items(static_cast<int64_t>(probes.size()),
-                 [&](int64_t i) { fit(static_cast<size_t>(probes[static_cast<size_t>(i)])); });
-  const bool still = std::none_of(probes.begin(), probes.end(),
-                                  [&](int64_t k) { return moved(static_cast<size_t>(k)); });
-  if (still) {
-    for (int64_t k : rest) to_key[static_cast<size_t>(k)] = identity;
-  } else {
-    parallel_items(static_cast<int64_t>(rest.size()),
-                   [&](int64_t i) { fit(static_cast<size_t>(rest[static_cast<size_t>(i)])); });
-  }
-  return to_key;
-}
-
 // Working-resolution, stabilised copies of the sequence.
 struct Stabilised {
   std::vector<cv::Mat> bgr, gray;                // in the key frame's coordinates
@@ -175,7 +71,11 @@ Stabilised stabilise(const std::vector<cv::Mat>& frames, size_t key, cv::Size wo
     cv::resize(frames[k], small[k], work, 0, 0, cv::INTER_AREA);
     cv::cvtColor(small[k], gray[k], cv::COLOR_BGR2GRAY);
   });
-  s.to_key = motions_to_key(gray, key, o);
+  if (o.stabilize) {
+    s.to_key = motions_to_key(gray, key, o.stabilize_ransac_px);
+  } else {
+    s.to_key.assign(n, cv::Mat::eye(2, 3, CV_64F));
+  }
   s.bgr.resize(n);
   s.gray.resize(n);
   s.valid.resize(n);
@@ -196,20 +96,15 @@ Stabilised stabilise(const std::vector<cv::Mat>& frames, size_t key, cv::Size wo
       cv::GaussianBlur(gray[k], s.gray[k], {3, 3}, 0.8);  // the same gray, not converted again
     }
   });
-  std::vector<cv::Point2f> corners;
-  std::vector<cv::Mat> key_pyramid;
+  std::unique_ptr<KeyFrameMotion> reference;  // made once, for the first earlier frame
   for (const cv::Mat& frame : before) {
     if (frame.size() != frames[key].size()) continue;  // another view
-    if (corners.empty() && o.stabilize) {
-      corners = spread_corners(gray[key]);
-      key_pyramid = lk_pyramid(gray[key]);
-    }
+    if (!reference && o.stabilize) reference = std::make_unique<KeyFrameMotion>(gray[key]);
     cv::Mat small_bgr, g, warped;
     cv::resize(frame, small_bgr, work, 0, 0, cv::INTER_AREA);
     cv::cvtColor(small_bgr, g, cv::COLOR_BGR2GRAY);
-    const cv::Mat a = corners.empty()
-                          ? cv::Mat::eye(2, 3, CV_64F)
-                          : background_motion(key_pyramid, corners, g, o.stabilize_ransac_px);
+    const cv::Mat a =
+        reference ? reference->to_key(g, o.stabilize_ransac_px) : cv::Mat::eye(2, 3, CV_64F);
     if (cv::norm(a, cv::Mat::eye(2, 3, CV_64F), cv::NORM_INF) > 0)
       cv::warpAffine(small_bgr, warped, a, work, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
     else
@@ -220,29 +115,6 @@ Stabilised stabilise(const std::vector<cv::Mat>& frames, size_t key, cv::Size wo
     s.before_gray.push_back(g);
   }
   return s;
-}
-
-// The stabilisation's frame → key similarities, fitted at the working size,
-// in source pixels: W⁻¹·A·W with W the resize's own mapping of pixel centres
-// (x_w = s·(x + ½) − ½). Empty when every frame kept the identity.
-std::vector<cv::Matx23d> camera_motion_at_source(const std::vector<cv::Mat>& to_key_work,
-                                                 cv::Size src, cv::Size work) {
-  const cv::Mat identity = cv::Mat::eye(2, 3, CV_64F);
-  if (std::all_of(to_key_work.begin(), to_key_work.end(),
-                  [&](const cv::Mat& a) { return cv::norm(a, identity, cv::NORM_INF) == 0; }))
-    return {};
-  const double sx = static_cast<double>(work.width) / src.width;
-  const double sy = static_cast<double>(work.height) / src.height;
-  const cv::Matx33d w(sx, 0, 0.5 * sx - 0.5, 0, sy, 0.5 * sy - 0.5, 0, 0, 1);
-  std::vector<cv::Matx23d> out;
-  out.reserve(to_key_work.size());
-  for (const cv::Mat& a : to_key_work) {
-    const cv::Matx33d aw(a.at<double>(0, 0), a.at<double>(0, 1), a.at<double>(0, 2),
-                         a.at<double>(1, 0), a.at<double>(1, 1), a.at<double>(1, 2), 0, 0, 1);
-    const cv::Matx33d m = w.inv() * aw * w;
-    out.emplace_back(m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2));
-  }
-  return out;
 }
 
 // Clears the pixels of `fg` where `frame` (BGR) is the background of
@@ -593,12 +465,10 @@ MovingRegion segment_moving_region(const std::vector<cv::Mat>& frames, size_t ke
   out.boxes.assign(n, cv::Rect());
   if (n < 3 || key_frame >= n) return out;
   const cv::Size src = frames[0].size();
-  const double scale = std::min(1.0, static_cast<double>(o.work_width) / src.width);
-  const cv::Size work(std::max(1, static_cast<int>(std::lround(src.width * scale))),
-                      std::max(1, static_cast<int>(std::lround(src.height * scale))));
+  const cv::Size work = working_size(src, o.work_width);
 
   const Stabilised s = stabilise(frames, key_frame, work, o, before);
-  out.camera_to_key = camera_motion_at_source(s.to_key, src, work);
+  out.camera_to_key = motions_at_source(s.to_key, src, work);
   const Foreground f = foreground(s, work, o);
 
   // The colliding object moves fastest just before contact: rank the blobs of
