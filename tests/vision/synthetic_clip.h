@@ -58,6 +58,16 @@ inline double disc_texture(double u, double v) {
   return 128 + 60 * std::sin(0.45 * u) * std::cos(0.38 * v) + 40 * std::sin(0.21 * (u + 2 * v));
 }
 
+// Gaussian sensor noise of `sigma_dn` levels on an 8-bit BGR image (cv::theRNG()).
+inline void add_sensor_noise(cv::Mat& bgr, double sigma_dn) {
+  cv::Mat n(bgr.size(), CV_32FC3);
+  cv::randn(n, 0.0, sigma_dn);
+  cv::Mat img;
+  bgr.convertTo(img, CV_32FC3);
+  img += n;
+  img.convertTo(bgr, CV_8UC3);
+}
+
 inline std::vector<ObjectFrame> make_synthetic_clip(const SyntheticMotion& m) {
   std::mt19937 rng(m.seed);
   cv::theRNG().state = m.seed;
@@ -93,14 +103,7 @@ inline std::vector<ObjectFrame> make_synthetic_clip(const SyntheticMotion& m) {
         if (d <= m.radius_px) f.mask.at<uchar>(y, x) = 255;
       }
     }
-    if (m.noise_dn > 0) {
-      cv::Mat n(f.bgr.size(), CV_32FC3);
-      cv::randn(n, 0.0, m.noise_dn);
-      cv::Mat img;
-      f.bgr.convertTo(img, CV_32FC3);
-      img += n;
-      img.convertTo(f.bgr, CV_8UC3);
-    }
+    if (m.noise_dn > 0) add_sensor_noise(f.bgr, m.noise_dn);
     out.push_back(std::move(f));
   }
   return out;

@@ -8,6 +8,7 @@
 
 #include "fbd/vision/moving_region.h"
 #include "fbd/vision/object_outline.h"
+#include "synthetic_clip.h"
 
 namespace fbd::vision {
 namespace {
@@ -18,15 +19,6 @@ cv::Mat noisy_ground(int rows, int cols, unsigned seed) {
   cv::randu(bg, 50, 150);
   cv::GaussianBlur(bg, bg, {5, 5}, 1.5);
   return bg;
-}
-
-void add_noise(cv::Mat& f, double sigma) {
-  cv::Mat n(f.size(), CV_16SC3);
-  cv::randn(n, 0, sigma);
-  cv::Mat g;
-  f.convertTo(g, CV_16SC3);
-  g += n;
-  g.convertTo(f, CV_8UC3);
 }
 
 double iou(const cv::Mat& a, const cv::Mat& b) {
@@ -53,7 +45,7 @@ SlowBall slow_ball(const cv::Scalar& colour) {
                       static_cast<int>(std::lround(centre.y * 8)));
     cv::circle(f, p, 64, colour, cv::FILLED, cv::LINE_AA, 3);
     cv::circle(t, p, 64, 255, cv::FILLED, cv::LINE_8, 3);
-    add_noise(f, 2.0);
+    testing::add_sensor_noise(f, 2.0);
     c.frames.push_back(f);
     c.truth.push_back(t);
     c.centres.push_back(centre);

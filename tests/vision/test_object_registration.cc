@@ -102,12 +102,7 @@ std::vector<ObjectFrame> plain_disc_on_texture(int frames, double radius_px, cv:
         for (int ch = 0; ch < 3; ++ch)
           px[ch] = cv::saturate_cast<uchar>(cover * ball[ch] + (1 - cover) * px[ch]);
       }
-    cv::Mat noise(f.bgr.size(), CV_16SC3);
-    cv::randn(noise, 0, 2.0);
-    cv::Mat img;
-    f.bgr.convertTo(img, CV_16SC3);
-    img += noise;
-    img.convertTo(f.bgr, CV_8UC3);
+    testing::add_sensor_noise(f.bgr, 2.0);
     out.push_back(std::move(f));
   }
   return out;
