@@ -294,39 +294,24 @@ cv::Mat moving_part(const std::vector<cv::Mat>& gray, int anchor, const cv::Mat&
                     const Followed& f, double static_ratio) {
   constexpr double kMinShiftPx = 0.3;
   const cv::Mat& ref = gray[anchor];
-  std::vector<int> telling;
-  for (int k = 0; k < static_cast<int>(gray.size()); ++k)
-    if (k != anchor && f.registered[k] && !gray[k].empty() &&
-        cv::norm(f.point[k] - f.point[anchor]) >= kMinShiftPx)
-      telling.push_back(k);
-  if (telling.empty()) return {};
-  cv::Mat kept = cv::Mat::zeros(mask.size(), CV_8UC1);
-  const double max_x = ref.cols - 1.001, max_y = ref.rows - 1.001;
-  for (int y = 0; y < mask.rows; ++y) {
-    const uint8_t* m = mask.ptr<uint8_t>(y);
-    for (int x = 0; x < mask.cols; ++x) {
-      if (!m[x]) continue;
-      const double t = ref.at<float>(y, x);
-      double still = 0, moved = 0;
-      for (int k : telling) {
-        // Where the pixel went: turned with the object about its centre.
-        const cv::Point2d d = f.point[k] - f.point[anchor];
-        const cv::Vec2d arm = rotation(f.angle_rad[k] - f.angle_rad[anchor]) *
-                              cv::Vec2d(x - f.point[anchor].x, y - f.point[anchor].y);
-        const double u = std::clamp(f.point[anchor].x + d.x + arm[0], 0.0, max_x);
-        const double v = std::clamp(f.point[anchor].y + d.y + arm[1], 0.0, max_y);
-        const int x0 = static_cast<int>(u), y0 = static_cast<int>(v);
-        const double fx = u - x0, fy = v - y0;
-        const cv::Mat& g = gray[k];
-        const double at =
-            (1 - fy) * ((1 - fx) * g.at<float>(y0, x0) + fx * g.at<float>(y0, x0 + 1)) +
-            fy * ((1 - fx) * g.at<float>(y0 + 1, x0) + fx * g.at<float>(y0 + 1, x0 + 1));
-        still += (g.at<float>(y, x) - t) * (g.at<float>(y, x) - t);
-        moved += (at - t) * (at - t);
-      }
-      if (still >= static_ratio * moved) kept.at<uint8_t>(y, x) = 255;
-    }
+  cv::Mat still = cv::Mat::zeros(ref.size(), CV_32F), moved = still.clone();
+  bool told = false;
+  for (int k = 0; k < static_cast<int>(gray.size()); ++k) {
+    if (k == anchor || !f.registered[k] || gray[k].empty() ||
+        cv::norm(f.point[k] - f.point[anchor]) < kMinShiftPx)
+      continue;
+    told = true;
+    // Where each pixel went: turned with the object about its centre.
+    const cv::Matx22d r = rotation(f.angle_rad[k] - f.angle_rad[anchor]);
+    const cv::Vec2d t =
+        cv::Vec2d(f.point[k].x, f.point[k].y) - r * cv::Vec2d(f.point[anchor].x, f.point[anchor].y);
+    const cv::Mat went =
+        sample(gray[k], cv::Matx23d(r(0, 0), r(0, 1), t[0], r(1, 0), r(1, 1), t[1]), ref.size());
+    cv::accumulateSquare(gray[k] - ref, still);
+    cv::accumulateSquare(went - ref, moved);
   }
+  if (!told) return {};
+  cv::Mat kept = (still >= static_ratio * moved) & (mask != 0);
   return kept;
 }
 
