@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 #include "fbd/audio/impact_clip.h"
 #include "fbd/clip/pair_input.h"
@@ -53,20 +54,17 @@ vision::MovingRegion MavnetMasks::masks(const clip::FrameWindow& window,
   const cv::Size frame_size = window.bgr[0].size();
 
   // The crop: proposed by the first window of this impact, kept by the rest.
-  // The camera's motion, which the network's masks do not carry, from the
-  // proposal's stabilisation (or fitted on its own for later windows).
   const size_t key_frame = window.nearest_frame(prior.t_key_s());
   const int64_t impact_key = micros(prior.t_onset_s);
+  std::optional<std::vector<cv::Matx23d>> camera;  // the proposal's, where it ran
   auto found = cache_.find(impact_key);
   if (found == cache_.end()) {
     ImpactCache fresh;
     const vision::MovingRegion proposal = segmentations_->segment(window, key_frame);
     if (proposal.found_frames > 0)
       fresh.box = vision::square_crop(proposal.union_box, frame_size, options_.crop_size);
-    out.camera_to_key = proposal.camera_to_key;
+    camera = proposal.camera_to_key;
     found = cache_.emplace(impact_key, std::move(fresh)).first;
-  } else {
-    out.camera_to_key = vision::camera_motion_to_key(window.bgr, key_frame);
   }
   ImpactCache& cache = found->second;
   c.box = cache.box;
@@ -122,6 +120,10 @@ vision::MovingRegion MavnetMasks::masks(const clip::FrameWindow& window,
     ++out.found_frames;
   }
   c.mask_frames = out.found_frames;
+  // The network's masks do not carry the camera's motion: the proposal's
+  // stabilisation, or the same fit on its own for the impact's later windows.
+  if (out.found_frames > 0)
+    out.camera_to_key = camera ? *camera : vision::camera_motion_to_key(window.bgr, key_frame);
   return finish(out.found_frames == 0 ? "the network drew no mask" : "");
 }
 
