@@ -294,7 +294,7 @@ cv::Mat moving_part(const std::vector<cv::Mat>& gray, int anchor, const cv::Mat&
                     const Followed& f, double static_ratio) {
   constexpr double kMinShiftPx = 0.3;
   const cv::Mat& ref = gray[anchor];
-  cv::Mat still = cv::Mat::zeros(ref.size(), CV_32F), moved = still.clone();
+  cv::Mat still = cv::Mat::zeros(ref.size(), CV_64F), moved = still.clone();
   bool told = false;
   for (int k = 0; k < static_cast<int>(gray.size()); ++k) {
     if (k == anchor || !f.registered[k] || gray[k].empty() ||
