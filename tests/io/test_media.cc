@@ -480,6 +480,25 @@ TEST(Media, BadFilesGiveClearErrorsNamingTheFile) {
   std::filesystem::copy_file(good, dir / "truncated.mov");
   std::filesystem::resize_file(dir / "truncated.mov", size / 2);
   expect_error(dir / "truncated.mov", "truncated or corrupt");
+  // Two streams of other sizes spliced into one (MPEG-TS carries each part's
+  // header in band): the header says the first size, later frames decode at
+  // the second. Refused, not passed on as frames of two sizes.
+  const auto part = [&](const std::string& size, double offset_s, const std::string& name) {
+    return fbd::testing::run_quiet(
+        "ffmpeg -nostdin -y -f lavfi -i testsrc=size=" + size +
+        ":rate=30 -t 0.3 -c:v libx264 -pix_fmt yuv420p -output_ts_offset " +
+        std::to_string(offset_s) + " " + (dir / name).string());
+  };
+  ASSERT_EQ(part("32x16", 0.0, "a.ts"), 0);
+  ASSERT_EQ(part("48x32", 0.3, "b.ts"), 0);
+  {
+    std::ofstream spliced(dir / "spliced.ts", std::ios::binary);
+    for (const char* name : {"a.ts", "b.ts"}) {
+      std::ifstream in(dir / name, std::ios::binary);
+      spliced << in.rdbuf();
+    }
+  }
+  expect_error(dir / "spliced.ts", "decodes at 48x32, but the stream is 32x16");
 }
 
 }  // namespace

@@ -11,6 +11,7 @@ extern "C" {
 
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
+#include "fbd/core/strprintf.h"
 #include "fbd/core/threads.h"
 #include "fbd/io/ffmpeg_util.h"
 
@@ -87,7 +88,19 @@ struct MediaReader::State {
     }
   }
 
-  cv::Mat to_bgr(const AVFrame* frame) {
+  // `t_s`: the frame's time, for the message when its size is not the stream's.
+  cv::Mat to_bgr(const AVFrame* frame, double t_s) {
+    // Every frame of a clip must share one size (the masks, the flow and the
+    // camera model all assume it); a stream whose size changes part-way (a
+    // spliced or damaged file) is refused rather than scaled.
+    if (info.video &&
+        (frame->width != info.video->coded_width || frame->height != info.video->coded_height))
+      throw_input_error(name, "the frame at " + strprintf("%.3f", t_s) + " s decodes at " +
+                                  std::to_string(frame->width) + "x" +
+                                  std::to_string(frame->height) + ", but the stream is " +
+                                  std::to_string(info.video->coded_width) + "x" +
+                                  std::to_string(info.video->coded_height) +
+                                  " (a stream whose frame size changes is not supported)");
     if (!sws || frame->width != sws_w || frame->height != sws_h || frame->format != sws_fmt) {
       sws.reset(sws_getContext(
           frame->width, frame->height, static_cast<AVPixelFormat>(frame->format), frame->width,
@@ -305,7 +318,7 @@ void MediaReader::for_each_frame(const std::function<bool(VideoFrame&)>& visit, 
       const int64_t pts = frame->best_effort_timestamp;
       const double t = stream_seconds(pts, st->time_base) * scale;
       if (t >= t0_s - 1e-9 && t <= t1_s + 1e-9) {
-        VideoFrame vf{s.to_bgr(frame.get()), t, pts, index++};
+        VideoFrame vf{s.to_bgr(frame.get(), t), t, pts, index++};
         if (!visit(vf)) stop = true;
       } else if (t > t1_s) {
         stop = true;
