@@ -7,7 +7,8 @@
 //   clip_chain_accuracy <dataset> <out_dir> [prior=max|known] [camera=none|truth]
 //                       [refine=0|1] [sides=3,6,12] [window_s=S] [work_width=PX]
 //                       [close_px=PX] [noise_sigmas=K] [rest_aware=0|1]
-//                       [shadows=keep|drop] [dump=DIR] [match_ms=5]
+//                       [shadows=keep|drop] [bodies=N] [body_speed=R] [dump=DIR]
+//                       [match_ms=5]
 // refine=0 times on the masks' centroids instead of the registered object
 // (VideoEventOptions::refine_positions).
 // camera=truth gives the stage the clip's true readout and exposure, as a rig
@@ -17,7 +18,10 @@
 // segmentation's options (vision/moving_region.h); rest_aware=1 also decodes
 // 0.6 s before each window and compares the frames with that scene
 // (default 0: the window's median alone)
-// and shadows=drop leaves cast shadows out of the masks (default keep). dump=DIR writes, per
+// and shadows=drop leaves cast shadows out of the masks (default keep). bodies=
+// and body_speed= set how many moving bodies are followed and how fast another
+// must move against the fastest (MovingRegionOptions::max_bodies,
+// other_body_min_speed). dump=DIR writes, per
 // window, a strip of frames around the key frame with our mask in red and the
 // truth's body in green.
 // A window belongs to the audible contact whose sound arrival lies within
@@ -144,7 +148,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "usage: %s <dataset> <out_dir> [prior=max|known] [camera=none|truth] "
                  "[refine=0|1] [sides=3,6,12] [window_s=S] [work_width=PX] [close_px=PX] "
-                 "[noise_sigmas=K] [rest_aware=0|1] [shadows=keep|drop] [dump=DIR] "
+                 "[noise_sigmas=K] [rest_aware=0|1] [shadows=keep|drop] [bodies=N] [body_speed=R] "
+                 "[dump=DIR] "
                  "[match_ms=5] [layers=N] [static_ratio=R]\n",
                  argv[0]);
     return 2;
@@ -191,6 +196,10 @@ int main(int argc, char** argv) {
       layer_rounds = std::stoi(a.substr(7));
     } else if (a.rfind("static_ratio=", 0) == 0) {
       static_ratio = std::stod(a.substr(13));
+    } else if (a.rfind("bodies=", 0) == 0) {  // moving bodies followed (1: the fastest only)
+      region.max_bodies = std::stoi(a.substr(7));
+    } else if (a.rfind("body_speed=", 0) == 0) {  // another body's speed, of the fastest's
+      region.other_body_min_speed = std::stod(a.substr(11));
     } else if (a.rfind("match_ms=", 0) == 0) {
       match_s = std::stod(a.substr(9)) / 1e3;
     } else {

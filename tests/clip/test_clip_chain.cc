@@ -32,20 +32,22 @@ std::string centre_y(double tc, double v_in, double g) {
 
 // A bounce at `contact_s` whose sound (a decaying 1.8 kHz burst) arrives one
 // flight over kDistanceM later, `fps` frames a second for `duration_s`.
+// `more` adds to the luminance expression (another body).
 void make_bounce_clip(const std::string& path, int fps, double duration_s, double contact_s,
-                      double v_in, double g) {
+                      double v_in, double g, const std::string& more = "") {
   const std::string lum = "60+20*sin(X/7)*cos(Y/5)+150*clip(12.5-hypot(X-(100+80*T)\\,Y-(" +
-                          centre_y(contact_s, v_in, g) + "))\\,0\\,1)";
+                          centre_y(contact_s, v_in, g) + "))\\,0\\,1)" + more;
   const std::string ts = std::to_string(contact_s + kDistanceM / kSpeedMps);
   const std::string burst = "if(gt(t\\," + ts + ")\\,0.6*sin(2*PI*1800*(t-" + ts + "))*exp(-(t-" +
                             ts + ")*80)\\,0)+0.002*sin(2*PI*523*t)";
   const std::string d = std::to_string(duration_s);
-  const std::string cmd = "ffmpeg -nostdin -y -f lavfi -i \"color=c=black:s=320x240:r=" +
-                          std::to_string(fps) + ":d=" + d + ",format=gray,geq=lum='" + lum +
-                          "'\" -f lavfi -i \"aevalsrc=exprs='" + burst + "':s=48000:d=" + d +
-                          "\" -c:v libx264 -preset ultrafast -crf 12 -pix_fmt yuv420p -c:a aac "
-                          "-b:a 192k -shortest " +
-                          path;
+  const std::string cmd =
+      "ffmpeg -nostdin -y -f lavfi -i \"color=c=black:s=320x240:r=" + std::to_string(fps) +
+      ":d=" + d + ",format=gray,geq=lum='" + lum + "'\" -f lavfi -i \"aevalsrc=exprs='" + burst +
+      "':s=48000:d=" + d +
+      "\" -c:v libx264 -preset ultrafast -crf 12 -pix_fmt yuv420p -c:a aac "
+      "-b:a 192k -shortest " +
+      path;
   ASSERT_EQ(fbd::testing::run_quiet(cmd), 0) << cmd;
 }
 
@@ -163,6 +165,47 @@ TEST(ClipChainLowRateTest, A15FpsSourceWidensItsWindowInsteadOfSkippingIt) {
   const double error_ms = 1e3 * (w.rates[0].event()->t_video_s - contact_s);
   std::printf("15 fps: contact error %.3f ms\n", error_ms);
   EXPECT_LT(std::abs(error_ms), 0.5e3 / 15);  // within half a frame
+}
+
+// The fastest body in view is not always the one that sounded: a disc
+// slides across above the bouncing one at more than twice its speed and
+// never changes its motion. Where no rate finds a contact on it, the chain
+// times the other moving body.
+TEST(ClipChainBodiesTest, TheBodyThatShowsTheContactIsTimedWhenTheFastestShowsNone) {
+  ASSERT_TRUE(fbd::testing::have_program("ffmpeg")) << "scripts/install-deps.sh installs ffmpeg";
+  fbd::testing::TempDir dir;
+  const std::string path = (dir / "two_bodies.mp4").string();
+  const std::string slider = "+150*clip(12.5-hypot(X-(20+700*T)\\,Y-60)\\,0\\,1)";
+  make_bounce_clip(path, 240, 0.6, kContactS, 300, 1000, slider);
+  auto run = [&](int max_bodies) {
+    io::MediaReader reader(path);
+    const io::AudioTrack track = reader.read_audio(48000);
+    vision::MovingRegionOptions region;
+    region.max_bodies = max_bodies;
+    AutomaticMasks masks(region);
+    auto flow = vision::make_optical_flow({});
+    ClipChainOptions o;
+    o.speed_of_sound_mps = kSpeedMps;
+    o.fps = {240};
+    return run_clip_chain(reader, track, masks, *flow, o);
+  };
+  const ClipChainResult fastest_only = run(1);
+  ASSERT_EQ(fastest_only.windows.size(), 1u);
+  EXPECT_EQ(fastest_only.windows[0].rates[0].event(), nullptr) << "the slider has no contact";
+  EXPECT_EQ(fastest_only.windows[0].body, 0u);
+
+  const ClipChainResult r = run(vision::MovingRegionOptions{}.max_bodies);
+  ASSERT_EQ(r.windows.size(), 1u);
+  const ContactWindow& w = r.windows[0];
+  EXPECT_EQ(w.body, 1u);
+  EXPECT_TRUE(w.masks.other_bodies.empty()) << "the window keeps the timed body's masks only";
+  ASSERT_NE(w.rates[0].event(), nullptr) << w.rates[0].choice.reason;
+  const double error_ms = 1e3 * (w.rates[0].event()->t_video_s - kContactS);
+  std::printf("240 fps, second body: contact error %.3f ms\n", error_ms);
+  EXPECT_LT(std::abs(error_ms), 1.0);
+  // The masks are the bouncing disc's: below the slider's row.
+  ASSERT_GT(w.masks.found_frames, 0);
+  EXPECT_GT(w.masks.union_box.y, 75);
 }
 
 }  // namespace

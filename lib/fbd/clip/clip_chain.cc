@@ -23,6 +23,11 @@ double source_period_s(io::MediaReader& reader) {
   return fps > 0 ? info.time_mapping.video_scale / fps : 0;
 }
 
+int rates_found(const std::vector<RateTiming>& rates) {
+  return static_cast<int>(std::count_if(rates.begin(), rates.end(),
+                                        [](const RateTiming& r) { return r.choice.found(); }));
+}
+
 }  // namespace
 
 ContactPrior make_prior(const ClipChainOptions& o, double t_onset_s) {
@@ -74,9 +79,26 @@ ClipChainResult run_clip_chain(
     w.masks = masks.masks(w.frames, w.prior);
     out.seconds.masks += seconds_since(t);
     t = Clock::now();
-    for (int fps : rates) {
-      RateTiming r =
-          time_contact_at_rate(reader, w.frames, w.masks, fps, w.prior, masks, flow, o.timing);
+    auto time_body = [&](size_t body) {
+      const vision::MovingRegion region = vision::body_of(w.masks, body);
+      std::vector<RateTiming> timed;
+      for (int fps : rates)
+        timed.push_back(time_contact_at_rate(reader, w.frames, region, fps, w.prior, masks, flow,
+                                             o.timing, body));
+      return std::make_pair(region, std::move(timed));
+    };
+    auto [region, timed] = time_body(0);
+    // No contact on the fastest body: the other body that most rates time.
+    if (rates_found(timed) == 0)
+      for (size_t body = 1; body <= w.masks.other_bodies.size(); ++body) {
+        auto [other_region, other_timed] = time_body(body);
+        if (rates_found(other_timed) <= rates_found(timed)) continue;
+        region = std::move(other_region);
+        timed = std::move(other_timed);
+        w.body = body;
+      }
+    w.masks = std::move(region);
+    for (RateTiming& r : timed) {
       // Detections the prior refused, or several it admitted: say so.
       if (r.result.found() && !r.choice.reason.empty())
         out.warnings.push_back("impact at " + seconds(g.t_onset_s()) + ", " +

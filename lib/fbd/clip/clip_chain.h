@@ -40,7 +40,7 @@ struct ClipChainOptions {
   // A slow source (15 fps holds 4 frames in 0.3 s) widens each side to hold
   // timing.side_frames of its frames, so the contact has lines on both sides.
   int min_window_frames = 8;  // a window with fewer (a clip too short) is skipped, with a warning
-  std::vector<int> fps;           // rates to time; empty: the source's own
+  std::vector<int> fps;       // rates to time; empty: the source's own
   ContactTimingOptions timing;
 };
 
@@ -50,7 +50,11 @@ struct ContactWindow {
   ContactPrior prior;
   TimeSpan span;
   FrameWindow frames;
-  vision::MovingRegion masks;     // of `frames`
+  // Of `frames`: the body whose contact was timed. The mask source's fastest
+  // body, or, where no rate found a contact on it, the other body on which
+  // the most rates did (`body` then says which of the source's other bodies).
+  vision::MovingRegion masks;
+  size_t body = 0;
   std::vector<RateTiming> rates;  // in the order of ClipChainOptions::fps
 };
 

@@ -30,13 +30,29 @@ SearchFrames frames_of(const FrameWindow& w, const vision::MovingRegion& region,
   return out;
 }
 
+// The body of `region` nearest `box` (by the centres of the union boxes);
+// body 0 stays the fastest.
+size_t same_body(const vision::MovingRegion& region, size_t body, const cv::Rect& box) {
+  if (body == 0) return 0;
+  auto centre = [](const cv::Rect& r) {
+    return cv::Point2d(r.x + 0.5 * r.width, r.y + 0.5 * r.height);
+  };
+  size_t nearest = 0;
+  double best = cv::norm(centre(region.union_box) - centre(box));
+  for (size_t j = 0; j < region.other_bodies.size(); ++j) {
+    const double d = cv::norm(centre(region.other_bodies[j].union_box) - centre(box));
+    if (d < best) best = d, nearest = j + 1;
+  }
+  return nearest;
+}
+
 // A wider window [t0_s, t1_s] decoded again, thinned to `fps` in step with
 // the rate's frames (`period_s` apart, so the frames both hold are the same
 // frames), and segmented on its own.
 SearchFrames widened_frames(io::MediaReader& reader, const FrameWindow& window, double t0_s,
                             double t1_s, double fps, double period_s,
                             const std::vector<double>& kept_t, const ContactPrior& prior,
-                            const MaskSource& mask_source) {
+                            const MaskSource& mask_source, size_t body, const cv::Rect& body_box) {
   FrameWindow all = decode_window(reader, t0_s, t1_s);
   if (all.empty()) return {};
   for (size_t i = 0; i < window.earlier_t_s.size(); ++i) {
@@ -46,7 +62,9 @@ SearchFrames widened_frames(io::MediaReader& reader, const FrameWindow& window, 
   }
   all.earlier_spacing_s = window.earlier_spacing_s;
   const FrameWindow wide = all.select(thin_on_grid(all, fps, period_s, kept_t.front()));
-  const vision::MovingRegion region = mask_source.masks(wide, prior);
+  const vision::MovingRegion segmented = mask_source.masks(wide, prior);
+  const vision::MovingRegion region =
+      vision::body_of(segmented, same_body(segmented, body, body_box));
   std::vector<size_t> every(wide.size());
   for (size_t k = 0; k < every.size(); ++k) every[k] = k;
   SearchFrames out = frames_of(wide, region, every);
@@ -74,7 +92,8 @@ int RateTiming::kept_frame_after() const {
 RateTiming time_contact_at_rate(io::MediaReader& reader, const FrameWindow& window,
                                 const vision::MovingRegion& masks, int fps,
                                 const ContactPrior& prior, const MaskSource& mask_source,
-                                vision::OpticalFlow& flow, const ContactTimingOptions& options) {
+                                vision::OpticalFlow& flow, const ContactTimingOptions& options,
+                                size_t body) {
   RateTiming out;
   const std::vector<size_t> idx = vision::decimate_frames(window.t_s, fps > 0 ? fps : 1e9);
   out.fps = fps > 0 || window.size() < 2
@@ -101,7 +120,7 @@ RateTiming time_contact_at_rate(io::MediaReader& reader, const FrameWindow& wind
     std::vector<double> kept_t;
     for (const auto& f : fr) kept_t.push_back(f.t_s);
     sf = widened_frames(reader, window, prior.t_earliest_s - side_s, prior.t_latest_s + side_s, fps,
-                        period, kept_t, prior, mask_source);
+                        period, kept_t, prior, mask_source, body, masks.union_box);
     out.widened = true;
   }
   out.searched_to_kept = sf.to_kept;

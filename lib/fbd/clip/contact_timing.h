@@ -41,11 +41,14 @@ struct RateTiming {
   int kept_frame_after() const;
 };
 
-// `masks` are `window`'s (same order); `fps` <= 0 times the source rate.
-// `reader` is read again only to widen.
+// `masks` are `window`'s (same order), those of the mask source's body
+// `body` (vision::body_of); `fps` <= 0 times the source rate. `reader` is
+// read again only to widen, where the wider window's segmentation gives the
+// same body: its fastest for body 0, else the one nearest `masks`' union box.
 RateTiming time_contact_at_rate(io::MediaReader& reader, const FrameWindow& window,
                                 const vision::MovingRegion& masks, int fps,
                                 const ContactPrior& prior, const MaskSource& mask_source,
-                                vision::OpticalFlow& flow, const ContactTimingOptions& options);
+                                vision::OpticalFlow& flow, const ContactTimingOptions& options,
+                                size_t body = 0);
 
 }  // namespace fbd::clip

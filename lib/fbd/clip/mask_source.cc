@@ -23,6 +23,7 @@ BoxedMasks::BoxedMasks(std::shared_ptr<const MaskSource> inner,
 
 vision::MovingRegion BoxedMasks::masks(const FrameWindow& window, const ContactPrior& prior) const {
   vision::MovingRegion region = inner_->masks(window, prior);
+  region.other_bodies.clear();  // the boxes say which body it is
   if (!window.empty()) vision::confine_to_boxes(region, boxes_, window.t_s, window.bgr[0].size());
   return region;
 }

@@ -24,6 +24,7 @@ vision::MovingRegion deep_copy(const vision::MovingRegion& r) {
     m(box).copyTo(copy(box));
     m = copy;
   }
+  for (auto& body : out.other_bodies) body = deep_copy(body);
   return out;
 }
 }  // namespace

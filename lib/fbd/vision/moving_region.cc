@@ -409,6 +409,18 @@ MaskWalk walk_masks(const Foreground& f, size_t start, const Blob& first,
   return out;
 }
 
+// Whether two walks follow one body: their masks overlap by more than half
+// in most of the frames where both have one.
+bool same_body(const std::vector<cv::Mat>& a, const std::vector<cv::Mat>& b) {
+  int both = 0, shared = 0;
+  for (size_t k = 0; k < a.size() && k < b.size(); ++k) {
+    if (a[k].empty() || b[k].empty()) continue;
+    ++both;
+    if (mask_iou(a[k], b[k]) > 0.5) ++shared;
+  }
+  return both > 0 && 2 * shared > both;
+}
+
 }  // namespace
 
 // A working-size mask at the source size, as cv::resize (bilinear) and a
@@ -455,6 +467,48 @@ cv::Mat upscale_mask(const cv::Mat& work_mask, cv::Size src, cv::Rect* box) {
   *box = b + dst.tl();
   return full;
 }
+
+namespace {
+
+// Working-resolution masks of one body back in each frame's own coordinates
+// at the source resolution, completed by its outline; sets `out`'s masks,
+// boxes, union box and found frames.
+void to_source(const std::vector<cv::Mat>& work_masks, const Stabilised& s,
+               const std::vector<cv::Mat>& frames, size_t key_frame, const MovingRegionOptions& o,
+               MovingRegion& out) {
+  const size_t n = frames.size();
+  const cv::Size src = frames[0].size();
+  out.masks.assign(n, cv::Mat());
+  out.boxes.assign(n, cv::Rect());
+  for (size_t k = 0; k < n; ++k) {
+    if (work_masks[k].empty()) continue;
+    cv::Mat own = work_masks[k];
+    if (cv::norm(s.to_key[k], cv::Mat::eye(2, 3, CV_64F), cv::NORM_INF) > 0) {
+      cv::Mat inverse;
+      cv::invertAffineTransform(s.to_key[k], inverse);
+      cv::warpAffine(work_masks[k], own, inverse, own.size(), cv::INTER_NEAREST,
+                     cv::BORDER_CONSTANT, 0);
+    }
+    cv::Rect box;
+    cv::Mat full = upscale_mask(own, src, &box);
+    if (full.empty()) continue;
+    out.masks[k] = full;
+    out.boxes[k] = box;
+  }
+  const OutlineResult outlined = outline_object(frames, key_frame, out.masks, out.boxes, o.outline);
+  if (outlined.outlined)
+    log::debug("moving region: outline cut in frame ", outlined.reference, ", matched in ",
+               outlined.matched, " of ", n, " frames");
+  out.found_frames = 0;
+  out.union_box = cv::Rect();
+  for (size_t k = 0; k < n; ++k) {
+    if (out.boxes[k].empty()) continue;
+    out.union_box = out.found_frames == 0 ? out.boxes[k] : (out.union_box | out.boxes[k]);
+    ++out.found_frames;
+  }
+}
+
+}  // namespace
 
 MovingRegion segment_moving_region(const std::vector<cv::Mat>& frames, size_t key_frame,
                                    const MovingRegionOptions& o,
@@ -506,32 +560,40 @@ MovingRegion segment_moving_region(const std::vector<cv::Mat>& frames, size_t ke
     walk = walk_masks(f, start, first,
                       tracked_boxes(s, start, lo, hi, first.box, speed[best], work, o), work);
   }
-  const std::vector<cv::Mat>& work_masks = walk.masks;
+  to_source(walk.masks, s, frames, key_frame, o, out);
 
-  // Back to each frame's own coordinates and the source resolution.
-  for (size_t k = 0; k < n; ++k) {
-    if (work_masks[k].empty()) continue;
-    cv::Mat own = work_masks[k];
-    if (cv::norm(s.to_key[k], cv::Mat::eye(2, 3, CV_64F), cv::NORM_INF) > 0) {
-      cv::Mat inverse;
-      cv::invertAffineTransform(s.to_key[k], inverse);
-      cv::warpAffine(work_masks[k], own, inverse, work, cv::INTER_NEAREST, cv::BORDER_CONSTANT, 0);
-    }
-    cv::Rect box;
-    cv::Mat full = upscale_mask(own, src, &box);
-    if (full.empty()) continue;
-    out.masks[k] = full;
-    out.boxes[k] = box;
+  // Other bodies (step 6), fastest first: not the tracker (they are only
+  // consulted when the fastest shows no contact), and not a walk that ends on
+  // the first body's blobs.
+  std::vector<size_t> order(speed.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return speed[a] > speed[b]; });
+  for (size_t b : order) {
+    if (static_cast<int>(out.other_bodies.size()) + 1 >= o.max_bodies) break;
+    if (b == best || speed[b] < o.other_body_min_speed * speed[best] || speed[b] <= 0) continue;
+    const MaskWalk other = walk_masks(f, start, f.blobs[start][b], {}, work);
+    if (same_body(other.masks, walk.masks)) continue;
+    MovingRegion body;
+    to_source(other.masks, s, frames, key_frame, o, body);
+    if (body.found_frames == 0) continue;
+    body.camera_to_key = out.camera_to_key;
+    out.other_bodies.push_back(std::move(body));
   }
-  const OutlineResult outlined = outline_object(frames, key_frame, out.masks, out.boxes, o.outline);
-  if (outlined.outlined)
-    log::debug("moving region: outline cut in frame ", outlined.reference, ", matched in ",
-               outlined.matched, " of ", n, " frames");
-  for (size_t k = 0; k < n; ++k) {
-    if (out.boxes[k].empty()) continue;
-    out.union_box = out.found_frames == 0 ? out.boxes[k] : (out.union_box | out.boxes[k]);
-    ++out.found_frames;
+  return out;
+}
+
+MovingRegion body_of(const MovingRegion& region, size_t body) {
+  if (body == 0) {
+    MovingRegion out = region;
+    out.other_bodies.clear();
+    return out;
   }
+  if (body > region.other_bodies.size())
+    throw_internal_error("body_of", "no body " + std::to_string(body));
+  MovingRegion out = region.other_bodies[body - 1];
+  out.other_bodies.clear();
+  out.camera_to_key = region.camera_to_key;
   return out;
 }
 

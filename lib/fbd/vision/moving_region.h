@@ -22,6 +22,11 @@
 //  5. Outline: where those masks hold only slivers of a body that moves
 //     less than its size (it lies in the median where it stays longest),
 //     its outline is cut once and found in every frame (object_outline.h).
+//  6. Other bodies: the next fastest blobs are followed the same way (without
+//     the tracker), for a caller whose contact timing finds nothing on the
+//     fastest one. The fastest blob is often not the one that sounded: a
+//     hammer's head dark on a dark ground shows as a sliver at the board,
+//     while the hand that holds it moves with it in plain view.
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -48,7 +53,11 @@ struct MovingRegionOptions {
   double shadow_max_ratio = 0.9;
   double shadow_ratio_spread = 0.06;
   double shadow_min_level = 24;
-  int speed_frames = 3;      // frames before the collision that rank the blobs' speeds
+  int speed_frames = 3;  // frames before the collision that rank the blobs' speeds
+  // 6. At most this many bodies in all (1: the fastest only); another is
+  // kept when it moves at least other_body_min_speed of the fastest's speed.
+  int max_bodies = 3;
+  double other_body_min_speed = 0.25;
   bool track = true;         // CSRT where the blob-to-blob walk is unsure (else never)
   int max_track_stride = 4;  // CSRT on every n-th frame (boxes interpolated) while the
                              // object moves less than half its size in n frames
@@ -69,7 +78,15 @@ struct MovingRegion {
   std::vector<cv::Matx23d> camera_to_key;
   int found_frames = 0;
   bool tracked = false;  // the walk was unsure and the tracker was used
+  // Other moving bodies of the window, fastest first (step 6), each with its
+  // own masks, boxes and union box and the same camera motion; none of them
+  // has bodies of its own.
+  std::vector<MovingRegion> other_bodies;
 };
+
+// `region` with the masks of its body `body` (0: its own, j: other_bodies[j − 1]);
+// the result has no other bodies.
+MovingRegion body_of(const MovingRegion& region, size_t body);
 
 // `key_frame` is the frame nearest the collision (from the sound onset).
 // `before_bgr`: frames of the same view from before the collision, spread
