@@ -53,9 +53,11 @@ std::vector<double> object_sample_times(const std::vector<ObjectFrame>& frames,
 namespace {
 
 // The two stages on frames whose positions are final.
+// `index` numbers the frames in the notes (the caller's frames, where these
+// are a subset of them).
 VideoEventResult detect_events(const std::vector<ObjectFrame>& frames,
                                const std::vector<bool>& valid, OpticalFlow& flow,
-                               const VideoEventOptions& options) {
+                               const VideoEventOptions& options, const std::vector<int>& index) {
   VideoEventResult result;
   std::vector<cv::Point2d> positions(frames.size());
   std::vector<double> t_s(frames.size());
@@ -92,8 +94,8 @@ VideoEventResult detect_events(const std::vector<ObjectFrame>& frames,
     if (fine.found) {
       result.events.push_back(fine.event);
     } else {
-      const std::string note = "frames " + std::to_string(w.frame_before) + "-" +
-                               std::to_string(w.frame_after) + ": " + fine.reason;
+      const std::string note = "frames " + std::to_string(index[w.frame_before]) + "-" +
+                               std::to_string(index[w.frame_after]) + ": " + fine.reason;
       log::debug("video events: ", note);
       result.skipped.push_back(note);
     }
@@ -130,13 +132,35 @@ VideoEventResult detect_video_events(const std::vector<ObjectFrame>& frames, Opt
   std::vector<bool> valid(frames.size());
   for (size_t i = 0; i < frames.size(); ++i) valid[i] = object_in_view(frames[i]);
   // Exact masks (hand-drawn, simulated) already give the object's centre.
-  if (!options.refine_positions || options.fine.masks_exact)
-    return detect_events(frames, valid, flow, options);
-  const RegisteredTrack track = register_object(frames, valid, options.registration);
   std::vector<ObjectFrame> refined = frames;
+  if (options.refine_positions && !options.fine.masks_exact) {
+    const RegisteredTrack track = register_object(frames, valid, options.registration);
+    for (size_t i = 0; i < frames.size(); ++i)
+      if (valid[i] && !frames[i].mask.empty()) refined[i].position = track.positions[i];
+  }
+  // Frames whose object the encoder copied while it moved are left out
+  // altogether: both stages then see the motion only where the video shows it.
+  const std::vector<bool> frozen = frozen_frames(refined, valid, options.repeats);
+  std::vector<int> index;  // of each frame shown to the stages among `frames`
+  std::vector<int> left_out;
   for (size_t i = 0; i < frames.size(); ++i)
-    if (valid[i] && !frames[i].mask.empty()) refined[i].position = track.positions[i];
-  return detect_events(refined, valid, flow, options);
+    (frozen[i] ? left_out : index).push_back(static_cast<int>(i));
+  if (left_out.empty()) return detect_events(refined, valid, flow, options, index);
+  std::vector<ObjectFrame> shown;
+  std::vector<bool> shown_valid;
+  for (int i : index) {
+    shown.push_back(refined[static_cast<size_t>(i)]);
+    shown_valid.push_back(valid[static_cast<size_t>(i)]);
+  }
+  VideoEventResult r = detect_events(shown, shown_valid, flow, options, index);
+  for (VideoEvent& e : r.events) {
+    e.frame_before = index[static_cast<size_t>(e.frame_before)];
+    e.frame_after = index[static_cast<size_t>(e.frame_after)];
+  }
+  if (!r.found())
+    r.reason += " (" + std::to_string(left_out.size()) + " frames the encoder copied left out)";
+  r.copied_frames = std::move(left_out);
+  return r;
 }
 
 }  // namespace fbd::vision

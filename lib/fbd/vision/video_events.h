@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "fbd/vision/collision_window.h"
+#include "fbd/vision/encoder_repeats.h"
 #include "fbd/vision/motion_intersection.h"
 #include "fbd/vision/object_registration.h"
 #include "fbd/vision/object_track.h"
@@ -23,12 +24,18 @@ struct VideoEventOptions {
   // with `fine.masks_exact`.
   bool refine_positions = true;
   RegistrationOptions registration;
+  // Frames in which the encoder copied the object from the frame before are
+  // not positions (encoder_repeats.h).
+  RepeatOptions repeats;
 };
 
 struct VideoEventResult {
   std::vector<VideoEvent> events;    // sorted by time
   std::string reason;                // set when events is empty
   std::vector<std::string> skipped;  // "frames e–s: reason" for windows the fine stage dropped
+  // Frames left out because the encoder copied the object from the frame
+  // before (encoder_repeats.h); events and notes still number every frame.
+  std::vector<int> copied_frames;
   bool found() const { return !events.empty(); }
 };
 
