@@ -79,12 +79,13 @@ ClipChainResult run_clip_chain(
     w.masks = masks.masks(w.frames, w.prior);
     out.seconds.masks += seconds_since(t);
     t = Clock::now();
+    WiderWindows wider;  // a low rate's wider window, decoded and segmented once for every body
     auto time_body = [&](size_t body) {
       const vision::MovingRegion region = vision::body_of(w.masks, body);
       std::vector<RateTiming> timed;
       for (int fps : rates)
         timed.push_back(time_contact_at_rate(reader, w.frames, region, fps, w.prior, masks, flow,
-                                             o.timing, body));
+                                             o.timing, body, &wider));
       return std::make_pair(region, std::move(timed));
     };
     auto [region, timed] = time_body(0);

@@ -52,17 +52,28 @@ size_t same_body(const vision::MovingRegion& region, size_t body, const cv::Rect
 SearchFrames widened_frames(io::MediaReader& reader, const FrameWindow& window, double t0_s,
                             double t1_s, double fps, double period_s,
                             const std::vector<double>& kept_t, const ContactPrior& prior,
-                            const MaskSource& mask_source, size_t body, const cv::Rect& body_box) {
-  FrameWindow all = decode_window(reader, t0_s, t1_s);
-  if (all.empty()) return {};
-  for (size_t i = 0; i < window.earlier_t_s.size(); ++i) {
-    if (window.earlier_t_s[i] >= all.t_s.front()) break;
-    all.earlier_t_s.push_back(window.earlier_t_s[i]);
-    all.earlier_bgr.push_back(window.earlier_bgr[i]);
+                            const MaskSource& mask_source, size_t body, const cv::Rect& body_box,
+                            WiderWindows* wider) {
+  const int key = static_cast<int>(std::lround(fps));
+  WiderWindows local;
+  if (!wider) wider = &local;
+  auto found = wider->by_fps.find(key);
+  if (found == wider->by_fps.end()) {
+    FrameWindow all = decode_window(reader, t0_s, t1_s);
+    if (all.empty()) return {};
+    for (size_t i = 0; i < window.earlier_t_s.size(); ++i) {
+      if (window.earlier_t_s[i] >= all.t_s.front()) break;
+      all.earlier_t_s.push_back(window.earlier_t_s[i]);
+      all.earlier_bgr.push_back(window.earlier_bgr[i]);
+    }
+    all.earlier_spacing_s = window.earlier_spacing_s;
+    WiderWindows::Entry e;
+    e.frames = all.select(thin_on_grid(all, fps, period_s, kept_t.front()));
+    e.region = mask_source.masks(e.frames, prior);
+    found = wider->by_fps.emplace(key, std::move(e)).first;
   }
-  all.earlier_spacing_s = window.earlier_spacing_s;
-  const FrameWindow wide = all.select(thin_on_grid(all, fps, period_s, kept_t.front()));
-  const vision::MovingRegion segmented = mask_source.masks(wide, prior);
+  const FrameWindow& wide = found->second.frames;
+  const vision::MovingRegion& segmented = found->second.region;
   const vision::MovingRegion region =
       vision::body_of(segmented, same_body(segmented, body, body_box));
   std::vector<size_t> every(wide.size());
@@ -93,7 +104,7 @@ RateTiming time_contact_at_rate(io::MediaReader& reader, const FrameWindow& wind
                                 const vision::MovingRegion& masks, int fps,
                                 const ContactPrior& prior, const MaskSource& mask_source,
                                 vision::OpticalFlow& flow, const ContactTimingOptions& options,
-                                size_t body) {
+                                size_t body, WiderWindows* wider) {
   RateTiming out;
   const std::vector<size_t> idx = vision::decimate_frames(window.t_s, fps > 0 ? fps : 1e9);
   out.fps = fps > 0 || window.size() < 2
@@ -120,7 +131,7 @@ RateTiming time_contact_at_rate(io::MediaReader& reader, const FrameWindow& wind
     std::vector<double> kept_t;
     for (const auto& f : fr) kept_t.push_back(f.t_s);
     sf = widened_frames(reader, window, prior.t_earliest_s - side_s, prior.t_latest_s + side_s, fps,
-                        period, kept_t, prior, mask_source, body, masks.union_box);
+                        period, kept_t, prior, mask_source, body, masks.union_box, wider);
     out.widened = true;
   }
   out.searched_to_kept = sf.to_kept;

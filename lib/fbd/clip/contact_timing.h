@@ -4,6 +4,7 @@
 // low rate with too few frames on a side of the prior's span decodes and
 // segments a wider window; the video event stage (vision) then times every
 // contact it sees and the prior picks the collision's.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -41,14 +42,27 @@ struct RateTiming {
   int kept_frame_after() const;
 };
 
+// The wider windows the rates of one window decoded, thinned and segmented,
+// kept so that another body of the same window is timed on them without
+// decoding and segmenting them again.
+struct WiderWindows {
+  struct Entry {
+    FrameWindow frames;
+    vision::MovingRegion region;  // every body of it
+  };
+  std::map<int, Entry> by_fps;
+};
+
 // `masks` are `window`'s (same order), those of the mask source's body
 // `body` (vision::body_of); `fps` <= 0 times the source rate. `reader` is
 // read again only to widen, where the wider window's segmentation gives the
-// same body: its fastest for body 0, else the one nearest `masks`' union box.
+// same body: its fastest for body 0, else the one nearest `masks`' union box;
+// with `wider`, a rate's wider window is taken from there when it holds one,
+// and put there when not.
 RateTiming time_contact_at_rate(io::MediaReader& reader, const FrameWindow& window,
                                 const vision::MovingRegion& masks, int fps,
                                 const ContactPrior& prior, const MaskSource& mask_source,
                                 vision::OpticalFlow& flow, const ContactTimingOptions& options,
-                                size_t body = 0);
+                                size_t body = 0, WiderWindows* wider = nullptr);
 
 }  // namespace fbd::clip
