@@ -198,6 +198,11 @@ TEST(ClipChainBodiesTest, TheBodyThatShowsTheContactIsTimedWhenTheFastestShowsNo
   ASSERT_EQ(r.windows.size(), 1u);
   const ContactWindow& w = r.windows[0];
   EXPECT_EQ(w.body, 1u);
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_NE(r.warnings.back().find("timed on moving body 2"), std::string::npos)
+      << r.warnings.back();
+  for (const std::string& warning : fastest_only.warnings)
+    EXPECT_EQ(warning.find("moving body"), std::string::npos) << warning;
   EXPECT_TRUE(w.masks.other_bodies.empty()) << "the window keeps the timed body's masks only";
   ASSERT_NE(w.rates[0].event(), nullptr) << w.rates[0].choice.reason;
   const double error_ms = 1e3 * (w.rates[0].event()->t_video_s - kContactS);

@@ -99,6 +99,10 @@ ClipChainResult run_clip_chain(
         w.body = body;
       }
     w.masks = std::move(region);
+    if (w.body > 0)
+      out.warnings.push_back("impact at " + seconds(g.t_onset_s()) +
+                             ": no contact on the fastest moving body; timed on moving body " +
+                             std::to_string(w.body + 1));
     for (RateTiming& r : timed) {
       // Detections the prior refused, or several it admitted: say so.
       if (r.result.found() && !r.choice.reason.empty())

@@ -70,8 +70,10 @@ struct ClipChainResult {
   std::vector<audio::ImpactOnset> onsets;  // every candidate
   int groups = 0;                          // impact groups, skipped windows included
   std::vector<ContactWindow> windows;
-  std::vector<std::string> warnings;  // skipped windows; detections the prior refused
-  ChainSeconds seconds;               // so far (a window handed over is counted)
+  // Skipped windows; detections the prior refused; windows timed on a body
+  // other than the fastest.
+  std::vector<std::string> warnings;
+  ChainSeconds seconds;  // so far (a window handed over is counted)
 };
 
 ContactPrior make_prior(const ClipChainOptions& options, double t_onset_s);
