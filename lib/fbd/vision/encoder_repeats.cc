@@ -48,8 +48,7 @@ std::vector<bool> frozen_frames(const std::vector<ObjectFrame>& frames,
                  options.min_motion_px;
     };
     const size_t steps = static_cast<size_t>(std::max(1, options.motion_frames));
-    const bool moving = moved(i - 1 >= steps ? i - 1 - steps : 0, i - 1) && new_pixels_after &&
-                        moved(end, end + steps);
+    const bool moving = moved(i - 1 >= steps ? i - 1 - steps : 0, i - 1) && moved(end, end + steps);
     if (new_pixels_after && moving && static_cast<int>(end - i) <= options.max_run)
       for (size_t k = i; k < end; ++k) frozen[k] = true;
     i = end;

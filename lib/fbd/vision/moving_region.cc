@@ -577,7 +577,6 @@ MovingRegion segment_moving_region(const std::vector<cv::Mat>& frames, size_t ke
     MovingRegion body;
     to_source(other.masks, s, frames, key_frame, o, body);
     if (body.found_frames == 0) continue;
-    body.camera_to_key = out.camera_to_key;
     out.other_bodies.push_back(std::move(body));
   }
   return out;

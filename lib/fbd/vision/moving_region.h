@@ -79,8 +79,8 @@ struct MovingRegion {
   int found_frames = 0;
   bool tracked = false;  // the walk was unsure and the tracker was used
   // Other moving bodies of the window, fastest first (step 6), each with its
-  // own masks, boxes and union box and the same camera motion; none of them
-  // has bodies of its own.
+  // own masks, boxes and union box; none has a camera motion or bodies of its
+  // own (body_of gives it this region's camera motion).
   std::vector<MovingRegion> other_bodies;
 };
 
