@@ -1,9 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
 #include <algorithm>
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <fstream>
 #include <iterator>
 #include <thread>
@@ -294,6 +297,50 @@ TEST(H5Store, FilesWithoutMetadataChecksumsAreRefusedUnlessAskedFor) {
   const H5Store s = H5Store::open_read(path, H5Checks::kAnyFormat);
   EXPECT_EQ(s.read<uint8_t>("/mask"), (std::vector<uint8_t>{1, 0, 0, 1}));
   EXPECT_EQ(s.read_strings("/names"), (std::vector<std::string>{"a", "bc"}));
+}
+
+// HDF5 keeps a dataset's chunk in its cache and writes it when the dataset is
+// closed. A write that cannot reach the file must fail there, not be printed
+// by a destructor and forgotten: the disk may have room again by the time the
+// store is committed (another worker gave its space back), and the store then
+// held zeros under its final name. A file-size limit stands in for the full
+// disk here (no mount needed); it is lifted before the store is discarded.
+TEST(H5Store, AChunkThatCannotBeWrittenIsAnErrorEvenWhenLaterWritesSucceed) {
+  TempDir dir;
+  const auto path = dir / "store.h5";
+  std::vector<float> data(64 * 1024);  // 256 KiB, one chunk, held by the cache
+  uint32_t x = 12345;
+  for (auto& v : data) v = static_cast<float>(x = x * 1664525u + 1013904223u);
+  rlimit old{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
+  const auto old_signal = std::signal(SIGXFSZ, SIG_IGN);
+  bool threw = false;
+  std::string why;
+  {
+    H5Store s = H5Store::create(path);
+    s.write("/first", std::vector<int32_t>{1, 2, 3}, {3});
+    rlimit small = old;
+    small.rlim_cur = 64 * 1024;
+    ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+    try {
+      s.write("/data", data, {data.size()});
+    } catch (const Error& e) {
+      threw = true;
+      why = e.what();
+    }
+    ::setrlimit(RLIMIT_FSIZE, &old);
+    if (!threw) {
+      s.write("/after", std::vector<int32_t>{4}, {1});
+      s.commit();
+    }
+  }
+  std::signal(SIGXFSZ, old_signal);
+  EXPECT_TRUE(threw) << "the store was committed with a chunk that never reached the file";
+  EXPECT_NE(why.find("/data"), std::string::npos) << why;
+  EXPECT_FALSE(std::filesystem::exists(path));
+  if (!threw && std::filesystem::exists(path)) {
+    EXPECT_EQ(H5Store::open_read(path).read<float>("/data"), data);
+  }
 }
 
 }  // namespace

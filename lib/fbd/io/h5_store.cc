@@ -374,6 +374,7 @@ void H5Store::write_raw(const std::string& p, H5Type type, const void* data, siz
       file_space.selectHyperslab(H5S_SELECT_SET, h.data(), offset.data());
       H5::DataSpace mem(static_cast<int>(h.size()), h.data());
       ds.write(data, mem_type(type), mem, file_space);
+      ds.close();
       return 0;
     }
     if (state_->file_ptr->nameExists(p)) state_->file_ptr->unlink(p);
@@ -398,6 +399,10 @@ void H5Store::write_raw(const std::string& p, H5Type type, const void* data, siz
     props.setFletcher32();
     H5::DataSet ds = state_->file_ptr->createDataSet(p, mem_type(type), space, props);
     if (n > 0) ds.write(data, mem_type(type));
+    // A chunk the cache held is written here: a close that fails lost data
+    // (its destructor would only print that), so it is an error like the
+    // write's own.
+    ds.close();
     return 0;
   });
 }
@@ -474,6 +479,7 @@ void H5Store::write_strings(const std::string& p, const std::vector<std::string>
     for (size_t i = 0; i < values.size(); ++i)
       std::copy(values[i].begin(), values[i].end(), packed.begin() + i * type.getSize());
     if (!values.empty()) ds.write(packed.data(), type);
+    ds.close();
     return 0;
   });
 }
