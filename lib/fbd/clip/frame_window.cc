@@ -34,7 +34,7 @@ FrameWindow decode_window(io::MediaReader& reader, double t0_s, double t1_s) {
         w.bgr.push_back(std::move(f.bgr));
         return true;
       },
-      t0_s, t1_s);
+      t0_s, t1_s, io::MediaReader::FrameUse::kKept);
   return w;
 }
 

@@ -2,7 +2,7 @@ find_package(ZLIB REQUIRED)
 fbd_add_module(core
   SOURCES error.cc log.cc terminal.cc progress.cc time_base.cc threads.cc parallel.cc
           atomic_file.cc stats.cc config_text.cc acoustics.cc material.cc utf8.cc
-          zip_archive.cc
+          zip_archive.cc mapped_memory.cc
   PUBLIC_LINKS Threads::Threads
   PRIVATE_LINKS ${TORCH_LIBRARIES} opencv_core ZLIB::ZLIB)
 # threads.cc needs LibTorch's and OpenCV's headers only; users of core do not.

@@ -14,6 +14,7 @@ extern "C" {
 #include "fbd/core/strprintf.h"
 #include "fbd/core/threads.h"
 #include "fbd/io/ffmpeg_util.h"
+#include "fbd/io/frame_blocks.h"
 
 namespace fbd::io {
 namespace fs = std::filesystem;
@@ -56,6 +57,7 @@ struct MediaReader::State {
   MediaInfo info;
   ff::SwsPtr sws;
   int sws_w = 0, sws_h = 0, sws_fmt = -1;
+  FrameBlocks blocks;
 
   ~State() {
     if (fmt) avformat_close_input(&fmt);
@@ -89,7 +91,8 @@ struct MediaReader::State {
   }
 
   // `t_s`: the frame's time, for the message when its size is not the stream's.
-  cv::Mat to_bgr(const AVFrame* frame, double t_s) {
+  // `blocks`: where a kept frame's memory comes from; null: the heap.
+  cv::Mat to_bgr(const AVFrame* frame, double t_s, FrameBlocks* blocks) {
     // Every frame of a clip must share one size (the masks, the flow and the
     // camera model all assume it); a stream whose size changes part-way (a
     // spliced or damaged file) is refused rather than scaled.
@@ -108,21 +111,23 @@ struct MediaReader::State {
       if (!sws) throw_input_error(name, "cannot convert pixel format");
       sws_w = frame->width, sws_h = frame->height, sws_fmt = frame->format;
     }
-    cv::Mat bgr(frame->height, frame->width, CV_8UC3);
+    const int rot = options.apply_rotation && info.video ? info.video->rotation_deg : 0;
+    const bool turned = rot == 90 || rot == 180 || rot == 270;
+    cv::Mat bgr = blocks && !turned ? blocks->take(frame->height, frame->width, CV_8UC3)
+                                    : cv::Mat(frame->height, frame->width, CV_8UC3);
     uint8_t* dst[1] = {bgr.data};
     int dst_stride[1] = {static_cast<int>(bgr.step[0])};
     sws_scale(sws.get(), frame->data, frame->linesize, 0, frame->height, dst, dst_stride);
-    if (!options.apply_rotation) return bgr;
-    const int rot = info.video ? info.video->rotation_deg : 0;
+    if (!turned) return bgr;
+    const bool sideways = rot != 180;
     cv::Mat out;
-    if (rot == 90)
-      cv::rotate(bgr, out, cv::ROTATE_90_CLOCKWISE);
-    else if (rot == 180)
-      cv::rotate(bgr, out, cv::ROTATE_180);
-    else if (rot == 270)
-      cv::rotate(bgr, out, cv::ROTATE_90_COUNTERCLOCKWISE);
-    else
-      out = bgr;
+    if (blocks)
+      out = blocks->take(sideways ? frame->width : frame->height,
+                         sideways ? frame->height : frame->width, CV_8UC3);
+    cv::rotate(bgr, out,
+               rot == 90    ? cv::ROTATE_90_CLOCKWISE
+               : rot == 180 ? cv::ROTATE_180
+                            : cv::ROTATE_90_COUNTERCLOCKWISE);
     return out;
   }
 
@@ -298,7 +303,7 @@ std::vector<double> MediaReader::frame_times_s() {
 }
 
 void MediaReader::for_each_frame(const std::function<bool(VideoFrame&)>& visit, double t0_s,
-                                 double t1_s) {
+                                 double t1_s, FrameUse use) {
   State& s = *state_;
   const double scale = s.info.time_mapping.video_scale;
   const AVStream* st = s.fmt->streams[s.video_index];
@@ -318,7 +323,8 @@ void MediaReader::for_each_frame(const std::function<bool(VideoFrame&)>& visit, 
       const int64_t pts = frame->best_effort_timestamp;
       const double t = stream_seconds(pts, st->time_base) * scale;
       if (t >= t0_s - 1e-9 && t <= t1_s + 1e-9) {
-        VideoFrame vf{s.to_bgr(frame.get(), t), t, pts, index++};
+        VideoFrame vf{s.to_bgr(frame.get(), t, use == FrameUse::kKept ? &s.blocks : nullptr), t,
+                      pts, index++};
         if (!visit(vf)) stop = true;
       } else if (t > t1_s) {
         stop = true;
@@ -351,7 +357,7 @@ std::vector<VideoFrame> MediaReader::read_video(double t0_s, double t1_s) {
         frames.push_back(std::move(f));
         return true;
       },
-      t0_s, t1_s);
+      t0_s, t1_s, FrameUse::kKept);
   return frames;
 }
 

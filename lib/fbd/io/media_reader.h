@@ -38,11 +38,16 @@ class MediaReader {
   // Presentation times of all frames from the packets alone (no decoding).
   std::vector<double> frame_times_s();
 
+  // What a visitor does with the frames: looks at each and lets it go (its
+  // memory is reused for the next), or keeps every one (a window of frames:
+  // they come from blocks of huge pages, `io/mapped_memory.h`).
+  enum class FrameUse { kVisited, kKept };
+
   // Calls `visit` for each frame with t in [t0_s, t1_s], in presentation order.
   // Seeks to the window first, so short windows decode only what they need.
   // Returning false from `visit` stops early.
   void for_each_frame(const std::function<bool(VideoFrame&)>& visit, double t0_s = kStart,
-                      double t1_s = kEnd);
+                      double t1_s = kEnd, FrameUse use = FrameUse::kVisited);
   std::vector<VideoFrame> read_video(double t0_s = kStart, double t1_s = kEnd);
 
   // Audio resampled to `sample_rate_hz`, mono, covering [t0_s, t1_s] (clipped to
