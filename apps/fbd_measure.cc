@@ -15,7 +15,6 @@
 #include "fbd/tool/openmp_policy.h"
 
 int main(int argc, char** argv) {
-  fbd::tool::restart_with_passive_openmp(argv);
   fbd::tool::Command cmd(
       "fbd-measure",
       "Measure the distance of every impact in a recording from the delay between seeing and "
@@ -42,6 +41,10 @@ int main(int argc, char** argv) {
   calibrate->add_option("clips", clips, "Recordings at that distance")->required();
   return cmd.run(argc, argv, [&] {
     fbd::infer::MeasureConfig config = fields.apply(fbd::infer::MeasureConfig{});
+    // Only the networks need LibTorch's OpenMP threads made passive, and the
+    // restart costs a second start-up: the physics method starts once.
+    if (!config.models.empty() || !config.scene_model.empty())
+      fbd::tool::restart_with_passive_openmp(argv);
     const bool temperature_given = cmd.app().get_option("--temperature-c")->count() > 0;
     if (calibrate->parsed()) {
       std::vector<std::pair<std::filesystem::path, double>> at;

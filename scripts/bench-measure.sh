@@ -16,7 +16,8 @@ for exe in "$build/bin/fbd-measure" "$build/bin/fbd-simulate" "$build/tests/benc
   [[ -x "$exe" ]] || { echo "error: $exe not built (run scripts/build.sh first)" >&2; exit 2; }
 done
 mkdir -p "$out"
-export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
+# OMP_WAIT_POLICY is left as a user has it: a command that runs networks
+# restarts itself to set it, and that restart is part of what a user waits for.
 clip_args=()
 if [[ " $* " != *" --clip="* ]]; then
   # One free-fall impact, no second body, no person, no scan.

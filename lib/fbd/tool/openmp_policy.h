@@ -2,10 +2,13 @@
 // LibTorch's OpenMP threads spin while they wait; on a shared 2-core machine
 // that made training 10-30x slower. libgomp reads the policy once, when it
 // loads, so a command that runs networks restarts itself with
-// OMP_WAIT_POLICY=PASSIVE unless the user chose a policy.
+// OMP_WAIT_POLICY=PASSIVE unless the user chose a policy. The restart costs a
+// second start-up (LibTorch's, most of a second), so a command that runs
+// networks only for some options restarts once it knows it will.
 namespace fbd::tool {
 
-// Call first in main(); returns only when no restart was needed or it failed.
+// Call before anything is written and before the first network runs, with
+// main's argv; returns only when no restart was needed or it failed.
 void restart_with_passive_openmp(char** argv);
 
 }  // namespace fbd::tool
