@@ -1,6 +1,7 @@
 // Coarse stage on tracked positions alone (no images).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "fbd/vision/collision_window.h"
@@ -116,6 +117,36 @@ TEST(CollisionWindowTest, VariableFrameRateKeepsFreeFallQuiet) {
   const CoarseResult r = find_collision_windows(tr.p, tr.t, tr.valid);
   EXPECT_TRUE(r.windows.empty());
   for (double da : r.delta_a_px) EXPECT_LT(da, 1e-6);
+}
+
+// A ball that moves for only a few frames before it stops: the registered
+// positions of an ffmpeg-encoded 60 fps clip of a ball 11 m away (the
+// independent generator's), which speeds up to 0.7 px a frame, hits the
+// ground just before frame 9, hops back by 0.2 px and rests. Its few moving
+// splits all lie near the contact, so their low quantile is the contact's
+// own change; the splits at rest give the jitter the threshold is for.
+TEST(CollisionWindowTest, ABodyThatMovesOnlyBrieflyIsFoundWithTheRestsNoise) {
+  const std::vector<double> x = {299.559, 299.601, 299.570, 299.548, 299.535, 299.536,
+                                 299.531, 299.516, 299.545, 299.595, 299.623, 299.669,
+                                 299.635, 299.615, 299.611, 299.588, 299.555, 299.531};
+  const std::vector<double> y = {269.579, 269.576, 269.753, 269.976, 270.148, 270.298,
+                                 270.805, 271.381, 272.055, 272.753, 272.572, 272.396,
+                                 272.407, 272.422, 272.493, 272.575, 272.654, 272.735};
+  const double contact_s = 0.1485;  // the sound's onset less its travel time
+  Track tr;
+  for (size_t k = 0; k < x.size(); ++k) {
+    tr.p.push_back({x[k], y[k]});
+    tr.t.push_back(k / 60.0);
+    tr.valid.push_back(true);
+  }
+  const CoarseResult plain = find_collision_windows(tr.p, tr.t, tr.valid);
+  EXPECT_TRUE(plain.windows.empty()) << "the moving splits' own noise level hides the contact";
+  CoarseOptions with_rest;
+  with_rest.rest_noise_below = 12;
+  const CoarseResult r = find_collision_windows(tr.p, tr.t, tr.valid, with_rest);
+  ASSERT_EQ(r.windows.size(), 1u) << r.reason;
+  EXPECT_NEAR(0.5 * (tr.t[r.windows[0].frame_before] + tr.t[r.windows[0].frame_after]),
+              contact_s, 1.0 / 60);
 }
 
 TEST(CollisionWindowTest, StopOnContactIsMarkedAsRest) {

@@ -135,7 +135,10 @@ RateTiming time_contact_at_rate(io::MediaReader& reader, const FrameWindow& wind
     out.widened = true;
   }
   out.searched_to_kept = sf.to_kept;
-  out.result = vision::detect_video_events(sf.frames, flow, options.events);
+  vision::VideoEventOptions events = options.events;
+  if (prior.kind == PriorKind::kKnownDistance)
+    events.coarse.rest_noise_below = options.known_distance_rest_noise_below;
+  out.result = vision::detect_video_events(sf.frames, flow, events);
   out.choice = choose_event(out.result.events, prior);
   if (!out.result.found()) out.choice.reason = out.result.reason;
   return out;

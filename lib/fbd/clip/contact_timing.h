@@ -22,6 +22,10 @@ struct ContactTimingOptions {
   // A rate with fewer frames than this on a side of the prior's span
   // searches a window that holds them (0: the given window only).
   int side_frames = 8;
+  // CoarseOptions::rest_noise_below under a known-distance prior, which
+  // admits one instant and so none of the earlier changes of motion a lower
+  // threshold lets through (the maximum-distance prior takes them).
+  int known_distance_rest_noise_below = 12;
 };
 
 struct RateTiming {

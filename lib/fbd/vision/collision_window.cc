@@ -174,20 +174,26 @@ CoarseResult search_at_side(const std::vector<cv::Point2d>& positions,
     return b;
   };
   std::vector<double> change(n, 0.0);
-  std::vector<double> changes;
+  std::vector<double> changes, rest_changes;
   for (int j = side; j + 1 < n; ++j) {
     if (!all_valid(j - side, j + 1)) continue;
+    const double period = t_s[j] - t_s[j - 1];
     // A body at rest before the split has no contact there, and levelling
     // its still frames by the flight's acceleration would bend them: a rest
     // at the end of a clip must not raise the noise level.
     if (cv::norm(line_slope(positions, t_s, j - side, j - 1)) * (t_s[j - 1] - t_s[j - side]) /
             (side - 1) <
-        min_speed_px)
+        min_speed_px) {
+      rest_changes.push_back(cv::norm(line_slope(positions, t_s, j, split_end(j)) -
+                                      line_slope(positions, t_s, j - side, j - 1)) *
+                             period);
       continue;
-    const double period = t_s[j] - t_s[j - 1];
+    }
     change[j] = cv::norm(slope(j, split_end(j)) - slope(j - side, j - 1)) * period;
     changes.push_back(change[j]);
   }
+  if (static_cast<int>(changes.size()) < options.rest_noise_below)
+    changes.insert(changes.end(), rest_changes.begin(), rest_changes.end());
   // Splits near a contact score high, so the noise level is a low quantile.
   double noise = 0.0;
   if (!changes.empty()) {

@@ -47,6 +47,15 @@ struct CoarseOptions {
   std::vector<int> sides{3, 6, 12};
   int min_frames_before = 3;  // consistent frames needed before a contact
   int min_frames_after = 2;   // frames needed after it
+  // The noise level is a low quantile of the changes at splits where the
+  // object moves. A body that moves for only a few frames before it stops
+  // has few such splits, all near its contact, which then sets its own
+  // threshold: with fewer moving splits than this, the splits at rest (on
+  // the raw positions: their jitter) count too. 0: never. Lower thresholds
+  // also admit earlier changes of motion (a release, a hand), which only a
+  // narrow prior tells from the contact; the clip chain sets it where the
+  // distance is known (docs/roadmap.md).
+  int rest_noise_below = 0;
 };
 
 struct CoarseResult {
