@@ -90,7 +90,6 @@ class MappedAllocator : public cv::MatAllocator {
       for (size_t i = 0; i < kept_.size(); ++i)
         if (kept_[i].second == len) {
           void* p = kept_[i].first;
-          kept_bytes_ -= len;
           kept_.erase(kept_.begin() + static_cast<std::ptrdiff_t>(i));
           return p;
         }
@@ -101,9 +100,10 @@ class MappedAllocator : public cv::MatAllocator {
   void give_back_huge(void* p, size_t len) const {
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (kept_bytes_ + len <= kKeptBytes) {
+      size_t kept_bytes = 0;
+      for (const auto& block : kept_) kept_bytes += block.second;
+      if (kept_bytes + len <= kKeptBytes) {
         kept_.emplace_back(p, len);
-        kept_bytes_ += len;
         return;
       }
     }
@@ -112,8 +112,7 @@ class MappedAllocator : public cv::MatAllocator {
 
   PageSize pages_;
   mutable std::mutex mutex_;
-  mutable std::vector<std::pair<void*, size_t>> kept_;
-  mutable size_t kept_bytes_ = 0;
+  mutable std::vector<std::pair<void*, size_t>> kept_;  // released blocks and their sizes
 };
 
 }  // namespace

@@ -184,9 +184,10 @@ CoarseResult search_at_side(const std::vector<cv::Point2d>& positions,
     if (cv::norm(line_slope(positions, t_s, j - side, j - 1)) * (t_s[j - 1] - t_s[j - side]) /
             (side - 1) <
         min_speed_px) {
-      rest_changes.push_back(cv::norm(line_slope(positions, t_s, j, split_end(j)) -
-                                      line_slope(positions, t_s, j - side, j - 1)) *
-                             period);
+      if (options.rest_noise_below > 0)
+        rest_changes.push_back(cv::norm(line_slope(positions, t_s, j, split_end(j)) -
+                                        line_slope(positions, t_s, j - side, j - 1)) *
+                               period);
       continue;
     }
     change[j] = cv::norm(slope(j, split_end(j)) - slope(j - side, j - 1)) * period;
