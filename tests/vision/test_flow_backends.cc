@@ -51,6 +51,32 @@ TEST(FlowBackendsTest, OpenCvBackendsRecoverTheDiscMotion) {
   }
 }
 
+// A flow is a function of its two frames: one backend object serves every
+// window of every clip (the builder's workers, the measuring command), so
+// what it computed before must not steer what it computes next.
+TEST(FlowBackendsTest, AFlowDoesNotDependOnTheFlowsComputedBefore) {
+  SyntheticMotion m;
+  const auto frames = make_synthetic_clip(m);
+  SyntheticMotion other;
+  other.spin_rad_s = 0;
+  other.t_contact_s = 0.02;
+  const auto before = make_synthetic_clip(other);
+  // Crops of a few dozen pixels, as the fine stage asks for around an object.
+  const cv::Rect roi(60, 40, 58, 48);
+  for (const std::string name : {"dis", "farneback", "deepflow", "dualtvl1"}) {
+    FlowOptions o;
+    o.backend = parse_flow_backend(name);
+    const cv::Mat fresh = make_optical_flow(o)->compute_roi(frames[5].bgr, frames[6].bgr, roi);
+    auto used = make_optical_flow(o);
+    for (size_t k = 1; k < 4; ++k)
+      used->compute_roi(before[k - 1].bgr, before[k].bgr, cv::Rect(50, 35, 43, 45));
+    used->compute(frames[2].bgr, frames[3].bgr);  // and a whole frame
+    const cv::Mat again = used->compute_roi(frames[5].bgr, frames[6].bgr, roi);
+    ASSERT_EQ(again.size(), fresh.size()) << name;
+    EXPECT_EQ(cv::norm(again, fresh, cv::NORM_INF), 0.0) << name;
+  }
+}
+
 TEST(FlowBackendsTest, RlofRunsOnARoi) {
   SyntheticMotion m;
   const auto frames = make_synthetic_clip(m);

@@ -1,6 +1,7 @@
 #include "fbd/vision/optical_flow.h"
 
 #include <atomic>
+#include <functional>
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/optflow.hpp>
@@ -30,18 +31,24 @@ cv::Mat to_gray(const cv::Mat& bgr) {
 }
 
 // The OpenCV dense flows share cv::DenseOpticalFlow; most want gray input,
-// RLOF wants colour.
+// RLOF wants colour. Each flow gets an instance of its own: OpenCV's DIS
+// keeps buffers between calls whose contents steer the next call on small
+// crops (by pixels: test AFlowDoesNotDependOnTheFlowsComputedBefore), which
+// made a clip's contacts depend on the clips timed before it.
+using MakeDenseFlow = std::function<cv::Ptr<cv::DenseOpticalFlow>()>;
+
 class OpenCvFlow : public OpticalFlow {
  public:
-  OpenCvFlow(FlowBackend backend, cv::Ptr<cv::DenseOpticalFlow> impl, bool wants_colour)
-      : backend_(backend), impl_(std::move(impl)), wants_colour_(wants_colour) {}
+  OpenCvFlow(FlowBackend backend, MakeDenseFlow make, bool wants_colour)
+      : backend_(backend), make_(std::move(make)), wants_colour_(wants_colour) {}
 
   cv::Mat compute(const cv::Mat& from_bgr, const cv::Mat& to_bgr) override {
+    const cv::Ptr<cv::DenseOpticalFlow> impl = make_();
     cv::Mat flow;
     if (wants_colour_) {
-      impl_->calc(from_bgr, to_bgr, flow);
+      impl->calc(from_bgr, to_bgr, flow);
     } else {
-      impl_->calc(to_gray(from_bgr), to_gray(to_bgr), flow);
+      impl->calc(to_gray(from_bgr), to_gray(to_bgr), flow);
     }
     return flow;
   }
@@ -49,7 +56,7 @@ class OpenCvFlow : public OpticalFlow {
 
  private:
   FlowBackend backend_;
-  cv::Ptr<cv::DenseOpticalFlow> impl_;
+  MakeDenseFlow make_;
   bool wants_colour_;
 };
 
@@ -100,23 +107,24 @@ cv::Mat OpticalFlow::compute_roi(const cv::Mat& from_bgr, const cv::Mat& to_bgr,
 std::unique_ptr<OpticalFlow> make_optical_flow(const FlowOptions& options) {
   switch (options.backend) {
     case FlowBackend::kDis: {
-      auto dis = cv::DISOpticalFlow::create(dis_preset(options.dis_preset));
-      return std::make_unique<OpenCvFlow>(FlowBackend::kDis, dis, false);
+      const int preset = dis_preset(options.dis_preset);
+      return std::make_unique<OpenCvFlow>(
+          FlowBackend::kDis, [preset] { return cv::DISOpticalFlow::create(preset); }, false);
     }
-    case FlowBackend::kFarneback: {
+    case FlowBackend::kFarneback:
       // Finer than the defaults: objects are a few dozen pixels wide.
-      auto fb = cv::FarnebackOpticalFlow::create(4, 0.5, false, 11, 5, 5, 1.1, 0);
-      return std::make_unique<OpenCvFlow>(FlowBackend::kFarneback, fb, false);
-    }
+      return std::make_unique<OpenCvFlow>(
+          FlowBackend::kFarneback,
+          [] { return cv::FarnebackOpticalFlow::create(4, 0.5, false, 11, 5, 5, 1.1, 0); }, false);
     case FlowBackend::kDeepFlow:
       return std::make_unique<OpenCvFlow>(FlowBackend::kDeepFlow,
-                                          cv::optflow::createOptFlow_DeepFlow(), false);
+                                          cv::optflow::createOptFlow_DeepFlow, false);
     case FlowBackend::kRlof:
-      return std::make_unique<OpenCvFlow>(FlowBackend::kRlof,
-                                          cv::optflow::createOptFlow_DenseRLOF(), true);
+      return std::make_unique<OpenCvFlow>(FlowBackend::kRlof, cv::optflow::createOptFlow_DenseRLOF,
+                                          true);
     case FlowBackend::kDualTvl1:
       return std::make_unique<OpenCvFlow>(FlowBackend::kDualTvl1,
-                                          cv::optflow::createOptFlow_DualTVL1(), false);
+                                          cv::optflow::createOptFlow_DualTVL1, false);
     case FlowBackend::kRaft:
       if (const detail::FlowFactory make = g_raft_factory.load()) return make(options);
       throw_input_error("raft",
