@@ -5,10 +5,15 @@
 // measuring command runs it). Each impact window's chosen event is matched
 // to the true contacts.
 //   clip_chain_accuracy <dataset> <out_dir> [prior=max|known] [camera=none|truth]
+//                       [masks=auto|truth] [track=auto|flow|centroid] [exact=0|1] [log=debug]
 //                       [refine=0|1] [sides=3,6,12] [window_s=S] [work_width=PX]
 //                       [close_px=PX] [noise_sigmas=K] [rest_aware=0|1]
 //                       [shadows=keep|drop] [bodies=N] [body_speed=R] [dump=DIR]
 //                       [match_ms=5]
+// masks=truth runs the chain behind the generator's own masks of the body heard
+// (clip::TruthMasks), to tell the timing's errors from the masks'.
+// track= and exact=1 set FineOptions::track and masks_exact (exact=1 with
+// masks=truth is how video_events_accuracy times the simulator's clips).
 // refine=0 times on the masks' centroids instead of the registered object
 // (VideoEventOptions::refine_positions).
 // camera=truth gives the stage the clip's true readout and exposure, as a rig
@@ -42,6 +47,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include "fbd/clip/clip_chain.h"
+#include "fbd/clip/truth_masks.h"
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
 #include "fbd/core/stats.h"
@@ -147,6 +153,7 @@ int main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr,
                  "usage: %s <dataset> <out_dir> [prior=max|known] [camera=none|truth] "
+                 "[masks=auto|truth] [track=auto|flow|centroid] [exact=0|1] [log=debug] "
                  "[refine=0|1] [sides=3,6,12] [window_s=S] [work_width=PX] [close_px=PX] "
                  "[noise_sigmas=K] [rest_aware=0|1] [shadows=keep|drop] [bodies=N] [body_speed=R] "
                  "[dump=DIR] "
@@ -156,7 +163,10 @@ int main(int argc, char** argv) {
   }
   log::set_level(log::Level::kWarn);
   const fs::path data = argv[1], out = argv[2];
-  bool known = false, camera = false, refine = vision::VideoEventOptions{}.refine_positions;
+  vision::TrackSource track_source = vision::TrackSource::kAuto;
+  bool exact = false;
+  bool known = false, camera = false, truth_masks = false,
+       refine = vision::VideoEventOptions{}.refine_positions;
   fs::path dump;
   std::vector<int> sides = vision::CoarseOptions{}.sides;
   vision::MovingRegionOptions region;
@@ -171,6 +181,14 @@ int main(int argc, char** argv) {
       known = a == "prior=known";
     } else if (a == "camera=none" || a == "camera=truth") {
       camera = a == "camera=truth";
+    } else if (a == "masks=auto" || a == "masks=truth") {
+      truth_masks = a == "masks=truth";
+    } else if (a == "log=debug") {  // the stages' notes (why a window has no event)
+      log::set_level(log::Level::kDebug);
+    } else if (a.rfind("track=", 0) == 0) {  // the fine stage's track: auto, flow, centroid
+      track_source = vision::parse_track_source(a.substr(6));
+    } else if (a == "exact=0" || a == "exact=1") {  // the masks are taken as exact
+      exact = a == "exact=1";
     } else if (a == "refine=0" || a == "refine=1") {
       refine = a == "refine=1";
     } else if (a.rfind("dump=", 0) == 0) {
@@ -233,13 +251,22 @@ int main(int argc, char** argv) {
       o.window_before_s = o.window_after_s = window_s;
       if (region.rest_aware) o.earlier_span_s = 0.6;  // the scene before each window
       o.timing.events.refine_positions = refine;
+      o.timing.events.fine.track = track_source;
+      o.timing.events.fine.masks_exact = exact;
       o.timing.events.registration.layer_rounds = layer_rounds;
       o.timing.events.registration.static_ratio = static_ratio;
       if (camera) {
         o.timing.events.fine.readout_s = truth.readout_s;
         o.timing.events.fine.exposure_s = truth.exposure_s;
       }
-      const clip::ClipChainResult r = run_clip_chain(reader, track, masks, *flow, o);
+      std::unique_ptr<clip::TruthMasks> drawn;
+      if (truth_masks) {
+        if (truth.mask_file.empty())
+          throw_input_error(entry.clip_id, "masks=truth: the truth names no mask file");
+        drawn = std::make_unique<clip::TruthMasks>(data / "truth" / truth.mask_file, truth.events);
+      }
+      const clip::ClipChainResult r = run_clip_chain(
+          reader, track, drawn ? static_cast<const clip::MaskSource&>(*drawn) : masks, *flow, o);
       RateSummary& s = by_fps[fps];
       // Which window (if any) belongs to each audible contact.
       std::vector<int> window_of(truth.events.size(), -1);
@@ -314,7 +341,9 @@ int main(int argc, char** argv) {
   std::ofstream md(out / "summary.md");
   md << "# Clip chain on " << data.filename().string()
      << " (prior: " << (known ? "known distance" : "largest distance, no distance given")
-     << "; automatic masks; " << (camera ? "true readout and exposure" : "no rig") << ")\n\n"
+     << (truth_masks ? "; the generator's masks" : "; automatic masks")
+     << (exact ? " taken as exact; " : "; ")
+     << (camera ? "true readout and exposure" : "no rig") << ")\n\n"
      << "| fps | contacts | heard | found (of heard) | median err ms | p75 err ms | windows | "
         "false events | mean mask IoU |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [fps, s] : by_fps) {
