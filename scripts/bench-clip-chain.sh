@@ -3,7 +3,9 @@
 # sources: tests/independent/make_clips.py, which shares nothing with our
 # simulator, and fbd-simulate. Each is measured as the measuring command runs
 # (automatic masks, no rig, no distance) and, for reference, with the true
-# camera and the known distance (what the builder has).
+# camera and the known distance (what the builder has). Where the errors come
+# from: the same independent clips behind the generator's own masks, and the
+# same scenes encoded losslessly (make_clips.py --crf 0), beside them.
 #   scripts/bench-clip-chain.sh [independent_clips=40] [simulated_clips_per_rate=12]
 # Builds nothing: expects build/bin/fbd-simulate and build/tests/bench/clip_chain_accuracy.
 # Writes results/clip-chain/<source>-<setting>/{contacts,windows}.csv and
@@ -26,6 +28,9 @@ mkdir -p "$out"
 echo "independent generator: $independent clips (15-240 fps)" >&2
 /usr/bin/python3 tests/independent/make_clips.py --out "$out/independent" --clips "$independent" \
   --seed 7 --quiet
+echo "independent generator, the same scenes lossless" >&2
+/usr/bin/python3 tests/independent/make_clips.py --out "$out/lossless" --clips "$independent" \
+  --seed 7 --crf 0 --quiet
 # The simulator renders one rate a run: one dataset per rate.
 for fps in 240 120 60 30; do
   echo "fbd-simulate: $per_rate clips at $fps fps" >&2
@@ -44,6 +49,11 @@ if [[ "${FBD_SUMMARY_ONLY:-0}" != 1 ]]; then  # 1: only assemble the tables of a
       "$tool" "$out/simulated-$fps" "$out/simulated-$fps-$name" $setting 2>/dev/null >/dev/null
     done
   done
+  # The timing behind perfect masks, and without the encoder's losses.
+  known="prior=known camera=truth"
+  "$tool" "$out/independent" "$out/independent-truth-masks" $known masks=truth >/dev/null 2>&1
+  "$tool" "$out/lossless" "$out/lossless-truth-masks" $known masks=truth >/dev/null 2>&1
+  "$tool" "$out/lossless" "$out/lossless-automatic-masks" $known >/dev/null 2>&1
 fi
 summary="$out/summary.md"
 echo "# Clip chain accuracy (scripts/bench-clip-chain.sh)" >"$summary"
@@ -58,5 +68,25 @@ for setting in "${settings[@]}"; do
     for fps in 240 120 60 30; do grep "^| $fps |" "$out/simulated-$fps-$name/summary.md"; done
   } >>"$summary"
 done
-rm -rf "$out/independent/clips" "$out"/simulated-*/clips  # the tables are what is kept
+{
+  echo
+  echo "### Where the independent clips' errors come from (known distance, true camera)"
+  echo
+  echo "The same 30-240 fps scenes as encoded (H.264 CRF 18-28) and lossless (\`make_clips.py --crf 0\`),"
+  echo "behind the generator's own masks and the automatic ones; found of heard, median error in ms:"
+  echo
+  echo "| clips | masks | 30 fps | 60 fps | 120 fps | 240 fps |"
+  echo "|---|---|---|---|---|---|"
+  for run in "encoded:independent-truth-masks:generator's" "encoded:independent-prior-known-camera-truth:automatic" \
+             "lossless:lossless-truth-masks:generator's" "lossless:lossless-automatic-masks:automatic"; do
+    IFS=: read -r clips dir masks <<<"$run"
+    printf '| %s | %s |' "$clips" "$masks"
+    for fps in 30 60 120 240; do
+      awk -F'|' -v f="$fps" '$2+0 == f && $2 ~ /[0-9]/ { gsub(/ /, "", $5); gsub(/ /, "", $6);
+        sub(/\(.*/, "", $5); printf " %s of %d, %s |", $5, $4, $6; exit }' "$out/$dir/summary.md"
+    done
+    echo
+  done
+} >>"$summary"
+rm -rf "$out/independent/clips" "$out/lossless/clips" "$out"/simulated-*/clips  # the tables are what is kept
 cat "$summary"

@@ -742,6 +742,8 @@ def make_clip(args, idx, clip_id, fps, scenario, out):
     shadow_on = scenario != "hammer" and rng.random() < 0.6
     light, dark = (rng.uniform(-0.6, 0.6), -rng.uniform(0.1, 0.8)), rng.uniform(0.25, 0.6)   # shadow shift per metre of height
     crf, snr_db, noise = int(rng.integers(18, 29)), float(rng.uniform(15, 35)), (rng.uniform(0.5, 3), rng.uniform(0, 4))
+    if args.crf is not None:   # drawn all the same, so the scenes stay those of the seed
+        crf = args.crf
     M = 12 if shake else 0
     bg, environment = make_background(rng, cam, geo, W, H, M, geo["board"])
 
@@ -866,6 +868,8 @@ def parse_args(argv):
     ap.add_argument("--distractor-rate", type=float, default=0.3)
     ap.add_argument("--shake-rate", type=float, default=0.3)
     ap.add_argument("--rolling-rate", type=float, default=0.5)
+    ap.add_argument("--crf", type=int, default=None,
+                    help="H.264 quality for every clip (0: lossless); default a draw from 18-28 per clip")
     ap.add_argument("--quiet", action="store_true")
     a = ap.parse_args(argv)
     try:
@@ -879,6 +883,8 @@ def parse_args(argv):
         raise GenError(f"command line: unknown scenario '{bad[0]}' (known: {', '.join(SCENARIOS)})")
     if len(a.size) != 2 or min(a.size) < 64 or a.size[0] % 2 or a.size[1] % 2:
         raise GenError("command line: --size must be WxH, even, at least 64x64")
+    if a.crf is not None and not 0 <= a.crf <= 51:
+        raise GenError("command line: --crf must lie in 0-51")
     if min(a.fps) < 1 or a.clips < 1 or a.seed < 0:
         raise GenError("command line: --fps, --clips must be positive and --seed not negative")
     return a
