@@ -5,14 +5,15 @@
 // measuring command runs it). Each impact window's chosen event is matched
 // to the true contacts.
 //   clip_chain_accuracy <dataset> <out_dir> [prior=max|known] [camera=none|truth]
-//                       [masks=auto|truth] [track=auto|flow|centroid] [exact=0|1] [log=debug]
+//                       [masks=auto|truth] [track=auto|flow|centroid] [exact=0|1] [k=3]
+//                       [log=debug]
 //                       [refine=0|1] [sides=3,6,12] [window_s=S] [work_width=PX]
 //                       [close_px=PX] [noise_sigmas=K] [rest_aware=0|1]
 //                       [shadows=keep|drop] [bodies=N] [body_speed=R] [dump=DIR]
 //                       [match_ms=5]
 // masks=truth runs the chain behind the generator's own masks of the body heard
 // (clip::TruthMasks), to tell the timing's errors from the masks'.
-// track= and exact=1 set FineOptions::track and masks_exact (exact=1 with
+// track=, k= and exact=1 set FineOptions::track, k and masks_exact (exact=1 with
 // masks=truth is how video_events_accuracy times the simulator's clips).
 // refine=0 times on the masks' centroids instead of the registered object
 // (VideoEventOptions::refine_positions).
@@ -153,7 +154,7 @@ int main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr,
                  "usage: %s <dataset> <out_dir> [prior=max|known] [camera=none|truth] "
-                 "[masks=auto|truth] [track=auto|flow|centroid] [exact=0|1] [log=debug] "
+                 "[masks=auto|truth] [track=auto|flow|centroid] [exact=0|1] [k=3] [log=debug] "
                  "[refine=0|1] [sides=3,6,12] [window_s=S] [work_width=PX] [close_px=PX] "
                  "[noise_sigmas=K] [rest_aware=0|1] [shadows=keep|drop] [bodies=N] [body_speed=R] "
                  "[dump=DIR] "
@@ -165,6 +166,7 @@ int main(int argc, char** argv) {
   const fs::path data = argv[1], out = argv[2];
   vision::TrackSource track_source = vision::TrackSource::kAuto;
   bool exact = false;
+  int fine_k = vision::FineOptions{}.k;
   bool known = false, camera = false, truth_masks = false,
        refine = vision::VideoEventOptions{}.refine_positions;
   fs::path dump;
@@ -187,6 +189,8 @@ int main(int argc, char** argv) {
       log::set_level(log::Level::kDebug);
     } else if (a.rfind("track=", 0) == 0) {  // the fine stage's track: auto, flow, centroid
       track_source = vision::parse_track_source(a.substr(6));
+    } else if (a.rfind("k=", 0) == 0) {  // the fine stage's frames on each side
+      fine_k = std::stoi(a.substr(2));
     } else if (a == "exact=0" || a == "exact=1") {  // the masks are taken as exact
       exact = a == "exact=1";
     } else if (a == "refine=0" || a == "refine=1") {
@@ -253,6 +257,7 @@ int main(int argc, char** argv) {
       o.timing.events.refine_positions = refine;
       o.timing.events.fine.track = track_source;
       o.timing.events.fine.masks_exact = exact;
+      o.timing.events.fine.k = fine_k;
       o.timing.events.registration.layer_rounds = layer_rounds;
       o.timing.events.registration.static_ratio = static_ratio;
       if (camera) {
