@@ -351,16 +351,20 @@ TEST(VideoEventsTest, AutoPicksTheTrackFromMasksAndMotion) {
     EXPECT_TRUE(r.found()) << r.reason;
     return r.found() ? r.events[0].track : TrackSource::kAuto;
   };
-  VideoEventOptions automatic, exact;
+  VideoEventOptions automatic, exact, unregistered;
   exact.fine.masks_exact = true;
-  // ~4 px per frame against a 28 px disc: flow can follow it three frames out.
-  EXPECT_EQ(track_of(frames, automatic), TrackSource::kFlow);
+  unregistered.refine_positions = false;
+  // The disc's image registers in every frame: its registered positions.
+  EXPECT_EQ(track_of(frames, automatic), TrackSource::kCentroid);
+  // Mask centroids alone, ~4 px per frame against a 28 px disc: flow can
+  // follow it three frames out.
+  EXPECT_EQ(track_of(frames, unregistered), TrackSource::kFlow);
   EXPECT_EQ(track_of(frames, exact), TrackSource::kCentroid);
   const VideoEventResult r = detect_video_events(frames, exact);
   ASSERT_TRUE(r.found());
   EXPECT_EQ(r.events[0].fit, FitModel::kShared);  // auto fit: shared on centroids
   // At 30 fps the disc moves more than its radius from the anchor: centroid.
-  EXPECT_EQ(track_of(make_synthetic_clip(bounce_at_30fps()), automatic), TrackSource::kCentroid);
+  EXPECT_EQ(track_of(make_synthetic_clip(bounce_at_30fps()), unregistered), TrackSource::kCentroid);
   for (auto& f : frames) {
     f.bbox = cv::boundingRect(f.mask);
     f.mask.release();

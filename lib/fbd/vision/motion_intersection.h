@@ -35,7 +35,9 @@ struct FineOptions {
   // The masks are exact (hand-drawn, simulated): auto then takes the centroid
   // at every frame rate. Automatic masks wobble at their edges, and per-pixel
   // flow, which follows the object's texture, times them better while the
-  // object stays within half its size of the anchor frame.
+  // object stays within half its size of the anchor frame (where
+  // detect_video_events registered the object's image, it takes the
+  // centroid track on those positions instead).
   bool masks_exact = false;
   double readout_s = 0.0;     // rolling shutter: row r is read readout·r/H after row 0
   double exposure_s = 0.0;    // a row's sample time is the middle of its exposure

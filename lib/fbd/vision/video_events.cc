@@ -133,26 +133,38 @@ VideoEventResult detect_video_events(const std::vector<ObjectFrame>& frames, Opt
   for (size_t i = 0; i < frames.size(); ++i) valid[i] = object_in_view(frames[i]);
   // Exact masks (hand-drawn, simulated) already give the object's centre.
   std::vector<ObjectFrame> refined = frames;
+  VideoEventOptions used = options;
   if (options.refine_positions && !options.fine.masks_exact) {
     const RegisteredTrack track = register_object(frames, valid, options.registration);
+    int seen = 0, matched = 0;
     for (size_t i = 0; i < frames.size(); ++i)
-      if (valid[i] && !frames[i].mask.empty()) refined[i].position = track.positions[i];
+      if (valid[i] && !frames[i].mask.empty()) {
+        refined[i].position = track.positions[i];
+        ++seen;
+        matched += track.registered[i];
+      }
+    // Where the object's whole image registered, the centroid track follows
+    // those positions: per-pixel flow over the same frames only adds the
+    // noise of its own matching (on the independent generator's clips it
+    // found fewer contacts, with more false ones, at every rate).
+    if (used.fine.track == TrackSource::kAuto && seen > 0 && 2 * matched >= seen)
+      used.fine.track = TrackSource::kCentroid;
   }
   // Frames whose object the encoder copied while it moved are left out
   // altogether: both stages then see the motion only where the video shows it.
-  const std::vector<bool> frozen = frozen_frames(refined, valid, options.repeats);
+  const std::vector<bool> frozen = frozen_frames(refined, valid, used.repeats);
   std::vector<int> index;  // of each frame shown to the stages among `frames`
   std::vector<int> left_out;
   for (size_t i = 0; i < frames.size(); ++i)
     (frozen[i] ? left_out : index).push_back(static_cast<int>(i));
-  if (left_out.empty()) return detect_events(refined, valid, flow, options, index);
+  if (left_out.empty()) return detect_events(refined, valid, flow, used, index);
   std::vector<ObjectFrame> shown;
   std::vector<bool> shown_valid;
   for (int i : index) {
     shown.push_back(refined[static_cast<size_t>(i)]);
     shown_valid.push_back(valid[static_cast<size_t>(i)]);
   }
-  VideoEventResult r = detect_events(shown, shown_valid, flow, options, index);
+  VideoEventResult r = detect_events(shown, shown_valid, flow, used, index);
   for (VideoEvent& e : r.events) {
     e.frame_before = index[static_cast<size_t>(e.frame_before)];
     e.frame_after = index[static_cast<size_t>(e.frame_after)];
