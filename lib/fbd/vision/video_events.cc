@@ -146,7 +146,7 @@ VideoEventResult detect_video_events(const std::vector<ObjectFrame>& frames, Opt
     // Where the object's whole image registered, the centroid track follows
     // those positions: per-pixel flow over the same frames only adds the
     // noise of its own matching (on the independent generator's clips it
-    // found fewer contacts, with more false ones, at every rate).
+    // found fewer contacts in all, with more false ones).
     if (used.fine.track == TrackSource::kAuto && seen > 0 && 2 * matched >= seen)
       used.fine.track = TrackSource::kCentroid;
   }
