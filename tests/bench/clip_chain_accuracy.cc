@@ -173,7 +173,8 @@ int main(int argc, char** argv) {
   std::vector<int> sides = vision::CoarseOptions{}.sides;
   vision::MovingRegionOptions region;
   region.rest_aware = false;  // the chain decodes no earlier frames unless asked
-  double window_s = clip::ClipChainOptions{}.window_before_s;
+  const clip::ClipChainOptions chain_defaults;
+  double window_s = chain_defaults.window_before_s;
   double match_s = 0.005;
   int layer_rounds = vision::RegistrationOptions{}.layer_rounds;
   double static_ratio = vision::RegistrationOptions{}.static_ratio;
@@ -347,8 +348,8 @@ int main(int argc, char** argv) {
   md << "# Clip chain on " << data.filename().string()
      << " (prior: " << (known ? "known distance" : "largest distance, no distance given")
      << (truth_masks ? "; the generator's masks" : "; automatic masks")
-     << (exact ? " taken as exact; " : "; ")
-     << (camera ? "true readout and exposure" : "no rig") << ")\n\n"
+     << (exact ? " taken as exact; " : "; ") << (camera ? "true readout and exposure" : "no rig")
+     << ")\n\n"
      << "| fps | contacts | heard | found (of heard) | median err ms | p75 err ms | windows | "
         "false events | mean mask IoU |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [fps, s] : by_fps) {
