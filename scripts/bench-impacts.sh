@@ -4,7 +4,8 @@
 # command line (a generator other than ours): clips whose impact is not
 # found and false onsets per clip, with the 200 Hz high-pass fixed and with
 # the cutoff chosen from each recording's quiet part (the default), each with
-# the onset detector's climb rule on and off.
+# the onset detector's climb rule on and off; and the defaults without the
+# onsets found in one octave band alone.
 #   scripts/bench-impacts.sh [DATASET=data/quickstart] [CLIPS=all]
 # Also runs on 40 clips of tests/independent/make_clips.py (seed 7).
 # Writes results/impacts/: summary.md and, per variant, onsets.csv (per clip)
@@ -66,17 +67,21 @@ done
   echo
   echo "The high-pass is fixed at 200 Hz or chosen from the recording's quiet part (auto, the"
   echo "default); the climb rule (a sound climbing out of the background to 15 dB above it"
-  echo "within 25 ms) is on (15) or off (0)."
+  echo "within 25 ms) is on (15) or off (0); the onsets found in one octave band alone"
+  echo "(audio/band_onsets.h, the default) are added (on) or not (off)."
   echo
-  echo "| audio | high-pass | climb | result |"
-  echo "|---|---|---|---|"
+  echo "| audio | high-pass | climb | bands | result |"
+  echo "|---|---|---|---|---|"
   for variant in clean wind hum independent; do
     for hp in 200 auto; do
       for climb in 0 15; do
         line=$("$tool" "$work/$variant" "$out/$variant-$hp-climb$climb" "highpass=$hp" "climb_db=$climb")
-        echo "| $variant | $hp | $climb | $line |"
+        echo "| $variant | $hp | $climb | on | $line |"
       done
     done
+    # The defaults without the octave-band onsets: what the bands add.
+    line=$("$tool" "$work/$variant" "$out/$variant-auto-climb15-nobands" highpass=auto climb_db=15 bands=0)
+    echo "| $variant | auto | 15 | off | $line |"
   done
 } > "$out/summary.md"
 cat "$out/summary.md"

@@ -117,6 +117,7 @@ TEST(OnsetDetector, ASoundClimbingOutOfTheQuietIsFoundHoweverSlowly) {
   add_climb(x, at, kNoiseRms * kNoiseRms, -3.0, 20.0, ramp_s, 72);
   OnsetOptions sudden_only;
   sudden_only.climb_db = 0;
+  sudden_only.band_onsets = false;  // the whole band's rule alone
   EXPECT_TRUE(detect_impact_onsets(make_track(x), sudden_only).empty())
       << "no 2 ms window stands 10 dB above the 10 ms before it";
   const auto onsets = detect_impact_onsets(make_track(x));
@@ -136,9 +137,19 @@ TEST(OnsetDetector, AClimbInsideALouderSoundNeedsASuddenRise) {
       white_noise(end - begin, kNoiseRms * std::sqrt(db_to_power(25)), 82);
   for (size_t i = begin; i < end; ++i) x[i] += steady[i - begin];
   add_climb(x, climb_at, kNoiseRms * kNoiseRms * db_to_power(25), -3.0, 20.0, 0.02, 83);
-  const auto onsets = detect_impact_onsets(make_track(x));
+  OnsetOptions whole_band;
+  whole_band.band_onsets = false;
+  const auto onsets = detect_impact_onsets(make_track(x), whole_band);
   ASSERT_EQ(onsets.size(), 1u);
   EXPECT_NEAR(onsets[0].t_onset_s, static_cast<double>(begin) / kRateHz, 1e-3);
+  // An octave band, against its own 20 ms before, sees the climb's 20 dB as
+  // a rise (band_onsets.h): the default finds it there, inside the climb.
+  const auto with_bands = detect_impact_onsets(make_track(x));
+  ASSERT_EQ(with_bands.size(), 2u);
+  EXPECT_NEAR(with_bands[0].t_onset_s, onsets[0].t_onset_s, 1e-9);
+  EXPECT_GT(with_bands[1].band_high_hz, 0.0);
+  EXPECT_GE(with_bands[1].t_onset_s, static_cast<double>(climb_at) / kRateHz);
+  EXPECT_LE(with_bands[1].t_onset_s, static_cast<double>(climb_at) / kRateHz + 0.02);
 }
 
 TEST(OnsetDetector, PureNoiseHasNoOnsets) {

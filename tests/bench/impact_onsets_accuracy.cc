@@ -6,7 +6,8 @@
 // row per clip), candidates.csv (one row per onset: the nearest sound and its
 // signed distance) and prints a summary line.
 //   impact_onsets_accuracy <dataset> <out_dir> [highpass=HZ|auto] [gain_db=1] [climb_db=15]
-//   [match_ms=20]
+//   [bands=0|1] [separation_ms=20] [match_ms=20]
+// bands=0 leaves out the octave-band onsets (audio/band_onsets.h).
 // highpass=auto is the quiet-part choice (fbd-build-dataset --onset-highpass quiet-part).
 #include <algorithm>
 #include <cmath>
@@ -31,7 +32,7 @@ int main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr,
                  "usage: %s <dataset> <out_dir> [highpass=HZ|auto] [gain_db=1] [climb_db=15] "
-                 "[match_ms=20]\n",
+                 "[bands=0|1] [separation_ms=20] [match_ms=20]\n",
                  argv[0]);
     return 2;
   }
@@ -52,6 +53,10 @@ int main(int argc, char** argv) {
       o.onset.max_noise_gain_db = std::stod(a.substr(8));
     } else if (a.rfind("climb_db=", 0) == 0) {
       o.onset.climb_db = std::stod(a.substr(9));
+    } else if (a == "bands=0" || a == "bands=1") {
+      o.onset.band_onsets = a == "bands=1";
+    } else if (a.rfind("separation_ms=", 0) == 0) {
+      o.onset.min_separation_s = std::stod(a.substr(14)) / 1e3;
     } else if (a == "arrival=1") {
       refine = true;
     } else if (a.rfind("match_ms=", 0) == 0) {
@@ -68,7 +73,7 @@ int main(int argc, char** argv) {
   std::ofstream candidates(out / "candidates.csv");
   candidates << "clip_id,t_onset_s,strength_db,confidence,nearest,nearest_ms\n";
   int clips = 0, missed = 0, false_total = 0;
-  std::vector<double> errors_ms;  // of the found clips' nearest onsets
+  std::vector<double> errors_ms;                       // of the found clips' nearest onsets
   std::map<std::string, std::pair<int, int>> by_kind;  // kind → (clips, missed)
   for (const auto& e : m.entries) {
     const io::ClipTruth t = io::read_truth(data / "truth" / (e.clip_id + ".json"));

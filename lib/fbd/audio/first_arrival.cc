@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "fbd/audio/highpass.h"
+#include "fbd/audio/lowpass.h"
 #include "fbd/core/error.h"
 
 namespace fbd::audio {
@@ -25,7 +26,7 @@ FirstArrival coarse_only(const io::AudioTrack& track, const ImpactOnset& coarse,
 FirstArrival pick_first_arrival(const io::AudioTrack& track, const ImpactOnset& coarse,
                                 double earliest_s, const FirstArrivalOptions& o) {
   if (!(o.noise_s > 0) || o.after_peak_s < 0 || !(o.signal_s > 0) || o.clear_db < 0 ||
-      o.settle_s < 0 || !(o.within > 0) || o.highpass_hz < 0)
+      o.settle_s < 0 || !(o.within > 0) || o.highpass_hz < 0 || o.lowpass_hz < 0)
     throw_input_error("first arrival",
                       "noise_s, signal_s and within must be positive, the rest not negative");
   const int fs = track.sample_rate_hz;
@@ -44,11 +45,16 @@ FirstArrival pick_first_arrival(const io::AudioTrack& track, const ImpactOnset& 
   if (peak_end - coarse_i < 4)
     return coarse_only(track, coarse, "the onset is at the end of the audio");
 
-  // High-pass from a little earlier so the filter has settled by `begin`.
-  const int64_t run_in = std::max<int64_t>(0, begin - static_cast<int64_t>(o.settle_s * fs));
+  // Filtered from a little earlier so the filters have settled by `begin`;
+  // an octave band's, four periods of its lower edge at least.
+  const bool band = o.lowpass_hz > 0 && o.lowpass_hz < 0.45 * fs;
+  const double settle_s =
+      band && o.highpass_hz > 0 ? std::max(o.settle_s, 4.0 / o.highpass_hz) : o.settle_s;
+  const int64_t run_in = std::max<int64_t>(0, begin - static_cast<int64_t>(settle_s * fs));
   std::vector<float> x(track.samples.begin() + run_in, track.samples.begin() + peak_end);
   if (o.highpass_hz > 0 && o.highpass_hz < 0.45 * fs)
     x = highpass_butterworth(x, fs, o.highpass_hz);
+  if (band) x = lowpass_butterworth(x, fs, o.lowpass_hz);
   x.erase(x.begin(), x.begin() + (begin - run_in));
 
   // Where the sound is clearly above the noise part (its power up to 1 ms

@@ -17,7 +17,10 @@ namespace fbd::audio {
 
 struct FirstArrivalOptions {
   double highpass_hz = 200;  // the detector's band (0: none): wind and hum mask the start
-  double noise_s = 0.03;     // noise taken before the coarse onset
+  // The band's top for an onset found in one octave band alone (0: none): a
+  // louder sound outside the band would decide the split.
+  double lowpass_hz = 0;
+  double noise_s = 0.03;  // noise taken before the coarse onset
   // The signal part runs signal_s past the first sample where the sound
   // stands clear_db above the noise part (a coarse onset can fall in the
   // noise before it), and never past the envelope's peak + after_peak_s: a

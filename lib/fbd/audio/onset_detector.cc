@@ -5,6 +5,7 @@
 #include <string>
 
 #include "fbd/audio/highpass.h"
+#include "fbd/audio/level_track.h"
 #include "fbd/audio/quiet_band.h"
 #include "fbd/core/enum_names.h"
 #include "fbd/core/error.h"
@@ -13,79 +14,8 @@
 namespace fbd::audio {
 namespace {
 
-constexpr double kTinyPower = 1e-14;  // -140 dB: keeps digital silence finite
-
-double to_db(double power) {
-  return 10.0 * std::log10(power + kTinyPower);
-}
-
-int64_t to_samples(double ms, int rate_hz) {
-  return std::max<int64_t>(1, std::llround(ms * 1e-3 * rate_hz));
-}
-
 void require(bool ok, const char* field, const std::string& reason) {
   if (!ok) throw_input_error("onset options", reason, field);
-}
-
-// Mean power of y over [lo, hi) from a prefix sum of squares.
-struct PowerIndex {
-  std::vector<double> prefix;  // prefix[i] = sum of y[0..i)^2
-  explicit PowerIndex(const std::vector<float>& y) : prefix(y.size() + 1, 0.0) {
-    for (size_t i = 0; i < y.size(); ++i)
-      prefix[i + 1] = prefix[i] + static_cast<double>(y[i]) * y[i];
-  }
-  int64_t size() const { return static_cast<int64_t>(prefix.size()) - 1; }
-  double mean(int64_t lo, int64_t hi) const {
-    lo = std::clamp<int64_t>(lo, 0, size());
-    hi = std::clamp<int64_t>(hi, 0, size());
-    return hi > lo ? (prefix[hi] - prefix[lo]) / static_cast<double>(hi - lo) : 0.0;
-  }
-};
-
-// Value at percentile p (0..100) of v, reordering v.
-double percentile_of(std::vector<double>& v, double p) {
-  const size_t i = std::min(v.size() - 1, static_cast<size_t>(p / 100.0 * (v.size() - 1) + 0.5));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(i), v.end());
-  return v[i];
-}
-
-// The background of each frame over a trailing window of `span` frames: the
-// floor is the `floor_pct` percentile of the level, so sounds filling up to
-// 1 − floor_pct of the window leave it alone; the spread is the robust
-// standard deviation (1.4826 · MAD) of the level about its running 11-frame
-// median, i.e. its fast fluctuation, which slow trends such as a decaying
-// reverberation tail do not inflate. Evaluated every `stride` frames and
-// held. Near the start, where less than a window of history exists, the
-// window reaches forward.
-struct Background {
-  std::vector<double> floor_db;
-  std::vector<double> spread_db;
-};
-
-Background quiet_background(const std::vector<double>& level_db, int64_t span, double floor_pct) {
-  const int64_t n = static_cast<int64_t>(level_db.size());
-  const int64_t stride = std::max<int64_t>(1, span / 50);
-  constexpr int64_t kHalf = 5;
-  std::vector<double> fluctuation(level_db.size());
-  std::vector<double> scratch;
-  for (int64_t k = 0; k < n; ++k) {
-    scratch.assign(level_db.begin() + std::max<int64_t>(0, k - kHalf),
-                   level_db.begin() + std::min(n, k + kHalf + 1));
-    fluctuation[k] = std::fabs(level_db[k] - percentile_of(scratch, 50.0));
-  }
-  Background b{std::vector<double>(level_db.size()), std::vector<double>(level_db.size())};
-  for (int64_t s = 0; s < n; s += stride) {
-    const int64_t lo = std::max<int64_t>(0, s - span);
-    const int64_t hi = std::min<int64_t>(n - 1, std::max(s, lo + span));
-    scratch.assign(level_db.begin() + lo, level_db.begin() + hi + 1);
-    const double floor_db = percentile_of(scratch, floor_pct);
-    scratch.assign(fluctuation.begin() + lo, fluctuation.begin() + hi + 1);
-    const double spread_db = 1.4826 * percentile_of(scratch, 50.0);
-    const int64_t end = std::min(n, s + stride);
-    std::fill(b.floor_db.begin() + s, b.floor_db.begin() + end, floor_db);
-    std::fill(b.spread_db.begin() + s, b.spread_db.begin() + end, spread_db);
-  }
-  return b;
 }
 
 double logistic(double x) {
@@ -161,8 +91,8 @@ std::vector<ImpactOnset> detect_at_cutoff(const std::vector<float>& samples, int
                                           double t_start_s, const OnsetOptions& o,
                                           double cutoff_hz) {
   const int fs = sample_rate_hz;
-  const int64_t window = to_samples(o.window_ms, fs);
-  const int64_t hop = to_samples(o.hop_ms, fs);
+  const int64_t window = ms_to_samples(o.window_ms, fs);
+  const int64_t hop = ms_to_samples(o.hop_ms, fs);
   const int64_t n = static_cast<int64_t>(samples.size());
   if (n < window) return {};
 
@@ -173,9 +103,10 @@ std::vector<ImpactOnset> detect_at_cutoff(const std::vector<float>& samples, int
   // Frame k covers samples [k·hop, k·hop + window).
   const int64_t frames = 1 + (n - window) / hop;
   std::vector<double> level_db(frames);
-  for (int64_t k = 0; k < frames; ++k) level_db[k] = to_db(power.mean(k * hop, k * hop + window));
+  for (int64_t k = 0; k < frames; ++k)
+    level_db[k] = power_db(power.mean(k * hop, k * hop + window));
   const int64_t floor_span = std::max<int64_t>(1, std::llround(o.floor_window_s * 1e3 / o.hop_ms));
-  const Background background = quiet_background(level_db, floor_span, o.floor_percentile);
+  const LevelBackground background = level_background(level_db, floor_span, o.floor_percentile);
   const std::vector<double>& floor_db = background.floor_db;
   // A fluctuating background (wind, babble) needs a larger rise than steady hiss.
   auto threshold_at = [&](int64_t k) {
@@ -223,13 +154,13 @@ std::vector<ImpactOnset> detect_at_cutoff(const std::vector<float>& samples, int
     novelty_db[k] = level_db[k] - reference_db;
   }
 
-  const int64_t envelope = to_samples(o.envelope_ms, fs);
+  const int64_t envelope = ms_to_samples(o.envelope_ms, fs);
   auto envelope_power = [&](int64_t i) {
     const int64_t lo = i - envelope / 2;
     return power.mean(lo, lo + envelope);
   };
-  const int64_t clip_tail = to_samples(5.0, fs);
-  const int64_t gap = to_samples(o.onset_gap_ms, fs);
+  const int64_t clip_tail = ms_to_samples(5.0, fs);
+  const int64_t gap = ms_to_samples(o.onset_gap_ms, fs);
 
   std::vector<ImpactOnset> candidates;
   for (int64_t k = 0; k < frames;) {
@@ -258,7 +189,7 @@ std::vector<ImpactOnset> detect_at_cutoff(const std::vector<float>& samples, int
         peak_sample = i;
       }
     }
-    const double peak_db = to_db(peak_power);
+    const double peak_db = power_db(peak_power);
     const double threshold_db =
         floor_here_db + std::max(o.onset_margin_db, o.onset_fraction * (peak_db - floor_here_db));
     const double threshold_power = std::pow(10.0, threshold_db / 10.0);
@@ -318,12 +249,29 @@ std::vector<ImpactOnset> detect_impact_onsets(const std::vector<float>& samples,
                                     chosen_highpass_hz(samples, sample_rate_hz, o));
 }
 
+namespace {
+void add_above_cutoff(const std::vector<float>& samples, int sample_rate_hz, double t_start_s,
+                      const OnsetOptions& o, std::vector<ImpactOnset>& out);
+void add_band_onsets(const std::vector<float>& samples, int sample_rate_hz, double t_start_s,
+                     const OnsetOptions& o, double lowest_band_hz, std::vector<ImpactOnset>& out);
+}  // namespace
+
 std::vector<ImpactOnset> detect_impact_onsets_below(const std::vector<float>& samples,
                                                     int sample_rate_hz, double t_start_s,
                                                     const OnsetOptions& o, double cutoff_hz) {
   validate(o, sample_rate_hz);
   std::vector<ImpactOnset> out = detect_at_cutoff(samples, sample_rate_hz, t_start_s, o, cutoff_hz);
-  if (cutoff_hz >= o.highpass_hz) return out;
+  if (cutoff_hz < o.highpass_hz) add_above_cutoff(samples, sample_rate_hz, t_start_s, o, out);
+  // A fixed cutoff is the user's word that nothing below it is an impact.
+  const double lowest_band_hz = o.highpass == HighpassChoice::kFixed ? cutoff_hz : 0.0;
+  if (o.band_onsets) add_band_onsets(samples, sample_rate_hz, t_start_s, o, lowest_band_hz, out);
+  return out;
+}
+
+namespace {
+
+void add_above_cutoff(const std::vector<float>& samples, int sample_rate_hz, double t_start_s,
+                      const OnsetOptions& o, std::vector<ImpactOnset>& out) {
   // A lower cutoff adds the impacts heard mostly below highpass_hz. Those
   // the highpass_hz filter finds too keep its onset: without the slow low
   // band the rise is steeper and the onset placed as the fixed detector
@@ -351,7 +299,43 @@ std::vector<ImpactOnset> detect_impact_onsets_below(const std::vector<float>& sa
                           return a.onset_sample == b.onset_sample;
                         }),
             out.end());
-  return out;
 }
+
+// The band candidates no whole-band onset explains, as onsets of their own
+// (an impact the whole band finds keeps the whole band's, finer onset).
+void add_band_onsets(const std::vector<float>& samples, int sample_rate_hz, double t_start_s,
+                     const OnsetOptions& o, double lowest_band_hz, std::vector<ImpactOnset>& out) {
+  const std::vector<ImpactOnset> whole = out;
+  BandOnsetOptions bands = o.bands;
+  std::vector<double>& edges = bands.band_edges_hz;
+  while (edges.size() > 2 && edges.front() < lowest_band_hz) edges.erase(edges.begin());
+  if (edges.front() < lowest_band_hz) return;
+  for (const BandOnset& b : detect_band_onsets(samples, sample_rate_hz, t_start_s, bands)) {
+    if (std::any_of(whole.begin(), whole.end(), [&](const ImpactOnset& c) {
+          return std::fabs(c.t_onset_s - b.t_onset_s) < o.min_separation_s;
+        }))
+      continue;
+    ImpactOnset c;
+    c.onset_sample = b.onset_sample;
+    c.t_onset_s = b.t_onset_s;
+    c.t_peak_s = b.t_peak_s;
+    c.strength_db = b.strength_db;
+    c.floor_dbfs = b.floor_dbfs;
+    c.highpass_hz = b.band_low_hz;
+    c.band_high_hz = b.band_high_hz;
+    const double rise_ms = 1e3 * (b.t_peak_s - b.t_onset_s);
+    c.confidence = logistic((b.rise_db - o.bands.threshold_db - 6.0) / 3.0) /
+                   (1.0 + (rise_ms / o.sharp_rise_ms) * (rise_ms / o.sharp_rise_ms));
+    const int64_t n = static_cast<int64_t>(samples.size());
+    const int64_t peak = std::llround((b.t_peak_s - t_start_s) * sample_rate_hz);
+    for (int64_t i = std::max<int64_t>(0, c.onset_sample); i < std::min(n, peak) && !c.clipped; ++i)
+      c.clipped = std::fabs(samples[i]) >= o.clip_level;
+    out.push_back(c);
+  }
+  std::sort(out.begin(), out.end(),
+            [](const ImpactOnset& a, const ImpactOnset& b) { return a.t_onset_s < b.t_onset_s; });
+}
+
+}  // namespace
 
 }  // namespace fbd::audio

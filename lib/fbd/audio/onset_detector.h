@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "fbd/audio/band_onsets.h"
 #include "fbd/io/media.h"
 
 namespace fbd::audio {
@@ -68,6 +69,11 @@ struct OnsetOptions {
   // Candidates closer than this keep only the stronger one: shorter than the
   // 30 ms between two distinct bounces, longer than one impact's rise.
   double min_separation_s = 0.02;
+  // Impacts the whole band cannot see inside a louder sound but one octave
+  // band can (band_onsets.h): a band candidate with no whole-band onset
+  // within min_separation_s is added (docs/audio-events.md).
+  bool band_onsets = true;
+  BandOnsetOptions bands;
   // Refinement: the onset is the first sample, walking back from the peak,
   // where the 0.5 ms envelope is above floor + max(onset_margin_db,
   // onset_fraction · (peak − floor)) in dB.
@@ -95,6 +101,7 @@ struct ImpactOnset {
   double confidence = 0;     // 0..1: strength and sharpness of the rise
   bool clipped = false;      // samples near full scale between onset and peak + 5 ms
   double highpass_hz = 0;    // the high-pass it was found behind (0: none)
+  double band_high_hz = 0;   // found in the band up to here alone (0: all above highpass_hz)
 };
 
 // Candidates sorted by onset time. Throws fbd::Error (input) on a bad sample

@@ -29,6 +29,9 @@ struct BuildConfig {
   // Impact onsets: the 200 Hz high-pass as is, or lowered where the
   // recording's quiet part allows (finds soft impacts; audio/quiet_band.h).
   std::string onset_highpass = "quiet-part";
+  // ... and in each octave band as well (an impact inside a louder sound's
+  // ringing; audio/band_onsets.h).
+  bool onset_bands = true;
   int full_width = 256;  // full-frame downscale width (height keeps the aspect)
   int crop_size = 128;   // square crop around the moving region
   std::vector<int> fps_variants = {240, 120, 60, 30};
@@ -83,6 +86,9 @@ void visit_build_fields(Visitor&& v) {
   v("onset_highpass", &BuildConfig::onset_highpass,
     "Impact onset high-pass: fixed (200 Hz) or quiet-part (lowered where the recording's quiet "
     "part has little low-frequency noise: finds soft impacts and heel strikes)");
+  v("onset_bands", &BuildConfig::onset_bands,
+    "Also find impact onsets in each octave band: an impact inside a louder sound's ringing, "
+    "or rising in a band the rest of the sound hides");
   v("full_width", &BuildConfig::full_width, "Width of the full-frame downscale");
   v("crop_size", &BuildConfig::crop_size, "Side of the square crop around the moving object");
   v("fps_variants", &BuildConfig::fps_variants, "Frame rates derived by decimation");

@@ -16,6 +16,7 @@ clip::ClipChainOptions chain_options(const BuildConfig& c, const BuildChoices& c
   clip::ClipChainOptions co;
   co.impacts.group_gap_s = c.min_window_gap_s;
   co.impacts.onset.highpass = choices.onset_highpass;
+  co.impacts.onset.band_onsets = c.onset_bands;
   co.distance_m = distance_m;
   co.gate_s = c.event_max_offset_s;
   co.speed_of_sound_mps = speed_mps;

@@ -67,9 +67,11 @@ audio::FirstArrival Pipeline::first_arrival(const io::AudioTrack& track,
   for (const audio::ImpactOnset& o : onsets)
     if (o.t_onset_s < onset.t_onset_s - 1e-9) earliest_s = std::max(earliest_s, o.t_peak_s + 0.005);
   // Picked in the band the onset was found in: a thump found below the
-  // fixed high-pass has little above it.
+  // fixed high-pass has little above it, and one found in an octave band
+  // alone lies inside a louder sound outside that band.
   audio::FirstArrivalOptions arrival = options_.arrival;
   arrival.highpass_hz = onset.highpass_hz;
+  arrival.lowpass_hz = onset.band_high_hz;
   return audio::pick_first_arrival(track, onset, earliest_s, arrival);
 }
 
