@@ -486,7 +486,9 @@ TEST(Calibrate, RecoversAKnownOffset) {
     by_offset[offset_ms] = c;
 
     // Measuring the calibration clips with the rig gives most of their
-    // distances back (the offset is a median: one odd clip stays odd).
+    // distances back (the offset is a median: one odd clip stays odd). An
+    // impact heard in one octave band alone was left out of the calibration
+    // (its arrival lags by its band's rise) and is left out here too.
     std::vector<double> errors;
     for (const auto& [clip, distance_m] : clips) {
       MeasureConfig m;
@@ -494,7 +496,11 @@ TEST(Calibrate, RecoversAKnownOffset) {
       m.rig = base.rig;
       const Measurement got = measure(m, false);
       EXPECT_EQ(got.offset_source, "rig");
-      if (!got.events.empty()) errors.push_back(std::abs(*got.events.front().depth_m - distance_m));
+      for (const MeasuredEvent& e : got.events)
+        if (!e.audio_in_one_band) {
+          errors.push_back(std::abs(*e.depth_m - distance_m));
+          break;
+        }
     }
     ASSERT_GE(errors.size(), 3u);
     std::sort(errors.begin(), errors.end());

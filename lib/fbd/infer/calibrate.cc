@@ -30,13 +30,22 @@ Calibration calibrate_offset(const std::vector<std::pair<fs::path, double>>& cli
     if (!c.rig.empty() && !fs::exists(c.rig)) c.rig.clear();  // calibration creates it
     const Measurement m = measure(c, temperature_given);
     out.speed_of_sound_mps = m.speed_of_sound_mps;
-    int used = 0;
-    for (const MeasuredEvent& e : m.events)
-      if (e.t_audio_s && e.t_video_s) {
-        // The delay the distance explains is d/v; the rest is the device's.
-        out.offsets_s.push_back(*e.t_audio_s - *e.t_video_s - distance_m / m.speed_of_sound_mps);
-        ++used;
+    int used = 0, in_band = 0;
+    for (const MeasuredEvent& e : m.events) {
+      if (!e.t_audio_s || !e.t_video_s) continue;
+      // Heard in one octave band alone, its arrival lags by the band's slow
+      // rise as well as by the device: that is no offset to calibrate.
+      if (e.audio_in_one_band) {
+        ++in_band;
+        continue;
       }
+      // The delay the distance explains is d/v; the rest is the device's.
+      out.offsets_s.push_back(*e.t_audio_s - *e.t_video_s - distance_m / m.speed_of_sound_mps);
+      ++used;
+    }
+    if (in_band > 0)
+      out.notes.push_back(clip.string() + ": " + std::to_string(in_band) +
+                          " impact(s) heard in one octave band alone left out");
     if (used == 0) out.notes.push_back(clip.string() + ": no impact with a video contact");
   }
   if (out.offsets_s.empty())

@@ -292,6 +292,7 @@ Measurement measure(const MeasureConfig& config, bool temperature_given) {
         ev.t_video_s = r.t_video_s;
         ev.quality = r.quality;
         if (method == "physics") ev.t_audio_s = e.arrival.t_arrival_s;
+        ev.audio_in_one_band = e.onset_band_high_hz > 0;
         if (!e.box.empty()) {
           ev.box[0] = e.box.x, ev.box[1] = e.box.y, ev.box[2] = e.box.width;
           ev.box[3] = e.box.height;

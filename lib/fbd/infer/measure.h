@@ -128,6 +128,9 @@ struct MeasuredEvent {
   int box[4] = {0, 0, 0, 0};  // x, y, w, h in source pixels (zeros: unknown)
   std::string quality;        // good, fair, poor: the contact timing's (flash: both SNRs)
   std::string reason;         // why there is no depth (only in notes: events all have one)
+  // The impact was heard in one octave band alone (audio/band_onsets.h): its
+  // audio time lags by that band's slower rise, not only by the device.
+  bool audio_in_one_band = false;
 };
 
 struct Measurement {

@@ -72,7 +72,12 @@ audio::FirstArrival Pipeline::first_arrival(const io::AudioTrack& track,
   audio::FirstArrivalOptions arrival = options_.arrival;
   arrival.highpass_hz = onset.highpass_hz;
   arrival.lowpass_hz = onset.band_high_hz;
-  return audio::pick_first_arrival(track, onset, earliest_s, arrival);
+  audio::FirstArrival a = audio::pick_first_arrival(track, onset, earliest_s, arrival);
+  // A band this narrow resolves times no finer than a quarter period of its
+  // lower edge, whatever the split's own spread says.
+  if (onset.band_high_hz > 0 && onset.highpass_hz > 0)
+    a.uncertainty_s = std::max(a.uncertainty_s, 0.25 / onset.highpass_hz);
+  return a;
 }
 
 RecordingEstimate Pipeline::run(io::MediaReader& reader, const io::AudioTrack& track,
@@ -99,6 +104,7 @@ RecordingEstimate Pipeline::run(io::MediaReader& reader, const io::AudioTrack& t
     e.group = w.group_index;
     e.t_onset_s = w.impact.t_onset_s();
     e.arrival = first_arrival(track, w.impact.key(), chain.onsets);
+    e.onset_band_high_hz = w.impact.key().band_high_hz;
     for (const auto& o : w.impact.onsets) e.onsets_s.push_back(o.t_onset_s);
     e.has_mask = w.masks.found_frames > 0;
     if (mavnet) {

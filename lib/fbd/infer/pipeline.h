@@ -55,6 +55,9 @@ struct EventEstimate {
   int group = 0;                // among the recording's impact groups
   double t_onset_s = 0;         // the group's loudest onset (the detector's, millisecond-level)
   audio::FirstArrival arrival;  // that onset's first arrival, to the sample (physics)
+  // The loudest onset was heard in one octave band alone, up to this
+  // frequency (0: in the whole band): its arrival is placed more coarsely.
+  double onset_band_high_hz = 0;
   std::vector<double> onsets_s;
   bool has_mask = false;         // the mask source found the object
   std::string mask_reason;       // why not
