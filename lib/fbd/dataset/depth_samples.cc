@@ -14,9 +14,9 @@ DepthSamples depth_samples_of(const io::H5Store& p, const std::string& src, int3
   const auto vt = p.read<double>(src + "/" + schema::kVideoTime);
   if (vt.empty()) return out;
   const auto seq_audio = p.read<float>(src + "/" + schema::kAudio);
-  const double t0 = p.attr_double(src, "audio_t0_s");
-  const int rate = static_cast<int>(p.attr_int(src, "audio_rate_hz"));
-  const float distance_m = static_cast<float>(p.attr_double(src, "distance_m"));
+  const double t0 = p.attr_double(src, schema::kAudioStart);
+  const int rate = static_cast<int>(p.attr_int(src, schema::kAudioRateAttr));
+  const float distance_m = static_cast<float>(p.attr_double(src, schema::kDistance));
   out.clip_samples = static_cast<uint64_t>(std::llround(c.depth_clip_s * rate));
   for (size_t k = 0; k < vt.size(); ++k) {
     const clip::DepthClip dc =
@@ -35,12 +35,12 @@ void append_depth_samples(io::H5Store& store, Split split, const DepthSamples& d
   if (d.size() == 0) return;
   const std::string g = schema::depth(to_string(split));
   const uint64_t n = d.size();
-  store.append(g + "/audio", d.audio, {n, d.clip_samples});
-  store.append(g + "/video_sample", d.video_sample, {n});
-  store.append(g + "/fps", d.fps, {n});
-  store.append(g + "/sequence", d.sequence, {n});
-  store.append(g + "/distance_m", d.distance_m, {n});
-  store.append(g + "/oracle_video_time", d.oracle_video_time, {n});
+  store.append(schema::in(g, schema::kAudio), d.audio, {n, d.clip_samples});
+  store.append(schema::in(g, schema::kVideoSample), d.video_sample, {n});
+  store.append(schema::in(g, schema::kDepthFps), d.fps, {n});
+  store.append(schema::in(g, schema::kSequence), d.sequence, {n});
+  store.append(schema::in(g, schema::kDistance), d.distance_m, {n});
+  store.append(schema::in(g, schema::kOracleVideoTime), d.oracle_video_time, {n});
 }
 
 }  // namespace fbd::dataset

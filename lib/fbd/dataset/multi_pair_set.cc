@@ -19,17 +19,17 @@ int write_multi_pairs(H5Store& store, const std::vector<SequenceRef>& refs, Spli
     const SequenceRef& r = refs[i];
     if (r.split != split) continue;
     H5Store p = H5Store::open_read(r.part);
-    const std::string g = "/seq/" + r.id;
+    const std::string g = schema::part_sequence(r.id);
     MultiSource m;
     m.id = r.id;
     m.sequence_index = static_cast<int>(i);
     m.split = r.split;
     m.object = r.object;
-    m.material = p.attr_string(g, "material");
-    m.t_video_s = p.read<double>(g + "/t_video_s");
+    m.material = p.attr_string(g, schema::kMaterial);
+    m.t_video_s = p.read<double>(schema::in(g, schema::kTimes));
     Dims d;
-    const auto crops = p.read<uint8_t>(g + "/frames_crop", &d);
-    const auto masks = p.read<uint8_t>(g + "/mask_crop");
+    const auto crops = p.read<uint8_t>(schema::in(g, schema::kFramesCrop), &d);
+    const auto masks = p.read<uint8_t>(schema::in(g, schema::kMaskCrop));
     const int side = static_cast<int>(d[1]);
     const size_t px = static_cast<size_t>(side) * side;
     for (size_t k = 0; k < d[0]; ++k) {
@@ -38,14 +38,14 @@ int write_multi_pairs(H5Store& store, const std::vector<SequenceRef>& refs, Spli
       m.crop_mask.push_back(
           cv::Mat(side, side, CV_8UC1, const_cast<uint8_t*>(masks.data() + k * px)).clone());
     }
-    const auto vt = p.read<double>(g + "/video_time_s");
-    m.t_collision_s = vt.empty() ? p.attr_double(g, "t_collision_est_s") : vt.front();
-    m.audio = p.read<float>(g + "/audio");
-    m.audio_rate_hz = static_cast<int>(p.attr_int(g, "audio_rate_hz"));
-    m.audio_t0_s = p.attr_double(g, "audio_t0_s");
+    const auto vt = p.read<double>(schema::in(g, schema::kVideoTime));
+    m.t_collision_s = vt.empty() ? p.attr_double(g, schema::kCollisionEstimate) : vt.front();
+    m.audio = p.read<float>(schema::in(g, schema::kAudio));
+    m.audio_rate_hz = static_cast<int>(p.attr_int(g, schema::kAudioRateAttr));
+    m.audio_t0_s = p.attr_double(g, schema::kAudioStart);
     m.a_impact = r.a_impact;
-    m.a_impact_t0_s = p.attr_double(g, "a_impact_t0_s");
-    m.onsets_s = p.read<double>(g + "/onsets_s");
+    m.a_impact_t0_s = p.attr_double(g, schema::kImpactAudioStart);
+    m.onsets_s = p.read<double>(schema::in(g, schema::kOnsets));
     sources.push_back(std::move(m));
   }
   MultiOptions o;
@@ -56,7 +56,7 @@ int write_multi_pairs(H5Store& store, const std::vector<SequenceRef>& refs, Spli
   auto flow = vision::make_optical_flow(fo);
   const MultiPairSet set = synthesize_multi_pairs(sources, split, o, *flow);
   if (set.pairs.empty()) return 0;
-  const std::string g = "/multi/" + to_string(split);
+  const std::string g = schema::multi(to_string(split));
   std::vector<cv::Mat> rgb, fl, mask;
   std::vector<float> audio;
   std::vector<uint8_t> label;
@@ -75,20 +75,20 @@ int write_multi_pairs(H5Store& store, const std::vector<SequenceRef>& refs, Spli
     impact.push_back(mp.impact);
   }
   const uint64_t n = set.pairs.size();
-  store.write(g + "/rgb", stack<uint8_t>(rgb), image_dims(rgb));
+  store.write(schema::in(g, schema::kRgb), stack<uint8_t>(rgb), image_dims(rgb));
   std::vector<cv::Mat> fl_q;
   for (const auto& f : fl) fl_q.push_back(schema::quantise_flow(f));
-  store.write(g + "/flow", stack<int16_t>(fl_q), image_dims(fl_q));
+  store.write(schema::in(g, schema::kFlow), stack<int16_t>(fl_q), image_dims(fl_q));
   store.set_attr(g, schema::kFlowScaleAttr, schema::kFlowScalePx);
-  store.write(g + "/mask", stack<uint8_t>(mask), image_dims(mask));
-  store.write(g + "/audio", audio, {n, audio.size() / n});
-  store.write(g + "/label", label, {n});
-  store.write(g + "/kind", kind, {n});
-  store.write(g + "/frame", frame, {n});
-  store.write(g + "/sequence", seq, {n});
-  store.write(g + "/audio_sequence", audio_seq, {n});
-  store.write(g + "/multi_sequence", multi, {n});
-  store.write(g + "/impact", impact, {n});
+  store.write(schema::in(g, schema::kMask), stack<uint8_t>(mask), image_dims(mask));
+  store.write(schema::in(g, schema::kAudio), audio, {n, audio.size() / n});
+  store.write(schema::in(g, schema::kLabel), label, {n});
+  store.write(schema::in(g, schema::kKind), kind, {n});
+  store.write(schema::in(g, schema::kFrame), frame, {n});
+  store.write(schema::in(g, schema::kSequence), seq, {n});
+  store.write(schema::in(g, schema::kAudioSequence), audio_seq, {n});
+  store.write(schema::in(g, schema::kMultiSequence), multi, {n});
+  store.write(schema::in(g, schema::kImpact), impact, {n});
   const uint64_t m = set.sequences.size();
   constexpr uint64_t kK = 3;
   std::vector<int32_t> base(m), count(m), imp_seq(m * kK, -1);
@@ -106,15 +106,15 @@ int write_multi_pairs(H5Store& store, const std::vector<SequenceRef>& refs, Spli
       overlapped[i * kK + k] = ms.impacts[k].overlapped;
     }
   }
-  store.write(g + "/seq_base", base, {m});
-  store.write(g + "/seq_collisions", count, {m});
-  store.write(g + "/seq_similar", similar, {m});
-  store.write(g + "/seq_impact_sequence", imp_seq, {m, kK});
-  store.write(g + "/seq_t_collision_s", t_col, {m, kK});
-  store.write(g + "/seq_t_onset_s", t_on, {m, kK});
-  store.write(g + "/seq_overlapped", overlapped, {m, kK});
-  store.set_attr(g, "audio_rate_hz", static_cast<int64_t>(c.audio_rate_hz));
-  store.set_attr(g, "pair_count_target", static_cast<int64_t>(pair_count));
+  store.write(schema::in(g, schema::kSeqBase), base, {m});
+  store.write(schema::in(g, schema::kSeqCollisions), count, {m});
+  store.write(schema::in(g, schema::kSeqSimilar), similar, {m});
+  store.write(schema::in(g, schema::kSeqImpactSequence), imp_seq, {m, kK});
+  store.write(schema::in(g, schema::kSeqTCollision), t_col, {m, kK});
+  store.write(schema::in(g, schema::kSeqTOnset), t_on, {m, kK});
+  store.write(schema::in(g, schema::kSeqOverlapped), overlapped, {m, kK});
+  store.set_attr(g, schema::kAudioRateAttr, static_cast<int64_t>(c.audio_rate_hz));
+  store.set_attr(g, schema::kPairCountTargetAttr, static_cast<int64_t>(pair_count));
   return static_cast<int>(n);
 }
 

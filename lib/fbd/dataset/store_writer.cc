@@ -10,11 +10,11 @@
 #include "fbd/core/atomic_file.h"
 #include "fbd/core/error.h"
 #include "fbd/core/progress.h"
-#include "fbd/core/seeded_draw.h"
 #include "fbd/dataset/depth_samples.h"
 #include "fbd/dataset/image_rows.h"
 #include "fbd/dataset/multi_pair_set.h"
 #include "fbd/dataset/report.h"
+#include "fbd/dataset/single_pair_set.h"
 #include "fbd/dataset/store_schema.h"
 #include "fbd/io/csv.h"
 #include "fbd/io/h5_store.h"
@@ -44,59 +44,59 @@ void write_sequence(H5Store& s, const std::string& g, const Sequence& q,
     cv::cvtColor(m, r, cv::COLOR_BGR2RGB);
     rgb_crop.push_back(r);
   }
-  s.write(g + "/t_video_s", q.t_video_s, {q.t_video_s.size()});
+  s.write(schema::in(g, schema::kTimes), q.t_video_s, {q.t_video_s.size()});
   const Dims full_dims = image_dims(rgb_full);
-  s.write(g + "/" + schema::kFrameFull, stack<uint8_t>(rgb_full),
+  s.write(schema::in(g, schema::kFrameFull), stack<uint8_t>(rgb_full),
           Dims(full_dims.begin() + 1, full_dims.end()));
   s.set_attr(g, schema::kFrameFullIndexAttr, static_cast<int64_t>(q.full_frame));
-  s.write(g + "/frames_crop", stack<uint8_t>(rgb_crop), image_dims(rgb_crop));
-  s.write(g + "/mask_crop", stack<uint8_t>(q.crop_mask), image_dims(q.crop_mask));
-  s.write(g + "/collision_label", q.collision_label, {q.collision_label.size()});
-  s.write(g + "/audio", q.audio, {q.audio.size()});
-  s.write(g + "/a_impact", a_impact, {a_impact.size()});
-  s.write(g + "/onsets_s", q.onsets_s, {q.onsets_s.size()});
+  s.write(schema::in(g, schema::kFramesCrop), stack<uint8_t>(rgb_crop), image_dims(rgb_crop));
+  s.write(schema::in(g, schema::kMaskCrop), stack<uint8_t>(q.crop_mask), image_dims(q.crop_mask));
+  s.write(schema::in(g, schema::kCollisionLabel), q.collision_label, {q.collision_label.size()});
+  s.write(schema::in(g, schema::kAudio), q.audio, {q.audio.size()});
+  s.write(schema::in(g, schema::kImpactAudio), a_impact, {a_impact.size()});
+  s.write(schema::in(g, schema::kOnsets), q.onsets_s, {q.onsets_s.size()});
   if (!q.depth_map.empty())
-    s.write(g + "/depth_map", stack<float>({q.depth_map}),
+    s.write(schema::in(g, schema::kDepthMap), stack<float>({q.depth_map}),
             {static_cast<uint64_t>(q.depth_map.rows), static_cast<uint64_t>(q.depth_map.cols)});
   std::vector<int32_t> vt_fps;
   std::vector<double> vt;
   for (const auto& [fps, idx] : q.fps_frames) {
-    s.write(g + "/fps/" + std::to_string(fps), std::vector<int32_t>(idx.begin(), idx.end()),
-            {idx.size()});
+    s.write(schema::in(g, schema::kFpsFrames) + "/" + std::to_string(fps),
+            std::vector<int32_t>(idx.begin(), idx.end()), {idx.size()});
     auto it = q.video_time_s.find(fps);
     if (it != q.video_time_s.end()) vt_fps.push_back(fps), vt.push_back(it->second);
   }
-  s.write(g + "/video_time_fps", vt_fps, {vt_fps.size()});
-  s.write(g + "/video_time_s", vt, {vt.size()});
+  s.write(schema::in(g, schema::kVideoTimeFps), vt_fps, {vt_fps.size()});
+  s.write(schema::in(g, schema::kVideoTime), vt, {vt.size()});
   const auto& e = q.entry;
-  s.set_attr(g, "clip_id", q.clip_id);
-  s.set_attr(g, "window_index", static_cast<int64_t>(q.window_index));
-  s.set_attr(g, "split", to_string(q.split));
-  s.set_attr(g, "object", e.object);
-  s.set_attr(g, "material", e.material);
-  s.set_attr(g, "motion", e.motion);
-  s.set_attr(g, "environment", e.environment);
-  s.set_attr(g, "scene", e.scene);
-  s.set_attr(g, "distance_m", q.distance_m);
-  s.set_attr(g, "distance_source", q.distance_source);
-  s.set_attr(g, "anchor_range_m", q.anchor_range_m);
-  s.set_attr(g, "anchor_spread_m", q.anchor_spread_m);
-  s.set_attr(g, "device_fps", q.device_fps);
-  s.set_attr(g, "source_width", static_cast<int64_t>(q.source_width));
-  s.set_attr(g, "source_height", static_cast<int64_t>(q.source_height));
-  s.set_attr(g, "rotation_deg", static_cast<int64_t>(q.rotation_deg));
-  s.set_attr(g, "time_mapping", q.time_mapping);
-  s.set_attr(g, "source_video", e.video.generic_string());
-  s.set_attr(g, "crop_box",
+  s.set_attr(g, schema::kClipId, q.clip_id);
+  s.set_attr(g, schema::kWindowIndex, static_cast<int64_t>(q.window_index));
+  s.set_attr(g, schema::kSplit, to_string(q.split));
+  s.set_attr(g, schema::kObject, e.object);
+  s.set_attr(g, schema::kMaterial, e.material);
+  s.set_attr(g, schema::kMotion, e.motion);
+  s.set_attr(g, schema::kEnvironment, e.environment);
+  s.set_attr(g, schema::kScene, e.scene);
+  s.set_attr(g, schema::kDistance, q.distance_m);
+  s.set_attr(g, schema::kDistanceSource, q.distance_source);
+  s.set_attr(g, schema::kAnchorRange, q.anchor_range_m);
+  s.set_attr(g, schema::kAnchorSpread, q.anchor_spread_m);
+  s.set_attr(g, schema::kDeviceFps, q.device_fps);
+  s.set_attr(g, schema::kSourceWidth, static_cast<int64_t>(q.source_width));
+  s.set_attr(g, schema::kSourceHeight, static_cast<int64_t>(q.source_height));
+  s.set_attr(g, schema::kRotation, static_cast<int64_t>(q.rotation_deg));
+  s.set_attr(g, schema::kTimeMapping, q.time_mapping);
+  s.set_attr(g, schema::kSourceVideo, e.video.generic_string());
+  s.set_attr(g, schema::kCropBox,
              std::to_string(q.crop_box.x) + "," + std::to_string(q.crop_box.y) + "," +
                  std::to_string(q.crop_box.width) + "," + std::to_string(q.crop_box.height));
-  s.set_attr(g, "audio_rate_hz", static_cast<int64_t>(q.audio_rate_hz));
-  s.set_attr(g, "audio_t0_s", q.audio_t0_s);
-  s.set_attr(g, "a_impact_t0_s", q.a_impact_t0_s);
-  s.set_attr(g, "t_collision_est_s", q.t_collision_est_s);
-  s.set_enum_attr(g, "video_time_source", to_string(q.video_time_source),
+  s.set_attr(g, schema::kAudioRateAttr, static_cast<int64_t>(q.audio_rate_hz));
+  s.set_attr(g, schema::kAudioStart, q.audio_t0_s);
+  s.set_attr(g, schema::kImpactAudioStart, q.a_impact_t0_s);
+  s.set_attr(g, schema::kCollisionEstimate, q.t_collision_est_s);
+  s.set_enum_attr(g, schema::kVideoTimeSourceAttr, to_string(q.video_time_source),
                   video_time_source_names());
-  s.set_attr(g, "mask_iou", q.mask_iou);
+  s.set_attr(g, schema::kMaskIou, q.mask_iou);
 }
 
 }  // namespace
@@ -105,7 +105,7 @@ void write_clip_part(const fs::path& path, const ProcessedClip& clip) {
   H5Store s = H5Store::create(path);
   for (size_t i = 0; i < clip.sequences.size(); ++i) {
     const Sequence& q = clip.sequences[i];
-    const std::string g = "/seq/" + q.id;
+    const std::string g = schema::part_sequence(q.id);
     write_sequence(s, g, q, clip.a_impact[i]);
     const auto& pairs = clip.pairs[i];
     if (pairs.empty()) continue;
@@ -126,13 +126,13 @@ void write_clip_part(const fs::path& path, const ProcessedClip& clip) {
       kind.push_back(static_cast<int32_t>(p.kind));
       frame.push_back(p.frame);
     }
-    const std::string pg = "/pairs/" + q.id;
-    s.write(pg + "/flow", stack<int16_t>(flow), image_dims(flow));
-    s.write(pg + "/mask", stack<uint8_t>(mask), image_dims(mask));
-    s.write(pg + "/audio", audio, {pairs.size(), audio_len});
-    s.write(pg + "/label", label, {label.size()});
-    s.write(pg + "/kind", kind, {kind.size()});
-    s.write(pg + "/frame", frame, {frame.size()});
+    const std::string pg = schema::part_pairs(q.id);
+    s.write(schema::in(pg, schema::kFlow), stack<int16_t>(flow), image_dims(flow));
+    s.write(schema::in(pg, schema::kMask), stack<uint8_t>(mask), image_dims(mask));
+    s.write(schema::in(pg, schema::kAudio), audio, {pairs.size(), audio_len});
+    s.write(schema::in(pg, schema::kLabel), label, {label.size()});
+    s.write(schema::in(pg, schema::kKind), kind, {kind.size()});
+    s.write(schema::in(pg, schema::kFrame), frame, {frame.size()});
   }
   s.set_attr("/", "clip_id", clip.report.clip_id);
   s.set_attr("/", "report", csv_line(report_columns(), report_cells(clip.report)));
@@ -188,124 +188,80 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
   std::vector<SequenceRef> refs;
   for (const auto& part : parts) {
     H5Store p = H5Store::open_read(part);
-    if (!p.exists("/seq")) continue;
-    for (const auto& id : p.children("/seq")) {
+    if (!p.exists(schema::kPartSequences)) continue;
+    for (const auto& id : p.children(schema::kPartSequences)) {
+      const std::string g = schema::part_sequence(id);
       SequenceRef r;
       r.part = part;
       r.id = id;
-      r.split = parse_split(p.attr_string("/seq/" + id, "split"));
-      r.object = p.attr_string("/seq/" + id, "object");
-      r.a_impact = p.read<float>("/seq/" + id + "/a_impact");
+      r.split = parse_split(p.attr_string(g, schema::kSplit));
+      r.object = p.attr_string(g, schema::kObject);
+      r.a_impact = p.read<float>(schema::in(g, schema::kImpactAudio));
       refs.push_back(std::move(r));
     }
   }
   AssemblySummary sum;
   H5Store store = H5Store::create(store_path);
-  store.set_attr("/", "format", std::string(schema::kFormat));
-  store.set_attr("/", "schema_version", int64_t{schema::kSchemaVersion});
-  store.set_attr("/", "tool", io::version_line());
-  store.set_attr("/", "config", provenance_config);
-  store.create_group("/sequences");
+  store.set_attr("/", schema::kFormatAttr, std::string(schema::kFormat));
+  store.set_attr("/", schema::kSchemaVersionAttr, int64_t{schema::kSchemaVersion});
+  store.set_attr("/", schema::kToolAttr, io::version_line());
+  store.set_attr("/", schema::kConfigAttr, provenance_config);
+  store.create_group(schema::kSequences);
   std::vector<std::string> ids;
   for (const auto& r : refs) ids.push_back(r.id);
-  store.write_strings("/index/sequences", ids);
+  store.write_strings(schema::kSequenceIndex, ids);
 
   Progress progress("assemble", static_cast<int64_t>(refs.size()), "sequences");
   for (size_t i = 0; i < refs.size(); ++i) {
     const SequenceRef& r = refs[i];
     H5Store p = H5Store::open_read(r.part);
-    const std::string src = "/seq/" + r.id, dst = "/sequences/" + r.id;
-    // Sequence datasets and attributes.
+    const std::string src = schema::part_sequence(r.id), dst = schema::sequence(r.id);
+    // Sequence datasets and attributes, each by the type the schema gives it.
     for (const auto& name : p.children(src)) {
-      const std::string from = src + "/" + name;
-      if (name == "fps") {
+      const std::string from = schema::in(src, name);
+      if (name == schema::kFpsFrames) {
         for (const auto& f : p.children(from))
-          copy_dataset<int32_t>(p, store, from + "/" + f, dst + "/fps/" + f);
-      } else if (name == schema::kFrameFull || name == "frames_crop" || name == "mask_crop" ||
-                 name == "collision_label") {
-        copy_dataset<uint8_t>(p, store, from, dst + "/" + name);
-      } else if (name == "t_video_s" || name == "onsets_s" || name == "video_time_s") {
-        copy_dataset<double>(p, store, from, dst + "/" + name);
-      } else if (name == "video_time_fps") {
-        copy_dataset<int32_t>(p, store, from, dst + "/" + name);
-      } else {
-        copy_dataset<float>(p, store, from, dst + "/" + name);
+          copy_dataset<int32_t>(p, store, schema::in(from, f),
+                                schema::in(schema::in(dst, schema::kFpsFrames), f));
+        continue;
+      }
+      const std::string to = schema::in(dst, name);
+      switch (schema::sequence_dataset_type(name)) {
+        case io::H5Type::kUInt8:
+          copy_dataset<uint8_t>(p, store, from, to);
+          break;
+        case io::H5Type::kInt16:
+          copy_dataset<int16_t>(p, store, from, to);
+          break;
+        case io::H5Type::kInt32:
+          copy_dataset<int32_t>(p, store, from, to);
+          break;
+        case io::H5Type::kInt64:
+          copy_dataset<int64_t>(p, store, from, to);
+          break;
+        case io::H5Type::kFloat32:
+          copy_dataset<float>(p, store, from, to);
+          break;
+        case io::H5Type::kFloat64:
+          copy_dataset<double>(p, store, from, to);
+          break;
       }
     }
-    for (const char* a : {"clip_id", "split", "object", "material", "motion", "environment",
-                          "distance_source", "time_mapping", "source_video", "crop_box"})
-      store.set_attr(dst, a, p.attr_string(src, a));
+    for (const char* a : schema::kSequenceTextAttrs) store.set_attr(dst, a, p.attr_string(src, a));
     // Part files of an older build have no scene: the recording is its own.
-    store.set_attr(dst, "scene", p.has_attr(src, "scene") ? p.attr_string(src, "scene") : "");
-    for (const char* a : {"distance_m", "anchor_range_m", "anchor_spread_m", "device_fps",
-                          "audio_t0_s", "a_impact_t0_s", "t_collision_est_s", "mask_iou"})
-      store.set_attr(dst, a, p.attr_double(src, a));
-    for (const char* a : {"window_index", "source_width", "source_height", "rotation_deg",
-                          "audio_rate_hz", schema::kFrameFullIndexAttr})
-      store.set_attr(dst, a, p.attr_int(src, a));
-    const VideoTimeSource vts = parse_video_time_source(p.attr_enum(src, "video_time_source"));
-    store.set_enum_attr(dst, "video_time_source", to_string(vts), video_time_source_names());
+    store.set_attr(dst, schema::kScene,
+                   p.has_attr(src, schema::kScene) ? p.attr_string(src, schema::kScene) : "");
+    for (const char* a : schema::kSequenceRealAttrs) store.set_attr(dst, a, p.attr_double(src, a));
+    for (const char* a : schema::kSequenceIntAttrs) store.set_attr(dst, a, p.attr_int(src, a));
+    const VideoTimeSource vts =
+        parse_video_time_source(p.attr_enum(src, schema::kVideoTimeSourceAttr));
+    store.set_enum_attr(dst, schema::kVideoTimeSourceAttr, to_string(vts),
+                        video_time_source_names());
     ++sum.sequences;
 
-    // Pairs: the other-object impact clip comes from a sequence of the same
-    // split showing a different object, drawn by seed.
-    const std::string pg = "/pairs/" + r.id;
-    if (p.exists(pg)) {
-      const std::string out = "/pairs/" + to_string(r.split);
-      Dims d;
-      auto audio = p.read<float>(pg + "/audio", &d);
-      const auto kind = p.read<int32_t>(pg + "/kind");
-      std::vector<size_t> partners;
-      for (size_t j = 0; j < refs.size(); ++j)
-        if (j != i && refs[j].split == r.split && refs[j].object != r.object) partners.push_back(j);
-      SeededDraw draw(mix_seed(c.seed, hash_text(r.id)));
-      std::vector<int32_t> audio_seq(kind.size(), static_cast<int32_t>(i));
-      std::vector<uint8_t> keep(kind.size(), 1);
-      for (size_t k = 0; k < kind.size(); ++k) {
-        if (kind[k] != static_cast<int32_t>(PairKind::kOtherImpact)) continue;
-        if (partners.empty()) {
-          keep[k] = 0;  // nobody else to borrow from: drop rather than mislabel
-          continue;
-        }
-        const size_t j = partners[draw.index(partners.size())];
-        std::vector<float> a = refs[j].a_impact;
-        a.resize(d[1], 0.0f);
-        std::copy(a.begin(), a.end(), audio.begin() + static_cast<long>(k * d[1]));
-        audio_seq[k] = static_cast<int32_t>(j);
-      }
-      auto select = [&](auto values, uint64_t row) {
-        decltype(values) outv;
-        for (size_t k = 0; k < keep.size(); ++k)
-          if (keep[k])
-            outv.insert(outv.end(), values.begin() + static_cast<long>(k * row),
-                        values.begin() + static_cast<long>((k + 1) * row));
-        return outv;
-      };
-      const uint64_t kept = static_cast<uint64_t>(std::count(keep.begin(), keep.end(), 1));
-      if (kept > 0) {
-        auto rows = [&](const std::string& name, auto tag) {
-          using T = decltype(tag);
-          Dims dd;
-          auto v = p.read<T>(pg + "/" + name, &dd);
-          uint64_t row = 1;
-          for (size_t q = 1; q < dd.size(); ++q) row *= dd[q];
-          dd[0] = kept;
-          store.append(out + "/" + name, select(v, row), dd);
-        };
-        rows("flow", int16_t{});
-        rows("mask", uint8_t{});
-        rows("label", uint8_t{});
-        rows("kind", int32_t{});
-        rows("frame", int32_t{});
-        store.append(out + "/audio", select(audio, d[1]), {kept, d[1]});
-        store.append(out + "/sequence",
-                     select(std::vector<int32_t>(kind.size(), static_cast<int32_t>(i)), 1), {kept});
-        store.append(out + "/audio_sequence", select(audio_seq, 1), {kept});
-        (r.split == Split::kTrain ? sum.pairs_train : sum.pairs_test) += static_cast<int>(kept);
-      }
-    }
-
-    // Depth samples: their own stage (depth_samples.h).
+    // Pairs and depth samples: their own stages.
+    const int pairs = append_single_pairs(p, refs, i, c.seed, store);
+    (r.split == Split::kTrain ? sum.pairs_train : sum.pairs_test) += pairs;
     const DepthSamples ds = depth_samples_of(p, src, static_cast<int32_t>(i), vts, c);
     append_depth_samples(store, r.split, ds);
     (r.split == Split::kTrain ? sum.depth_train : sum.depth_test) += static_cast<int>(ds.size());
@@ -323,12 +279,12 @@ AssemblySummary assemble_store(const std::vector<fs::path>& parts, const fs::pat
   for (Split split : kSplits) {
     const std::string pg = schema::pairs(to_string(split)), dg = schema::depth(to_string(split));
     if (store.exists(pg)) {
-      store.set_attr(pg, "audio_rate_hz", static_cast<int64_t>(c.audio_rate_hz));
+      store.set_attr(pg, schema::kAudioRateAttr, static_cast<int64_t>(c.audio_rate_hz));
       store.set_attr(pg, schema::kFlowScaleAttr, schema::kFlowScalePx);
     }
     if (store.exists(dg)) {
-      store.set_attr(dg, "audio_rate_hz", static_cast<int64_t>(c.audio_rate_hz));
-      store.set_attr(dg, "video_sample_meaning",
+      store.set_attr(dg, schema::kAudioRateAttr, static_cast<int64_t>(c.audio_rate_hz));
+      store.set_attr(dg, schema::kVideoSampleMeaningAttr,
                      std::string("index in audio of the video collision time"));
     }
   }

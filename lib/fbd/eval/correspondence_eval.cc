@@ -56,7 +56,7 @@ PairGroup read_group(const train::TrainingStore& ts, const std::string& path, bo
   g.rows = need(schema::kLabel)[0];
   std::vector<std::string> per_row{schema::kFlow, schema::kAudio, schema::kKind, schema::kFrame,
                                    schema::kSequence};
-  if (multi) per_row.insert(per_row.end(), {schema::kRgb, "multi_sequence"});
+  if (multi) per_row.insert(per_row.end(), {schema::kRgb, schema::kMultiSequence});
   for (const std::string& name : per_row)
     if (need(name)[0] != g.rows)
       throw_input_error(subject, path + "/" + name + " has " + std::to_string(need(name)[0]) +
@@ -94,7 +94,7 @@ PairGroup read_group(const train::TrainingStore& ts, const std::string& path, bo
   }
   // As training classes them (train/mavnet_task.cc): by the synthesized
   // sequence's seq_similar.
-  const auto of_row = h5.read<int32_t>(path + "/multi_sequence");
+  const auto of_row = h5.read<int32_t>(schema::in(path, schema::kMultiSequence));
   const std::string similar_path = path + "/seq_similar";
   if (!h5.exists(similar_path)) throw_input_error(subject, "has no " + similar_path);
   const auto similar = h5.read<int32_t>(similar_path);

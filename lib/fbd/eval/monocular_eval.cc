@@ -49,8 +49,8 @@ std::optional<MonocularFrame> read_monocular_frame(const io::H5Store& store, con
     const std::vector<float> d = store.read<float>(g + "/" + schema::kDepthMap);
     f.depth_map_m = cv::Mat(h, w, CV_32FC1, const_cast<float*>(d.data())).clone();
   }
-  f.source_width = static_cast<int>(store.attr_int(g, "source_width"));
-  f.source_height = static_cast<int>(store.attr_int(g, "source_height"));
+  f.source_width = static_cast<int>(store.attr_int(g, schema::kSourceWidth));
+  f.source_height = static_cast<int>(store.attr_int(g, schema::kSourceHeight));
   f.object_mask = cv::Mat::zeros(h, w, CV_8UC1);
   if (store.exists(g + "/" + schema::kMaskCrop) && store.has_attr(g, "crop_box") &&
       store.has_attr(g, schema::kFrameFullIndexAttr) && f.source_width > 0) {
@@ -62,7 +62,7 @@ std::optional<MonocularFrame> read_monocular_frame(const io::H5Store& store, con
     const cv::Mat crop(c, c, CV_8UC1, const_cast<uint8_t*>(mask.data()));
     // The crop box in source pixels → the downscaled frame.
     const double k = static_cast<double>(w) / f.source_width;
-    const cv::Rect box = parse_box(store.attr_string(g, "crop_box"));
+    const cv::Rect box = parse_box(store.attr_string(g, schema::kCropBox));
     const cv::Rect scaled(static_cast<int>(std::lround(box.x * k)),
                           static_cast<int>(std::lround(box.y * k)),
                           std::max(1, static_cast<int>(std::lround(box.width * k))),

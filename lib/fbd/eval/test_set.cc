@@ -25,9 +25,10 @@ StoreRecordings read_store_recordings(const std::filesystem::path& store) {
   StoreRecordings out;
   out.store_file = ts.path();
   out.provenance = ts.provenance();
-  if (!h5.has_attr("/", "config"))
+  if (!h5.has_attr("/", dataset::schema::kConfigAttr))
     throw_input_error(subject, "has no build settings (attribute 'config')");
-  out.build = dataset::read_build_config(h5.attr_string("/", "config"), subject);
+  out.build =
+      dataset::read_build_config(h5.attr_string("/", dataset::schema::kConfigAttr), subject);
   auto text = [&](const std::string& g, const char* name) {
     return h5.has_attr(g, name) ? h5.attr_string(g, name) : std::string();
   };
@@ -41,12 +42,12 @@ StoreRecordings read_store_recordings(const std::filesystem::path& store) {
     s.material = q.material;
     s.motion = q.motion;
     s.distance_m = q.distance_m;
-    s.environment = text(g, "environment");
-    s.scene = text(g, "scene");
-    s.source_video = text(g, "source_video");
-    if (s.source_video.empty() || !h5.has_attr(g, "a_impact_t0_s"))
+    s.environment = text(g, dataset::schema::kEnvironment);
+    s.scene = text(g, dataset::schema::kScene);
+    s.source_video = text(g, dataset::schema::kSourceVideo);
+    if (s.source_video.empty() || !h5.has_attr(g, dataset::schema::kImpactAudioStart))
       throw_input_error(subject, "sequence " + q.id + " lacks source_video or a_impact_t0_s");
-    s.t_onset_s = h5.attr_double(g, "a_impact_t0_s") + out.build.impact_lead_s;
+    s.t_onset_s = h5.attr_double(g, dataset::schema::kImpactAudioStart) + out.build.impact_lead_s;
     if (s.split == "train" && h5.exists(g + "/" + dataset::schema::kVideoTimeFps)) {
       const auto fps = h5.read<int32_t>(g + "/" + dataset::schema::kVideoTimeFps);
       const auto t = h5.read<double>(g + "/" + dataset::schema::kVideoTime);

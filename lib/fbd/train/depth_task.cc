@@ -42,17 +42,20 @@ class DepthTask : public TrainTask {
   DepthTask(const TrainConfig& config, const TrainingStore& store) : store_(store) {
     store.require_group("/depth", "depth");
     group_ = schema::depth("train");
-    if (!store.h5().exists(group_ + "/distance_m") ||
-        store.h5().dims(group_ + "/distance_m").at(0) == 0)
+    if (!store.h5().exists(schema::in(group_, schema::kDistance)) ||
+        store.h5().dims(schema::in(group_, schema::kDistance)).at(0) == 0)
       throw_input_error(store.path().string(), "has no training depth samples (" + group_ + ")");
-    const int64_t n = store.h5().dims(group_ + "/distance_m").at(0);
-    clip_samples_ = store.h5().dims(group_ + "/audio").at(1);
+    const int64_t n = store.h5().dims(schema::in(group_, schema::kDistance)).at(0);
+    clip_samples_ = store.h5().dims(schema::in(group_, schema::kAudio)).at(1);
     if (n * clip_samples_ * static_cast<int64_t>(sizeof(float)) <= kCachedAudioBytes)
-      audio_ = read_rows_tensor<float>(store, group_ + "/audio", 0, n);
-    distance_ = read_rows_tensor<float>(store, group_ + "/distance_m", 0, n);
-    video_sample_ = long_vector(read_rows_tensor<int32_t>(store, group_ + "/video_sample", 0, n));
-    fps_ = long_vector(read_rows_tensor<int32_t>(store, group_ + "/fps", 0, n));
-    sequence_ = long_vector(read_rows_tensor<int32_t>(store, group_ + "/sequence", 0, n));
+      audio_ = read_rows_tensor<float>(store, schema::in(group_, schema::kAudio), 0, n);
+    distance_ = read_rows_tensor<float>(store, schema::in(group_, schema::kDistance), 0, n);
+    video_sample_ = long_vector(
+        read_rows_tensor<int32_t>(store, schema::in(group_, schema::kVideoSample), 0, n));
+    fps_ =
+        long_vector(read_rows_tensor<int32_t>(store, schema::in(group_, schema::kDepthFps), 0, n));
+    sequence_ =
+        long_vector(read_rows_tensor<int32_t>(store, schema::in(group_, schema::kSequence), 0, n));
     const auto& seqs = store.sequences();
     for (int64_t s : sequence_) {
       if (s < 0 || s >= static_cast<int64_t>(seqs.size()))
@@ -124,11 +127,12 @@ class DepthTask : public TrainTask {
   const std::vector<std::string>& row_recordings() const override { return recordings_; }
 
   TensorMap read_rows(int64_t first, int64_t end) const override {
-    TensorMap t{{"audio", audio_.defined()
-                              ? audio_.slice(0, first, end)
-                              : read_rows_tensor<float>(store_, group_ + "/audio", first, end)},
-                {"distance_m", distance_.slice(0, first, end).clone()},
-                {"row", torch::arange(first, end, torch::kLong)}};
+    TensorMap t{
+        {"audio", audio_.defined() ? audio_.slice(0, first, end)
+                                   : read_rows_tensor<float>(
+                                         store_, schema::in(group_, schema::kAudio), first, end)},
+        {"distance_m", distance_.slice(0, first, end).clone()},
+        {"row", torch::arange(first, end, torch::kLong)}};
     if (options_.object_features) {
       std::vector<at::Tensor> crops;
       for (int64_t r = first; r < end; ++r) {

@@ -49,7 +49,7 @@ class MavNetTask : public TrainTask {
     if (has_multi_) {
       multi_sequence = ids(multi_, schema::kSequence);
       const at::Tensor similar = ids(multi_, "seq_similar");
-      const at::Tensor multi_of_row = ids(multi_, "multi_sequence");
+      const at::Tensor multi_of_row = ids(multi_, schema::kMultiSequence);
       multi_set_ = torch::where(similar.index_select(0, multi_of_row).gt(0), int64_t{kMultiSimilar},
                                 int64_t{kMultiDifferent});
       n_multi_ = multi_sequence.size(0);

@@ -21,11 +21,13 @@ TrainingStore TrainingStore::open(const fs::path& given) {
                           : "no such store");
   // The opener's error names the file and says why.
   io::H5Store h5 = io::H5Store::open_read(path);
-  if (!h5.has_attr("/", "format") || h5.attr_string("/", "format") != schema::kFormat)
+  if (!h5.has_attr("/", schema::kFormatAttr) ||
+      h5.attr_string("/", schema::kFormatAttr) != schema::kFormat)
     throw_input_error(path.string(), std::string("not an fbd store (no format = \"") +
                                          schema::kFormat + "\" attribute)");
-  const int version =
-      h5.has_attr("/", "schema_version") ? static_cast<int>(h5.attr_int("/", "schema_version")) : 0;
+  const int version = h5.has_attr("/", schema::kSchemaVersionAttr)
+                          ? static_cast<int>(h5.attr_int("/", schema::kSchemaVersionAttr))
+                          : 0;
   if (version != schema::kSchemaVersion)
     throw_input_error(path.string(), "schema_version " + std::to_string(version) +
                                          ", this fbd-train reads " +
@@ -37,7 +39,8 @@ TrainingStore TrainingStore::open(const fs::path& given) {
   const std::vector<std::string> ids = s.exists(schema::kSequenceIndex)
                                            ? s.read_strings(schema::kSequenceIndex)
                                            : std::vector<std::string>{};
-  uint64_t hash = hash_text(s.has_attr("/", "config") ? s.attr_string("/", "config") : "");
+  uint64_t hash = hash_text(
+      s.has_attr("/", schema::kConfigAttr) ? s.attr_string("/", schema::kConfigAttr) : "");
   bool rate_known = false;
   for (const std::string& id : ids) {
     const std::string g = schema::sequence(id);
@@ -48,14 +51,14 @@ TrainingStore TrainingStore::open(const fs::path& given) {
     auto text = [&](const char* name) {
       return s.has_attr(g, name) ? s.attr_string(g, name) : std::string();
     };
-    q.clip_id = text("clip_id");
-    q.split = text("split");
-    q.object = text("object");
-    q.material = text("material");
-    q.motion = text("motion");
-    q.distance_m = s.has_attr(g, "distance_m") ? s.attr_double(g, "distance_m") : 0;
-    if (!rate_known && s.has_attr(g, "audio_rate_hz")) {
-      store.audio_rate_hz_ = s.attr_double(g, "audio_rate_hz");
+    q.clip_id = text(schema::kClipId);
+    q.split = text(schema::kSplit);
+    q.object = text(schema::kObject);
+    q.material = text(schema::kMaterial);
+    q.motion = text(schema::kMotion);
+    q.distance_m = s.has_attr(g, schema::kDistance) ? s.attr_double(g, schema::kDistance) : 0;
+    if (!rate_known && s.has_attr(g, schema::kAudioRateAttr)) {
+      store.audio_rate_hz_ = s.attr_double(g, schema::kAudioRateAttr);
       rate_known = true;
     }
     hash = mix_seed(hash, hash_text(id + "/" + q.split));
