@@ -121,10 +121,7 @@ void band_candidates(const std::vector<float>& samples, int fs, double t_start_s
 }  // namespace
 
 void validate(const BandOnsetOptions& o, int sample_rate_hz) {
-  if (sample_rate_hz <= 0)
-    throw_input_error("audio track",
-                      "sample rate must be positive, got " + std::to_string(sample_rate_hz),
-                      "sample_rate_hz");
+  require_sample_rate(sample_rate_hz);
   require_band(o.band_edges_hz.size() >= 2, "band_edges_hz", "needs at least two edges");
   for (size_t i = 0; i < o.band_edges_hz.size(); ++i)
     require_band(o.band_edges_hz[i] > 0 && (i == 0 || o.band_edges_hz[i] > o.band_edges_hz[i - 1]),

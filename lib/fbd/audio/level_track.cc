@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "fbd/core/error.h"
 
 namespace fbd::audio {
 
@@ -14,6 +17,12 @@ double PowerIndex::mean(int64_t lo, int64_t hi) const {
   lo = std::clamp<int64_t>(lo, 0, size());
   hi = std::clamp<int64_t>(hi, 0, size());
   return hi > lo ? (prefix_[hi] - prefix_[lo]) / static_cast<double>(hi - lo) : 0.0;
+}
+
+void require_sample_rate(int rate_hz) {
+  if (rate_hz <= 0)
+    throw_input_error("audio track", "sample rate must be positive, got " + std::to_string(rate_hz),
+                      "sample_rate_hz");
 }
 
 int64_t ms_to_samples(double ms, int rate_hz) {

@@ -17,6 +17,9 @@ class PowerIndex {
   std::vector<double> prefix_;  // prefix_[i] = sum of y[0..i)^2
 };
 
+// Throws fbd::Error (input) unless the rate is positive.
+void require_sample_rate(int rate_hz);
+
 // `ms` milliseconds in samples at `rate_hz`, at least one.
 int64_t ms_to_samples(double ms, int rate_hz);
 

@@ -25,10 +25,7 @@ double logistic(double x) {
 }  // namespace
 
 void validate(const OnsetOptions& o, int sample_rate_hz) {
-  if (sample_rate_hz <= 0)
-    throw_input_error("audio track",
-                      "sample rate must be positive, got " + std::to_string(sample_rate_hz),
-                      "sample_rate_hz");
+  require_sample_rate(sample_rate_hz);
   require(o.highpass_hz >= 0.0 && o.highpass_hz < 0.5 * sample_rate_hz, "highpass_hz",
           "must be 0 (off) or below the Nyquist frequency");
   require(o.window_ms > 0.0, "window_ms", "must be positive");
