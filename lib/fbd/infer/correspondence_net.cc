@@ -26,8 +26,8 @@ CorrespondenceNet::CorrespondenceNet(const std::filesystem::path& model_file)
     : path_(model_file), impl_(std::make_unique<Impl>()) {
   const train::ModelInfo info = train::read_model_info(model_file);
   if (info.task != train::Task::kMavNet)
-    throw_input_error(model_file.string(), "is a model of the " + train::to_string(info.task) +
-                                               " task, not mavnet");
+    throw_input_error(model_file.string(),
+                      "is a model of the " + train::to_string(info.task) + " task, not mavnet");
   nlohmann::json options;
   try {
     options = nlohmann::json::parse(info.options_json);
@@ -42,8 +42,8 @@ CorrespondenceNet::CorrespondenceNet(const std::filesystem::path& model_file)
 
 CorrespondenceNet::~CorrespondenceNet() = default;
 
-std::vector<PairScore> CorrespondenceNet::score(const std::vector<clip::PairInput>& pairs,
-                                                const std::vector<std::vector<float>>& audio) const {
+std::vector<PairScore> CorrespondenceNet::score(
+    const std::vector<clip::PairInput>& pairs, const std::vector<std::vector<float>>& audio) const {
   if (pairs.size() != audio.size())
     throw_internal_error("correspondence", "one audio clip per pair");
   torch::NoGradGuard no_grad;

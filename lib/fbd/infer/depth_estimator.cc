@@ -20,8 +20,8 @@ DepthEstimator::DepthEstimator(const std::filesystem::path& model_file)
     : path_(model_file), impl_(std::make_unique<Impl>()) {
   const train::ModelInfo info = train::read_model_info(model_file);
   if (info.task != train::Task::kDepth)
-    throw_input_error(model_file.string(), "is a model of the " + train::to_string(info.task) +
-                                               " task, not depth");
+    throw_input_error(model_file.string(),
+                      "is a model of the " + train::to_string(info.task) + " task, not depth");
   impl_->options = train::depth_model_options_from_json(info.options_json);
   if (impl_->options.object_features)
     throw_input_error(model_file.string(),
@@ -34,7 +34,9 @@ DepthEstimator::DepthEstimator(const std::filesystem::path& model_file)
 
 DepthEstimator::~DepthEstimator() = default;
 
-std::string DepthEstimator::variant() const { return train::variant_name(impl_->options); }
+std::string DepthEstimator::variant() const {
+  return train::variant_name(impl_->options);
+}
 
 int DepthEstimator::audio_rate_hz() const {
   return static_cast<int>(std::lround(impl_->options.audio_rate_hz));
@@ -43,9 +45,9 @@ int DepthEstimator::audio_rate_hz() const {
 double DepthEstimator::depth_m(const io::AudioTrack& track, double t_video_s) const {
   const train::DepthModelOptions& o = impl_->options;
   if (track.sample_rate_hz != audio_rate_hz())
-    throw_input_error(path_.string(), "was trained on audio at " +
-                                          std::to_string(audio_rate_hz()) + " Hz, not " +
-                                          std::to_string(track.sample_rate_hz) + " Hz");
+    throw_input_error(path_.string(), "was trained on audio at " + std::to_string(audio_rate_hz()) +
+                                          " Hz, not " + std::to_string(track.sample_rate_hz) +
+                                          " Hz");
   // The window starts lead_samples before the contact, as at no training shift.
   const double rate = o.audio_rate_hz;
   const clip::DepthClip cut =

@@ -39,13 +39,13 @@ struct MavnetMaskOptions {
 // What the network made of one window.
 struct WindowCorrespondence {
   double t_onset_s = 0;
-  std::vector<double> t_s;                // the window's frames
-  std::vector<float> pair_probability;    // per frame, with its own audio
-  int paired_frames = 0;                  // above the threshold
-  int mask_frames = 0;                    // frames with a non-empty mask
-  cv::Rect box;                           // the crop (source pixels); empty: no proposal
-  std::string reason;                     // why there is no mask
-  double seconds = 0;                     // spent in this window (proposal included)
+  std::vector<double> t_s;              // the window's frames
+  std::vector<float> pair_probability;  // per frame, with its own audio
+  int paired_frames = 0;                // above the threshold
+  int mask_frames = 0;                  // frames with a non-empty mask
+  cv::Rect box;                         // the crop (source pixels); empty: no proposal
+  std::string reason;                   // why there is no mask
+  double seconds = 0;                   // spent in this window (proposal included)
 };
 
 class MavnetMasks : public clip::MaskSource {
@@ -75,12 +75,12 @@ class MavnetMasks : public clip::MaskSource {
     cv::Mat mask;  // at the crop's size
   };
   struct ImpactCache {
-    cv::Rect box;  // empty: no proposal
+    cv::Rect box;                          // empty: no proposal
     std::map<int64_t, FrameScore> frames;  // by frame time in µs
   };
   mutable std::mutex mutex_;
   mutable std::vector<WindowCorrespondence> log_;
-  mutable std::mutex cache_mutex_;  // masks() is const; its cache is not
+  mutable std::mutex cache_mutex_;                // masks() is const; its cache is not
   mutable std::map<int64_t, ImpactCache> cache_;  // by onset time in µs
 };
 
