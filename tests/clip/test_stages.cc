@@ -107,6 +107,22 @@ TEST(Impacts, GroupsCloseOnsetsAndDropsQuietOnes) {
   EXPECT_TRUE(group_impacts({}).empty());
 }
 
+TEST(Impacts, AGroupCentresOnItsLoudestWholeBandOnset) {
+  // An onset found in one octave band alone is loud over that band's floor:
+  // it keys a group only where the whole band heard nothing else.
+  audio::ImpactOnset band = onset(1.05, 45);
+  band.highpass_hz = 125;
+  band.band_high_hz = 250;
+  const auto groups = group_impacts({onset(1.0, 40), band, onset(1.1, 35)});
+  ASSERT_EQ(groups.size(), 1u);
+  EXPECT_DOUBLE_EQ(groups[0].t_onset_s(), 1.0);
+  audio::ImpactOnset alone = band;
+  alone.t_onset_s = 2.0;
+  const auto only_band = group_impacts({alone});
+  ASSERT_EQ(only_band.size(), 1u);
+  EXPECT_DOUBLE_EQ(only_band[0].t_onset_s(), 2.0);
+}
+
 TEST(DepthClip, StartsLeadBeforeTheContactAndPadsOutsideTheAudio) {
   std::vector<float> audio(1000);
   for (size_t i = 0; i < audio.size(); ++i) audio[i] = static_cast<float>(i);

@@ -5,7 +5,11 @@
 namespace fbd::clip {
 
 const audio::ImpactOnset& ImpactGroup::key() const {
+  // Loudest in the whole band: an onset found in one octave band alone is
+  // loud over that band's floor, a scale the whole band's onsets are not on.
   return *std::max_element(onsets.begin(), onsets.end(), [](const auto& a, const auto& b) {
+    const bool a_band = a.band_high_hz > 0, b_band = b.band_high_hz > 0;
+    if (a_band != b_band) return a_band;
     return a.strength_db < b.strength_db;
   });
 }

@@ -12,7 +12,8 @@ namespace fbd::clip {
 // Onsets closer than the group gap to the previous one: one collision window.
 struct ImpactGroup {
   std::vector<audio::ImpactOnset> onsets;  // time order, never empty
-  // The loudest onset: the window centres on it.
+  // The loudest onset in the whole band (one found in an octave band alone
+  // only where the group has no other): the window centres on it.
   const audio::ImpactOnset& key() const;
   double t_onset_s() const { return key().t_onset_s; }
 };
