@@ -34,7 +34,6 @@ void band_candidates(const std::vector<float>& samples, int fs, double t_start_s
   std::vector<float> y = highpass_butterworth(samples, fs, low_hz, o.filter_order);
   if (high_hz < usable_top_hz(fs)) y = lowpass_butterworth(y, fs, high_hz, o.filter_order);
   const PowerIndex power(y);
-  const PowerIndex& fine_power = power;
   const int64_t fine = std::max<int64_t>(ms_to_samples(o.min_window_ms, fs), window / 4);
 
   // Frame k is the window that ends at sample (k + 1)·hop; the first full one
@@ -87,13 +86,12 @@ void band_candidates(const std::vector<float>& samples, int fs, double t_start_s
     const int64_t to = std::min<int64_t>(n, (peak + 1) * hop);
     int64_t fine_peak = from;
     for (int64_t e = from; e <= to; e += hop)
-      if (fine_power.mean(e - fine, e) > fine_power.mean(fine_peak - fine, fine_peak))
-        fine_peak = e;
-    const double peak_db = power_db(fine_power.mean(fine_peak - fine, fine_peak));
+      if (power.mean(e - fine, e) > power.mean(fine_peak - fine, fine_peak)) fine_peak = e;
+    const double peak_db = power_db(power.mean(fine_peak - fine, fine_peak));
     const double onset_db = base_db + std::max(6.0, 0.25 * (peak_db - base_db));
     int64_t first = fine_peak;
     for (int64_t e = fine_peak, below = 0; e >= from && below * hop < fine / 2; e -= hop) {
-      if (power_db(fine_power.mean(e - fine, e)) >= onset_db) {
+      if (power_db(power.mean(e - fine, e)) >= onset_db) {
         first = e;
         below = 0;
       } else {
@@ -101,7 +99,7 @@ void band_candidates(const std::vector<float>& samples, int fs, double t_start_s
       }
     }
     const double rise_at_first =
-        std::pow(10.0, (power_db(fine_power.mean(first - fine, first)) - base_db) / 10.0) - 1.0;
+        std::pow(10.0, (power_db(power.mean(first - fine, first)) - base_db) / 10.0) - 1.0;
     const double rise_at_peak = std::pow(10.0, (peak_db - base_db) / 10.0) - 1.0;
     const double filled = std::clamp(rise_at_first / std::max(rise_at_peak, 1e-12), 0.0, 1.0);
     BandOnset c;

@@ -4,22 +4,29 @@
 
 namespace fbd::clip {
 
+namespace {
+
+// Quieter than: an onset found in one octave band alone is loud over that
+// band's floor, a scale the whole band's onsets are not on, so any
+// whole-band onset outranks it.
+bool quieter(const audio::ImpactOnset& a, const audio::ImpactOnset& b) {
+  const bool a_band = a.band_high_hz > 0, b_band = b.band_high_hz > 0;
+  if (a_band != b_band) return a_band;
+  return a.strength_db < b.strength_db;
+}
+
+}  // namespace
+
 const audio::ImpactOnset& ImpactGroup::key() const {
-  // Loudest in the whole band: an onset found in one octave band alone is
-  // loud over that band's floor, a scale the whole band's onsets are not on.
-  return *std::max_element(onsets.begin(), onsets.end(), [](const auto& a, const auto& b) {
-    const bool a_band = a.band_high_hz > 0, b_band = b.band_high_hz > 0;
-    if (a_band != b_band) return a_band;
-    return a.strength_db < b.strength_db;
-  });
+  return *std::max_element(onsets.begin(), onsets.end(), quieter);
 }
 
 std::vector<ImpactGroup> group_impacts(std::vector<audio::ImpactOnset> onsets,
                                        const ImpactOptions& options) {
   std::vector<ImpactGroup> groups;
   if (onsets.empty()) return groups;
-  double strongest = 0;
-  for (const auto& o : onsets) strongest = std::max(strongest, o.strength_db);
+  // Measured against the loudest on the same scale (see quieter()).
+  const double strongest = std::max_element(onsets.begin(), onsets.end(), quieter)->strength_db;
   onsets.erase(std::remove_if(onsets.begin(), onsets.end(),
                               [&](const auto& o) {
                                 return o.strength_db < strongest - options.keep_within_db;
