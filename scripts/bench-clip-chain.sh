@@ -54,6 +54,11 @@ if [[ "${FBD_SUMMARY_ONLY:-0}" != 1 ]]; then  # 1: only assemble the tables of a
   "$tool" "$out/independent" "$out/independent-truth-masks" $known masks=truth >/dev/null 2>&1
   "$tool" "$out/lossless" "$out/lossless-truth-masks" $known masks=truth >/dev/null 2>&1
   "$tool" "$out/lossless" "$out/lossless-automatic-masks" $known >/dev/null 2>&1
+  # The B-frames interpolated across a contact kept in the fine stage (reference_span.h).
+  "$tool" "$out/independent" "$out/independent-truth-masks-b-kept" $known masks=truth \
+    interpolated_span_ms=0 >/dev/null 2>&1
+  "$tool" "$out/independent" "$out/independent-automatic-masks-b-kept" $known \
+    interpolated_span_ms=0 >/dev/null 2>&1
 fi
 summary="$out/summary.md"
 echo "# Clip chain accuracy (scripts/bench-clip-chain.sh)" >"$summary"
@@ -73,11 +78,14 @@ done
   echo "### Where the independent clips' errors come from (known distance, true camera)"
   echo
   echo "The same 30-240 fps scenes as encoded (H.264 CRF 18-28) and lossless (\`make_clips.py --crf 0\`),"
-  echo "behind the generator's own masks and the automatic ones; found of heard, median error in ms:"
+  echo "behind the generator's own masks and the automatic ones, and the encoded ones with the B-frames"
+  echo "the encoder interpolated across a contact kept in the fine stage; found of heard, median error in ms:"
   echo
   echo "| clips | masks | 30 fps | 60 fps | 120 fps | 240 fps |"
   echo "|---|---|---|---|---|---|"
   for run in "encoded:independent-truth-masks:generator's" "encoded:independent-prior-known-camera-truth:automatic" \
+             "encoded, B-frames kept:independent-truth-masks-b-kept:generator's" \
+             "encoded, B-frames kept:independent-automatic-masks-b-kept:automatic" \
              "lossless:lossless-truth-masks:generator's" "lossless:lossless-automatic-masks:automatic"; do
     IFS=: read -r clips dir masks <<<"$run"
     printf '| %s | %s |' "$clips" "$masks"

@@ -7,7 +7,8 @@
 //   clip_chain_accuracy <dataset> <out_dir> [prior=max|known] [camera=none|truth]
 //                       [masks=auto|truth] [track=auto|flow|centroid] [exact=0|1] [k=3]
 //                       [log=debug]
-//                       [refine=0|1] [sides=3,6,12] [window_s=S] [work_width=PX]
+//                       [refine=0|1] [interpolated_span_ms=MS] [sides=3,6,12]
+//                       [window_s=S] [work_width=PX]
 //                       [close_px=PX] [noise_sigmas=K] [rest_aware=0|1]
 //                       [shadows=keep|drop] [bodies=N] [body_speed=R] [dump=DIR]
 //                       [match_ms=5]
@@ -16,7 +17,8 @@
 // track=, k= and exact=1 set FineOptions::track, k and masks_exact (exact=1 with
 // masks=truth is how video_events_accuracy times the simulator's clips).
 // refine=0 times on the masks' centroids instead of the registered object
-// (VideoEventOptions::refine_positions).
+// (VideoEventOptions::refine_positions); interpolated_span_ms= sets
+// VideoEventOptions::max_interpolated_span_s (0: B-frames kept).
 // camera=truth gives the stage the clip's true readout and exposure, as a rig
 // file would (default none: an unknown camera, taken as global shutter).
 // sides= sets the coarse stage's line lengths, window_s= the span decoded on
@@ -155,7 +157,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "usage: %s <dataset> <out_dir> [prior=max|known] [camera=none|truth] "
                  "[masks=auto|truth] [track=auto|flow|centroid] [exact=0|1] [k=3] [log=debug] "
-                 "[refine=0|1] [sides=3,6,12] [window_s=S] [work_width=PX] [close_px=PX] "
+                 "[refine=0|1] [interpolated_span_ms=MS] [sides=3,6,12] [window_s=S] "
+                 "[work_width=PX] [close_px=PX] "
                  "[noise_sigmas=K] [rest_aware=0|1] [shadows=keep|drop] [bodies=N] [body_speed=R] "
                  "[dump=DIR] "
                  "[match_ms=5] [layers=N] [static_ratio=R]\n",
@@ -169,6 +172,7 @@ int main(int argc, char** argv) {
   int fine_k = vision::FineOptions{}.k;
   bool known = false, camera = false, truth_masks = false,
        refine = vision::VideoEventOptions{}.refine_positions;
+  double interpolated_span_s = vision::VideoEventOptions{}.max_interpolated_span_s;
   fs::path dump;
   std::vector<int> sides = vision::CoarseOptions{}.sides;
   vision::MovingRegionOptions region;
@@ -194,6 +198,8 @@ int main(int argc, char** argv) {
       fine_k = std::stoi(a.substr(2));
     } else if (a == "exact=0" || a == "exact=1") {  // the masks are taken as exact
       exact = a == "exact=1";
+    } else if (a.rfind("interpolated_span_ms=", 0) == 0) {  // B-frames at the contact (0: kept)
+      interpolated_span_s = std::stod(a.substr(21)) / 1e3;
     } else if (a == "refine=0" || a == "refine=1") {
       refine = a == "refine=1";
     } else if (a.rfind("dump=", 0) == 0) {
@@ -256,6 +262,7 @@ int main(int argc, char** argv) {
       o.window_before_s = o.window_after_s = window_s;
       if (region.rest_aware) o.earlier_span_s = 0.6;  // the scene before each window
       o.timing.events.refine_positions = refine;
+      o.timing.events.max_interpolated_span_s = interpolated_span_s;
       o.timing.events.fine.track = track_source;
       o.timing.events.fine.masks_exact = exact;
       o.timing.events.fine.k = fine_k;

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -451,6 +452,43 @@ TEST(Media, ReadsClipsMadeByTheFfmpegCommandLine) {
                                      [](float a, float b) { return std::abs(a) < std::abs(b); });
   const double t_peak = audio.time_of_sample_s(peak - audio.samples.begin());
   EXPECT_NEAR(t_peak, 0.5, 1.0 / kRate) << "resampling 44.1→48 kHz shifted the click";
+}
+
+// The decoder tells which pictures the encoder predicted from both sides
+// (B-frames of a stream that reorders), as ffprobe lists them; a stream
+// coded without B-frames has none.
+TEST(Media, MarksTheFramesPredictedFromBothSides) {
+  ASSERT_TRUE(fbd::testing::have_program("ffprobe")) << "scripts/install-deps.sh installs ffmpeg";
+  TempDir dir;
+  for (const std::string bframes : {"", "-bf 0 "}) {
+    const auto path = dir / (bframes.empty() ? "b.mp4" : "p.mp4");
+    const auto types = dir / "types.txt";
+    ASSERT_EQ(fbd::testing::run_quiet(
+                  "ffmpeg -nostdin -y -f lavfi -i testsrc=size=96x64:rate=240:duration=0.3 "
+                  "-c:v libx264 -preset veryfast " +
+                  bframes + "-pix_fmt yuv420p " + path.string()),
+              0);
+    ASSERT_EQ(fbd::testing::run_quiet("ffprobe -v error -select_streams v:0 -show_entries "
+                                      "frame=pict_type -of csv=p=0 -o " +
+                                      types.string() + " " + path.string()),
+              0);
+    std::ifstream in(types);
+    std::string listed;
+    for (std::string line; std::getline(in, line);)
+      if (!line.empty()) listed += line[0];
+    const auto frames = MediaReader(path).read_video();
+    ASSERT_EQ(frames.size(), listed.size()) << bframes;
+    std::string read;
+    for (const auto& f : frames) read += f.bidirectional ? 'B' : '-';
+    std::string expected = listed;
+    for (char& c : expected) c = c == 'B' ? 'B' : '-';
+    EXPECT_EQ(read, expected) << bframes;
+    const auto n_b = std::count(read.begin(), read.end(), 'B');
+    if (bframes.empty())
+      EXPECT_GT(n_b, static_cast<long>(frames.size() / 2)) << read;
+    else
+      EXPECT_EQ(n_b, 0) << read;
+  }
 }
 
 TEST(Media, BadFilesGiveClearErrorsNamingTheFile) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <utility>
 #include <vector>
@@ -407,6 +408,97 @@ TEST(VideoEventsTest, ObjectSampleTimesFollowTheObjectsRow) {
   o.readout_s = 0.02;
   const std::vector<double> w = object_sample_times(frames, at, {true, true, true}, o);
   EXPECT_NEAR(w[1] - w[0], 1 / 240.0, 1e-12);
+}
+
+// A slow disc (0.5 px a frame into the floor at 240 fps) coded as an
+// encoder's B-frames would code it: every frame but each fourth is
+// predicted from the nearest fourth frames on either side, and those whose
+// references hold the contact between them show the disc `pull` of the way
+// from where it is towards where the references' interpolation puts it.
+struct InterpolatedClip {
+  SyntheticMotion motion;
+  std::vector<ObjectFrame> frames;
+};
+
+InterpolatedClip interpolated_clip(double fps, double pull) {
+  InterpolatedClip c;
+  SyntheticMotion& m = c.motion;
+  m.fps = fps;
+  m.frames = 48;
+  m.radius_px = 10;
+  m.t_contact_s = 23.4 / fps;
+  m.v_in_px_s = {0.1 * fps, 0.5 * fps};
+  m.v_out_px_s = {0.1 * fps, -0.35 * fps};
+  m.spin_rad_s = 0;
+  const SyntheticMotion path = m;
+  const double period = 1.0 / fps;
+  m.centre = [path, period, pull](double t) {
+    const int k = static_cast<int>(std::lround(t / period));
+    const cv::Point2d at = testing::disc_centre(path, t);
+    if (k % 4 == 0) return at;
+    const double tp = (k - k % 4) * period, tq = tp + 4 * period;
+    if (!(tp < path.t_contact_s && path.t_contact_s < tq)) return at;
+    const cv::Point2d lerp =
+        testing::disc_centre(path, tp) +
+        (testing::disc_centre(path, tq) - testing::disc_centre(path, tp)) * ((t - tp) / (tq - tp));
+    return at + pull * (lerp - at);
+  };
+  c.frames = make_synthetic_clip(m);
+  std::vector<double> t_s;
+  std::vector<bool> bidirectional;
+  for (size_t k = 0; k < c.frames.size(); ++k) {
+    t_s.push_back(c.frames[k].t_s);
+    bidirectional.push_back(k % 4 != 0);
+  }
+  const std::vector<ReferenceSpan> spans = reference_spans(t_s, bidirectional);
+  for (size_t k = 0; k < c.frames.size(); ++k) c.frames[k].references = spans[k];
+  return c;
+}
+
+TEST(VideoEventsTest, FramesInterpolatedAcrossTheContactAreLeftOut) {
+  const InterpolatedClip c = interpolated_clip(240, 0.5);
+  VideoEventOptions kept;
+  kept.max_interpolated_span_s = 0;
+  const double with_them = error_ms(detect_video_events(c.frames, kept), c.motion.t_contact_s);
+  const double without = error_ms(detect_video_events(c.frames), c.motion.t_contact_s);
+  std::printf("interpolated frames kept: %.3f ms, left out: %.3f ms\n", with_them, without);
+  // Pulled towards the references, the frames before the contact lag and
+  // the contact comes out late by a quarter of a frame or more.
+  EXPECT_GT(with_them, 1.0);
+  EXPECT_LT(std::abs(without), 0.5);
+  // Where the encoder coded the frames in full, leaving them out costs
+  // less than a tenth of a frame (the paths bridge the gap they leave).
+  const InterpolatedClip clean = interpolated_clip(240, 0.0);
+  const double clean_with =
+      error_ms(detect_video_events(clean.frames, kept), clean.motion.t_contact_s);
+  const double clean_without =
+      error_ms(detect_video_events(clean.frames), clean.motion.t_contact_s);
+  std::printf("coded in full: kept %.3f ms, left out %.3f ms\n", clean_with, clean_without);
+  EXPECT_LT(std::abs(clean_with), 0.25);
+  EXPECT_LT(std::abs(clean_without), 0.25);
+}
+
+TEST(VideoEventsTest, InterpolatedFramesStayWhereTheirReferencesAreFarApart) {
+  // At 60 fps the references of a B-frame lie 67 ms apart, past
+  // max_interpolated_span_s: the frames are timed as they are.
+  const InterpolatedClip c = interpolated_clip(60, 0.5);
+  VideoEventOptions kept;
+  kept.max_interpolated_span_s = 0;
+  const VideoEventResult a = detect_video_events(c.frames), b = detect_video_events(c.frames, kept);
+  ASSERT_TRUE(a.found() && b.found()) << a.reason << " / " << b.reason;
+  EXPECT_DOUBLE_EQ(a.events[0].t_video_s, b.events[0].t_video_s);
+}
+
+TEST(VideoEventsTest, ExactMasksKeepTheInterpolatedFrames) {
+  // Exact masks were drawn on the scene, not read from the coded pictures.
+  InterpolatedClip c = interpolated_clip(240, 0.0);
+  VideoEventOptions exact, exact_kept;
+  exact.fine.masks_exact = exact_kept.fine.masks_exact = true;
+  exact_kept.max_interpolated_span_s = 0;
+  const VideoEventResult a = detect_video_events(c.frames, exact),
+                         b = detect_video_events(c.frames, exact_kept);
+  ASSERT_TRUE(a.found() && b.found()) << a.reason << " / " << b.reason;
+  EXPECT_DOUBLE_EQ(a.events[0].t_video_s, b.events[0].t_video_s);
 }
 
 TEST(VideoEventsTest, RejectsFramesOutOfOrder) {

@@ -25,6 +25,7 @@ SearchFrames frames_of(const FrameWindow& w, const vision::MovingRegion& region,
     f.mask = region.masks[i];
     if (i < region.boxes.size()) f.mask_bound = region.boxes[i];
     if (i < region.camera_to_key.size()) f.to_reference = region.camera_to_key[i];
+    if (i < w.references.size()) f.references = w.references[i];
     out.frames.push_back(f);
   }
   return out;

@@ -22,19 +22,24 @@ FrameWindow FrameWindow::select(const std::vector<size_t>& indices) const {
   for (size_t i : indices) {
     out.t_s.push_back(t_s[i]);
     out.bgr.push_back(bgr[i]);
+    if (i < references.size()) out.references.push_back(references[i]);
   }
+  if (out.references.size() != out.t_s.size()) out.references.clear();
   return out;
 }
 
 FrameWindow decode_window(io::MediaReader& reader, double t0_s, double t1_s) {
   FrameWindow w;
+  std::vector<bool> bidirectional;
   reader.for_each_frame(
       [&](io::VideoFrame& f) {
         w.t_s.push_back(f.t_s);
         w.bgr.push_back(std::move(f.bgr));
+        bidirectional.push_back(f.bidirectional);
         return true;
       },
       t0_s, t1_s, io::MediaReader::FrameUse::kKept);
+  w.references = vision::reference_spans(w.t_s, bidirectional);
   return w;
 }
 

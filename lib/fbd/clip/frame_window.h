@@ -5,12 +5,16 @@
 #include <vector>
 
 #include "fbd/io/media_reader.h"
+#include "fbd/vision/reference_span.h"
 
 namespace fbd::clip {
 
 struct FrameWindow {
   std::vector<double> t_s;   // presentation times, increasing
   std::vector<cv::Mat> bgr;  // CV_8UC3, source resolution
+  // The pictures each frame was predicted from, over the decoded range
+  // (empty: unknown, as for frames that did not come from a decoder).
+  std::vector<vision::ReferenceSpan> references;
   // Sparse frames from before the window, for the segmentation's picture of
   // the scene before the contact alone (a body that stops dead rests in
   // most of the window's frames): `earlier_spacing_s` apart, increasing.

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
-#include <optional>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,10 +56,14 @@ struct MediaInfo {
 };
 
 struct VideoFrame {
-  cv::Mat bgr;      // CV_8UC3, rotation applied
-  double t_s = 0;   // presentation time, real capture time
-  int64_t pts = 0;  // raw pts in the stream time base
+  cv::Mat bgr;        // CV_8UC3, rotation applied
+  double t_s = 0;     // presentation time, real capture time
+  int64_t pts = 0;    // raw pts in the stream time base
   int64_t index = 0;  // position in presentation order within the decoded range
+  // The encoder predicted this picture from pictures on both sides of it (a
+  // B-frame of a stream that reorders): between those two references its
+  // pixels are partly an interpolation of theirs.
+  bool bidirectional = false;
 };
 
 struct AudioTrack {

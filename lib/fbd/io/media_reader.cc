@@ -325,6 +325,10 @@ void MediaReader::for_each_frame(const std::function<bool(VideoFrame&)>& visit, 
       if (t >= t0_s - 1e-9 && t <= t1_s + 1e-9) {
         VideoFrame vf{s.to_bgr(frame.get(), t, use == FrameUse::kKept ? &s.blocks : nullptr), t,
                       pts, index++};
+        // A B picture references later pictures only where the stream
+        // reorders; without reordering (low-delay B) it is predicted from the past.
+        vf.bidirectional = frame->pict_type == AV_PICTURE_TYPE_B &&
+                           (dec->has_b_frames > 0 || st->codecpar->video_delay > 0);
         if (!visit(vf)) stop = true;
       } else if (t > t1_s) {
         stop = true;

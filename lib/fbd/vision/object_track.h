@@ -6,6 +6,8 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "fbd/vision/reference_span.h"
+
 namespace fbd::vision {
 
 struct ObjectFrame {
@@ -27,6 +29,8 @@ struct ObjectFrame {
   // as a far object moves, so the timing compares positions in these
   // coordinates. Identity for a still camera or where it is not known.
   cv::Matx23d to_reference{1, 0, 0, 0, 1, 0};
+  // The pictures the encoder predicted this frame from (reference_span.h).
+  ReferenceSpan references;
 };
 
 // A point of frame `f` in the reference frame's pixels (f.to_reference).

@@ -1,6 +1,7 @@
 #include "fbd/vision/video_events.h"
 
 #include <algorithm>
+#include <regex>
 
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
@@ -52,6 +53,77 @@ std::vector<double> object_sample_times(const std::vector<ObjectFrame>& frames,
 
 namespace {
 
+// `note` with each "frames a-b" of a subset numbered as in the whole
+// (`index[i]`: the whole's number of the subset's frame i).
+std::string renumber_frames(const std::string& note, const std::vector<int>& index) {
+  static const std::regex pair("frames ([0-9]+)-([0-9]+)");
+  auto whole = [&](const std::string& n) {
+    const size_t i = std::stoul(n);
+    return i < index.size() ? std::to_string(index[i]) : n;
+  };
+  std::string out;
+  auto from = note.cbegin();
+  for (std::sregex_iterator it(note.begin(), note.end(), pair), end; it != end; ++it) {
+    out.append(from, (*it)[0].first);
+    out += "frames " + whole((*it)[1].str()) + "-" + whole((*it)[2].str());
+    from = (*it)[0].second;
+  }
+  out.append(from, note.cend());
+  return out;
+}
+
+// The fine stage on the frames that show the object's motion around the
+// window's split. A frame the encoder interpolated from references on both
+// sides of the split (reference_span.h) shows a small, slow body short of
+// where it was; where those references lie close enough in time for the
+// paths on either side to bridge the gap left, the window's other frames
+// take its place.
+FineResult fine_stage(const std::vector<ObjectFrame>& frames, const CollisionWindow& w,
+                      OpticalFlow& flow, const VideoEventOptions& options) {
+  // Exact masks were drawn on the scene, not read from the coded pictures.
+  if (options.max_interpolated_span_s <= 0 || options.fine.masks_exact)
+    return intersect_motion(frames, w, flow, options.fine);
+  const double t0 = frames[static_cast<size_t>(w.frame_before)].t_s;
+  const double t1 = frames[static_cast<size_t>(w.frame_after)].t_s;
+  std::vector<int> kept;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const ReferenceSpan& r = frames[i].references;
+    if (!r.covers(t0, t1) || r.to_s - r.from_s > options.max_interpolated_span_s)
+      kept.push_back(static_cast<int>(i));
+  }
+  FineResult whole = intersect_motion(frames, w, flow, options.fine);
+  // Leaving frames out refines the time of a contact the whole track shows;
+  // it takes evidence away, so it never makes one.
+  if (kept.size() == frames.size() || !whole.found) return whole;
+  // The fits see as many frames as they would have: the frames left out
+  // are made up for by others on both sides.
+  const int left_out = static_cast<int>(frames.size() - kept.size());
+  CollisionWindow sub = w;
+  sub.side_frames = std::max(w.side_frames, options.fine.k) + (left_out + 1) / 2;
+  sub.frame_before = sub.frame_after = -1;
+  for (size_t j = 0; j < kept.size(); ++j) {
+    if (kept[j] <= w.frame_before) sub.frame_before = static_cast<int>(j);
+    if (kept[j] >= w.frame_after && sub.frame_after < 0) sub.frame_after = static_cast<int>(j);
+  }
+  if (sub.frame_before < 0 || sub.frame_after < 0) return whole;
+  std::vector<ObjectFrame> shown;
+  shown.reserve(kept.size());
+  for (int i : kept) shown.push_back(frames[static_cast<size_t>(i)]);
+  FineResult r = intersect_motion(shown, sub, flow, options.fine);
+  if (!r.found) {
+    log::debug("video events: frames ", w.frame_before, "-", w.frame_after, ": timed with the ",
+               left_out, " frame(s) the encoder interpolated across it (without them: ",
+               renumber_frames(r.reason, kept), ")");
+    return whole;
+  }
+  log::debug("video events: frames ", w.frame_before, "-", w.frame_after, ": ", left_out,
+             " frame(s) the encoder interpolated across it left out (",
+             1e3 * (r.event.t_video_s - whole.event.t_video_s), " ms)");
+  r.event.frame_before = kept[static_cast<size_t>(r.event.frame_before)];
+  r.event.frame_after = kept[static_cast<size_t>(r.event.frame_after)];
+  return r;
+}
+
 // The two stages on frames whose positions are final.
 // `index` numbers the frames in the notes (the caller's frames, where these
 // are a subset of them).
@@ -81,13 +153,13 @@ VideoEventResult detect_events(const std::vector<ObjectFrame>& frames,
     // reads the object after the contact) shows as motions that meet outside
     // the window: move it toward where they met, at most two frames.
     CollisionWindow w = found;
-    FineResult fine = intersect_motion(frames, w, flow, options.fine);
+    FineResult fine = fine_stage(frames, w, flow, options);
     for (int moved = 0; !fine.found && fine.shift != 0 && !w.rests_after && moved < 2; ++moved) {
       const int e = w.frame_before + fine.shift;
       if (e < 0 || e + 1 >= n || std::abs(e - found.frame_before) > 2) break;
       w.frame_before = e;
       w.frame_after = e + 1;
-      FineResult next = intersect_motion(frames, w, flow, options.fine);
+      FineResult next = fine_stage(frames, w, flow, options);
       if (!next.found && next.shift == -fine.shift) break;  // no window holds the meeting
       fine = std::move(next);
     }

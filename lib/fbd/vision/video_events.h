@@ -27,6 +27,12 @@ struct VideoEventOptions {
   // Frames in which the encoder copied the object from the frame before are
   // not positions (encoder_repeats.h).
   RepeatOptions repeats;
+  // The fine stage leaves out the frames the encoder interpolated across the
+  // contact (B-frames, reference_span.h) whose references lie at most this
+  // far apart (0: never; never behind exact masks). Farther apart, the
+  // paths fitted on either side bridge the gap left worse than the frames'
+  // own pull costs (docs/video-events.md, measured on both generators).
+  double max_interpolated_span_s = 0.04;
 };
 
 struct VideoEventResult {
