@@ -173,6 +173,7 @@ int main(int argc, char** argv) {
   bool known = false, camera = false, truth_masks = false,
        refine = vision::VideoEventOptions{}.refine_positions;
   double interpolated_span_s = vision::VideoEventOptions{}.max_interpolated_span_s;
+  double interpolated_step_px = vision::VideoEventOptions{}.max_interpolated_step_px;
   fs::path dump;
   std::vector<int> sides = vision::CoarseOptions{}.sides;
   vision::MovingRegionOptions region;
@@ -198,6 +199,8 @@ int main(int argc, char** argv) {
       fine_k = std::stoi(a.substr(2));
     } else if (a == "exact=0" || a == "exact=1") {  // the masks are taken as exact
       exact = a == "exact=1";
+    } else if (a.rfind("interpolated_step_px=", 0) == 0) {  // ... for bodies this slow
+      interpolated_step_px = std::stod(a.substr(21));
     } else if (a.rfind("interpolated_span_ms=", 0) == 0) {  // B-frames at the contact (0: kept)
       interpolated_span_s = std::stod(a.substr(21)) / 1e3;
     } else if (a == "refine=0" || a == "refine=1") {
@@ -263,6 +266,7 @@ int main(int argc, char** argv) {
       if (region.rest_aware) o.earlier_span_s = 0.6;  // the scene before each window
       o.timing.events.refine_positions = refine;
       o.timing.events.max_interpolated_span_s = interpolated_span_s;
+      o.timing.events.max_interpolated_step_px = interpolated_step_px;
       o.timing.events.fine.track = track_source;
       o.timing.events.fine.masks_exact = exact;
       o.timing.events.fine.k = fine_k;

@@ -420,15 +420,15 @@ struct InterpolatedClip {
   std::vector<ObjectFrame> frames;
 };
 
-InterpolatedClip interpolated_clip(double fps, double pull) {
+InterpolatedClip interpolated_clip(double fps, double pull, double step_px = 0.5) {
   InterpolatedClip c;
   SyntheticMotion& m = c.motion;
   m.fps = fps;
   m.frames = 48;
   m.radius_px = 10;
   m.t_contact_s = 23.4 / fps;
-  m.v_in_px_s = {0.1 * fps, 0.5 * fps};
-  m.v_out_px_s = {0.1 * fps, -0.35 * fps};
+  m.v_in_px_s = {0.2 * step_px * fps, step_px * fps};
+  m.v_out_px_s = {0.2 * step_px * fps, -0.7 * step_px * fps};
   m.spin_rad_s = 0;
   const SyntheticMotion path = m;
   const double period = 1.0 / fps;
@@ -478,15 +478,20 @@ TEST(VideoEventsTest, FramesInterpolatedAcrossTheContactAreLeftOut) {
   EXPECT_LT(std::abs(clean_without), 0.25);
 }
 
-TEST(VideoEventsTest, InterpolatedFramesStayWhereTheirReferencesAreFarApart) {
-  // At 60 fps the references of a B-frame lie 67 ms apart, past
-  // max_interpolated_span_s: the frames are timed as they are.
-  const InterpolatedClip c = interpolated_clip(60, 0.5);
-  VideoEventOptions kept;
-  kept.max_interpolated_span_s = 0;
-  const VideoEventResult a = detect_video_events(c.frames), b = detect_video_events(c.frames, kept);
-  ASSERT_TRUE(a.found() && b.found()) << a.reason << " / " << b.reason;
-  EXPECT_DOUBLE_EQ(a.events[0].t_video_s, b.events[0].t_video_s);
+TEST(VideoEventsTest, InterpolatedFramesStayWhereTheEncoderCodedThem) {
+  // At 60 fps a B-frame's references lie 67 ms apart, past
+  // max_interpolated_span_s; a body stepping 2 px a frame leaves the
+  // encoder an interpolation pixels off, which it codes (past
+  // max_interpolated_step_px). Both are timed on every frame.
+  for (const auto& [fps, step_px] : {std::pair{60.0, 0.5}, std::pair{240.0, 2.0}}) {
+    const InterpolatedClip c = interpolated_clip(fps, 0.5, step_px);
+    VideoEventOptions kept;
+    kept.max_interpolated_span_s = 0;
+    const VideoEventResult a = detect_video_events(c.frames),
+                           b = detect_video_events(c.frames, kept);
+    ASSERT_TRUE(a.found() && b.found()) << fps << " fps: " << a.reason << " / " << b.reason;
+    EXPECT_DOUBLE_EQ(a.events[0].t_video_s, b.events[0].t_video_s) << fps << " fps";
+  }
 }
 
 TEST(VideoEventsTest, ExactMasksKeepTheInterpolatedFrames) {

@@ -66,6 +66,7 @@ void validate(const BuildConfig& c) {
   // Names are checked here so a typo fails before any clip is read.
   parse_choices(c);
   require(c.event_side_frames >= 0, "event-side-frames", "must be non-negative");
+  require(c.event_interpolated_span_s >= 0, "event-interpolated-span-s", "must be non-negative");
   require(c.event_max_offset_s > 0, "event-max-offset-s", "must be positive");
 }
 

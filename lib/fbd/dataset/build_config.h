@@ -57,6 +57,10 @@ struct BuildConfig {
   // A video event farther than this from the collision time the sound and
   // the distance give is another motion (20 ms: about 7 m of depth).
   double event_max_offset_s = 0.02;
+  // B-frames interpolated across a contact are left out of its timing where
+  // their references lie at most this far apart (0: never;
+  // vision/reference_span.h).
+  double event_interpolated_span_s = 0.04;
 
   // LiDAR.
   double hfov_deg = 67.0;  // phone camera FOV when the rig does not describe a clip
@@ -117,6 +121,9 @@ void visit_build_fields(Visitor&& v) {
   v("event_max_offset_s", &BuildConfig::event_max_offset_s,
     "Ignore video events farther than this from the collision time given by the sound and the "
     "distance");
+  v("event_interpolated_span_s", &BuildConfig::event_interpolated_span_s,
+    "Leave the B-frames the encoder interpolated across a contact out of its timing where their "
+    "references lie at most this far apart (0: keep them)");
   v("hfov_deg", &BuildConfig::hfov_deg,
     "Camera field of view used when the rig does not describe a clip");
   v("max_distance_disagreement_m", &BuildConfig::max_distance_disagreement_m,

@@ -29,6 +29,7 @@ clip::ClipChainOptions chain_options(const BuildConfig& c, const BuildChoices& c
   co.timing.events.fine.exposure_s = camera.exposure_s;
   co.timing.events.fine.track = choices.event_track;
   co.timing.events.fine.fit = choices.event_fit;
+  co.timing.events.max_interpolated_span_s = c.event_interpolated_span_s;
   return co;
 }
 

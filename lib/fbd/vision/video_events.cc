@@ -85,6 +85,10 @@ FineResult fine_stage(const std::vector<ObjectFrame>& frames, const CollisionWin
     return intersect_motion(frames, w, flow, options.fine);
   const double t0 = frames[static_cast<size_t>(w.frame_before)].t_s;
   const double t1 = frames[static_cast<size_t>(w.frame_after)].t_s;
+  // A body that steps farther than this a frame leaves a prediction error
+  // the encoder codes (its interpolation is pixels off).
+  if (w.speed_in_px_s * (t1 - t0) > options.max_interpolated_step_px)
+    return intersect_motion(frames, w, flow, options.fine);
   std::vector<int> kept;
   for (size_t i = 0; i < frames.size(); ++i) {
     const ReferenceSpan& r = frames[i].references;

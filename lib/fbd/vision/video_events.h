@@ -33,6 +33,8 @@ struct VideoEventOptions {
   // paths fitted on either side bridge the gap left worse than the frames'
   // own pull costs (docs/video-events.md, measured on both generators).
   double max_interpolated_span_s = 0.04;
+  // ... and where the body steps at most this far a frame into the contact.
+  double max_interpolated_step_px = 1.0;
 };
 
 struct VideoEventResult {
