@@ -1,7 +1,6 @@
 #include "fbd/vision/video_events.h"
 
 #include <algorithm>
-#include <regex>
 
 #include "fbd/core/error.h"
 #include "fbd/core/log.h"
@@ -53,31 +52,28 @@ std::vector<double> object_sample_times(const std::vector<ObjectFrame>& frames,
 
 namespace {
 
-// `note` with each "frames a-b" of a subset numbered as in the whole
-// (`index[i]`: the whole's number of the subset's frame i).
-std::string renumber_frames(const std::string& note, const std::vector<int>& index) {
-  static const std::regex pair("frames ([0-9]+)-([0-9]+)");
-  auto whole = [&](const std::string& n) {
-    const size_t i = std::stoul(n);
-    return i < index.size() ? std::to_string(index[i]) : n;
-  };
-  std::string out;
-  auto from = note.cbegin();
-  for (std::sregex_iterator it(note.begin(), note.end(), pair), end; it != end; ++it) {
-    out.append(from, (*it)[0].first);
-    out += "frames " + whole((*it)[1].str()) + "-" + whole((*it)[2].str());
-    from = (*it)[0].second;
-  }
-  out.append(from, note.cend());
+// The frames at `index`, in that order.
+std::vector<ObjectFrame> frames_at(const std::vector<ObjectFrame>& frames,
+                                   const std::vector<int>& index) {
+  std::vector<ObjectFrame> out;
+  out.reserve(index.size());
+  for (int i : index) out.push_back(frames[static_cast<size_t>(i)]);
   return out;
+}
+
+// An event of the frames at `index` numbered among the whole's.
+void renumber(VideoEvent& e, const std::vector<int>& index) {
+  e.frame_before = index[static_cast<size_t>(e.frame_before)];
+  e.frame_after = index[static_cast<size_t>(e.frame_after)];
 }
 
 // The fine stage on the frames that show the object's motion around the
 // window's split. A frame the encoder interpolated from references on both
 // sides of the split (reference_span.h) shows a small, slow body short of
-// where it was; where those references lie close enough in time for the
-// paths on either side to bridge the gap left, the window's other frames
-// take its place.
+// where it was; where the body steps little enough a frame for the encoder
+// to leave that, and the references lie close enough in time for the paths
+// on either side to bridge the gap left, the window's other frames take its
+// place.
 FineResult fine_stage(const std::vector<ObjectFrame>& frames, const CollisionWindow& w,
                       OpticalFlow& flow, const VideoEventOptions& options) {
   // Exact masks were drawn on the scene, not read from the coded pictures.
@@ -110,21 +106,16 @@ FineResult fine_stage(const std::vector<ObjectFrame>& frames, const CollisionWin
     if (kept[j] >= w.frame_after && sub.frame_after < 0) sub.frame_after = static_cast<int>(j);
   }
   if (sub.frame_before < 0 || sub.frame_after < 0) return whole;
-  std::vector<ObjectFrame> shown;
-  shown.reserve(kept.size());
-  for (int i : kept) shown.push_back(frames[static_cast<size_t>(i)]);
-  FineResult r = intersect_motion(shown, sub, flow, options.fine);
+  FineResult r = intersect_motion(frames_at(frames, kept), sub, flow, options.fine);
   if (!r.found) {
     log::debug("video events: frames ", w.frame_before, "-", w.frame_after, ": timed with the ",
-               left_out, " frame(s) the encoder interpolated across it (without them: ",
-               renumber_frames(r.reason, kept), ")");
+               left_out, " frame(s) the encoder interpolated across it (none found without them)");
     return whole;
   }
   log::debug("video events: frames ", w.frame_before, "-", w.frame_after, ": ", left_out,
              " frame(s) the encoder interpolated across it left out (",
              1e3 * (r.event.t_video_s - whole.event.t_video_s), " ms)");
-  r.event.frame_before = kept[static_cast<size_t>(r.event.frame_before)];
-  r.event.frame_after = kept[static_cast<size_t>(r.event.frame_after)];
+  renumber(r.event, kept);
   return r;
 }
 
@@ -234,17 +225,10 @@ VideoEventResult detect_video_events(const std::vector<ObjectFrame>& frames, Opt
   for (size_t i = 0; i < frames.size(); ++i)
     (frozen[i] ? left_out : index).push_back(static_cast<int>(i));
   if (left_out.empty()) return detect_events(refined, valid, flow, used, index);
-  std::vector<ObjectFrame> shown;
   std::vector<bool> shown_valid;
-  for (int i : index) {
-    shown.push_back(refined[static_cast<size_t>(i)]);
-    shown_valid.push_back(valid[static_cast<size_t>(i)]);
-  }
-  VideoEventResult r = detect_events(shown, shown_valid, flow, used, index);
-  for (VideoEvent& e : r.events) {
-    e.frame_before = index[static_cast<size_t>(e.frame_before)];
-    e.frame_after = index[static_cast<size_t>(e.frame_after)];
-  }
+  for (int i : index) shown_valid.push_back(valid[static_cast<size_t>(i)]);
+  VideoEventResult r = detect_events(frames_at(refined, index), shown_valid, flow, used, index);
+  for (VideoEvent& e : r.events) renumber(e, index);
   if (!r.found())
     r.reason += " (" + std::to_string(left_out.size()) + " frames the encoder copied left out)";
   r.copied_frames = std::move(left_out);
